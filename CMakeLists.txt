@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(fapbayes VERSION 0.1.0 LANGUAGES CXX)
+
+# fapbayes: recognition and synthesis of facial expressions of emotion through
+# MPEG-4 Facial Animation Parameters. One library holds all logic; the CLI
+# (cli/) and the tests (tests/) link it.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Release is -O3 -DNDEBUG with CMake's defaults; dlib's shape predictor
+# gains most from -march=native, so that is the default build. Portable
+# binaries (for a cluster of mixed CPUs): -DFAPBAYES_NATIVE=OFF. AVX-512 is
+# left out: GCC 12's AVX-512 intrinsics make Eigen's code warn falsely
+# (-Wmaybe-uninitialized in avx512fintrin.h, GCC bug 105593), and neither
+# Eigen's small fixed-size work nor dlib's SIMD gains from it here.
+option(FAPBAYES_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(FAPBAYES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FAPBAYES_BUILD_TESTS "Build the tests" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Threads REQUIRED)
+
+add_library(fapbayes_warnings INTERFACE)
+target_compile_options(fapbayes_warnings INTERFACE -Wall -Wextra)
+if(FAPBAYES_NATIVE)
+  target_compile_options(fapbayes_warnings INTERFACE -march=native -mno-avx512f)
+endif()
+if(FAPBAYES_SANITIZE)
+  target_compile_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+file(GLOB FAPBAYES_CORE_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/mpeg4/*.cpp src/landmarks/*.cpp src/measure/*.cpp
+  src/model/*.cpp src/classify/*.cpp src/synth/*.cpp src/eval/*.cpp)
+add_library(fapbayes_lib STATIC ${FAPBAYES_CORE_SOURCES})
+target_include_directories(fapbayes_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fapbayes_lib
+  PUBLIC Eigen3::Eigen
+  PRIVATE fapbayes_warnings nlohmann_json::nlohmann_json pugixml::pugixml ${OpenCV_LIBS} Threads::Threads)
+target_include_directories(fapbayes_lib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Where the shipped data (data/neutral-face.csv) and models are found by default.
+target_compile_definitions(fapbayes_lib PRIVATE
+  FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+target_compile_options(fapbayes_lib PUBLIC $<$<BOOL:${FAPBAYES_NATIVE}>:-march=native -mno-avx512f>)
+
+file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(fapbayes ${FAPBAYES_CLI_SOURCES})
+target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_warnings Boost::program_options)
+
+if(FAPBAYES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,100 @@
+#include "common.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "core/labels.hpp"
+
+namespace fapbayes::cli {
+
+bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
+               po::variables_map& vm, std::ostream& out, const std::string& usage) {
+  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
+  if (vm.count("help")) {
+    out << usage << "\n\n" << options << "\n";
+    return true;
+  }
+  po::notify(vm);
+  return false;
+}
+
+Progress::Progress(std::ostream& err, std::string label)
+    : err_(err), label_(std::move(label)), enabled_(&err == &std::cerr && ::isatty(2) == 1), last_(std::chrono::steady_clock::now()) {}
+
+Progress::~Progress() {
+  if (shown_) err_ << "\r\033[K" << std::flush;
+}
+
+void Progress::Update(std::size_t done) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  shown_ = true;
+  err_ << "\r" << label_ << ": " << done << " samples" << std::flush;
+}
+
+BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std::ostream& err, Progress& progress) {
+  BatchOptions options;
+  options.strict = strict;
+  options.on_error = [&err, command](const InputError& e) { err << "fapbayes " << command << ": " << e.what() << "\n"; };
+  options.on_progress = [&progress](std::size_t done) { progress.Update(done); };
+  return options;
+}
+
+int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err) {
+  if (summary.skipped > 0) {
+    err << "fapbayes " << command << ": skipped " << summary.skipped << " entries";
+    if (!summary.skip_reasons.empty()) err << " (e.g. " << summary.skip_reasons.front() << ")";
+    err << "\n";
+  }
+  if (summary.failed > 0) {
+    err << "fapbayes " << command << ": " << summary.failed << " of " << summary.failed + summary.processed
+        << " samples failed (see above)\n";
+    return 1;
+  }
+  return 0;
+}
+
+void AddDatasetOptions(po::options_description& options) {
+  options.add_options()
+      ("dataset", po::value<std::string>(), "a CK+ root directory or a manifest CSV (subject,emotion,intensity,gender,neutral,expressive)")
+      ("neutral", po::value<std::string>(), "neutral landmark file of a single pair (path, or path#k for the k-th set of a file)")
+      ("expressive", po::value<std::string>(), "expressive landmark file of the pair")
+      ("id", po::value<std::string>()->default_value("pair"), "with a pair: its id")
+      ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
+      ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
+      ("intensity", po::value<std::string>()->default_value(""), "with a pair: mild or strong, if known")
+      ("gender", po::value<std::string>()->default_value(""), "with a pair: female or male, if known");
+}
+
+std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
+  const bool pair = vm.count("neutral") || vm.count("expressive");
+  if (pair && vm.count("dataset")) throw UsageError("give either a dataset or --neutral and --expressive, not both");
+  if (!pair) {
+    if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest) or --neutral A --expressive B");
+    return DatasetReader::Open(vm["dataset"].as<std::string>());
+  }
+  if (!vm.count("neutral") || !vm.count("expressive")) throw UsageError("a pair needs both --neutral and --expressive");
+  SampleRef ref;
+  ref.id = vm["id"].as<std::string>();
+  ref.subject = vm["subject"].as<std::string>();
+  const std::string emotion = vm["emotion"].as<std::string>();
+  if (!emotion.empty()) {
+    ref.emotion = ParseEmotion(emotion);
+    if (!ref.emotion) throw UsageError("unknown --emotion \"" + emotion + "\": expected one of " + EmotionNameList());
+  }
+  const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
+  if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild or strong");
+  ref.intensity = *intensity;
+  const auto gender = ParseGender(vm["gender"].as<std::string>());
+  if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
+  ref.gender = *gender;
+  ref.neutral = vm["neutral"].as<std::string>();
+  ref.expressive = vm["expressive"].as<std::string>();
+  ref.origin = "command line";
+  return DatasetReader::FromPair(ref);
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,48 @@
+// Helpers shared by the subcommands: option parsing, error reporting,
+// progress on a terminal.
+#pragma once
+
+#include <boost/program_options.hpp>
+
+#include <chrono>
+#include <ostream>
+#include <string>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "landmarks/dataset.hpp"
+
+namespace fapbayes::cli {
+
+namespace po = boost::program_options;
+
+// Parses args; true when --help was asked for (the help has been printed to out).
+bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
+               po::variables_map& vm, std::ostream& out, const std::string& usage);
+
+// Shows "command: N samples" on stderr, at most 5 times a second, only when
+// stderr is a terminal (never in pipes, logs or tests).
+class Progress {
+ public:
+  Progress(std::ostream& err, std::string label);
+  ~Progress();
+  void Update(std::size_t done);
+
+ private:
+  std::ostream& err_;
+  std::string label_;
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// Batch options that print each bad sample to err as "fapbayes <command>: <error>".
+BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std::ostream& err, Progress& progress);
+// Prints the closing summary of a batch (failed and skipped counts); returns the exit status.
+int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err);
+
+// Dataset (positional) or a pair (--neutral/--expressive with optional labels).
+void AddDatasetOptions(po::options_description& options);
+std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,55 @@
+// The table of subcommands and the dispatcher (RunCli), shared by main and the tests.
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace fapbayes::cli {
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
+      {"face", RunFace, "import a mean neutral face for synthesis"},
+  };
+  return commands;
+}
+
+namespace {
+void PrintUsage(std::ostream& out) {
+  out << "usage: fapbayes <command> [options]   (fapbayes <command> --help for each)\n\ncommands:\n";
+  for (const auto& c : Commands()) out << "  " << c.name << std::string(12 - std::string(c.name).size(), ' ') << c.summary << "\n";
+}
+}  // namespace
+
+int RunCli(const Args& argv, std::ostream& out, std::ostream& err) {
+  if (argv.empty() || argv[0] == "--help" || argv[0] == "-h" || argv[0] == "help") {
+    PrintUsage(argv.empty() ? err : out);
+    return argv.empty() ? 2 : 0;
+  }
+  for (const auto& c : Commands()) {
+    if (argv[0] != c.name) continue;
+    const Args args(argv.begin() + 1, argv.end());
+    const std::string prefix = std::string("fapbayes ") + c.name + ": ";
+    try {
+      return c.run(args, out, err);
+    } catch (const UsageError& e) {
+      err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
+      return 2;
+    } catch (const po::error& e) {
+      err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
+      return 2;
+    } catch (const InputError& e) {
+      err << prefix << e.what() << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      err << prefix << "error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  err << "fapbayes: unknown command \"" << argv[0] << "\"\n";
+  PrintUsage(err);
+  return 2;
+}
+
+}  // namespace fapbayes::cli
+

@@ -1,0 +1,45 @@
+// fapbayes extract: landmark pairs -> FAP table.
+#include "common.hpp"
+#include "core/output.hpp"
+#include "measure/fap_table.hpp"
+#include "measure/measure.hpp"
+
+namespace fapbayes::cli {
+
+int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("extract options", 110, 50);
+  options.add_options()("help,h", "show this help");
+  AddDatasetOptions(options);
+  options.add_options()
+      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
+      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "ckplus-reference (default), no-rigid or raw")
+      ("strict", "stop at the first bad sample");
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes extract DATASET [-o FILE] [--format csv|jsonl]\n"
+                "       fapbayes extract --neutral A --expressive B [labels]\n\n"
+                "Reads neutral/expressive landmark pairs (CK+ tree, manifest, or one pair; landmark files in CK+ txt, .pts,\n"
+                "OpenFace CSV, imglab XML or MPEG-4 FP format) and writes one row per sample: id, subject, emotion,\n"
+                "intensity, gender, then the 33 FAPs of the paper's Table 1 in FAPU (empty = unavailable).\n"
+                "Exit status: 0 all good, 1 some samples failed (each reported on stderr), 2 usage error.")) {
+    return 0;
+  }
+  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
+  const TableFormat format = ParseTableFormat(vm["format"].as<std::string>());
+  auto dataset = OpenDataset(vm);
+  AtomicOutput output(vm["output"].as<std::string>(), &out);
+  FapTableWriter writer(output.stream(), measure.faps, format);
+  Progress progress(err, "extract");
+  const BatchSummary summary =
+      ForEachSample(*dataset, ReportingBatchOptions("extract", vm.count("strict") > 0, err, progress), [&](const Sample& s) {
+        const FapMeasurement m = MeasureFaps(s.neutral, s.expressive, measure, s.ref.id);
+        writer.Write(FapRow{s.ref.id, s.ref.subject, s.ref.emotion, s.ref.intensity, s.ref.gender, m.values});
+      });
+  output.Commit();
+  return FinishBatch("extract", summary, err);
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,40 @@
+// fapbayes face: import a mean neutral face for synthesis.
+#include <filesystem>
+
+#include "common.hpp"
+#include "core/output.hpp"
+#include "synth/neutral_face.hpp"
+
+namespace fapbayes::cli {
+
+int RunFace(const Args& args, std::ostream& out, std::ostream& /*err*/) {
+  po::options_description options("face options", 110, 50);
+  options.add_options()("help,h", "show this help")
+      ("action", po::value<std::string>(), "import")
+      ("input", po::value<std::string>(), "CSV with header point,x,y,sd_x,sd_y (68 rows, ES0 = 100 frame)")
+      ("output,o", po::value<std::string>()->default_value("-"), "output file; - = stdout")
+      ("note", po::value<std::string>()->default_value(""), "a provenance line to record in the file");
+  po::positional_options_description positional;
+  positional.add("action", 1).add("input", 1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes face import SHAPE.csv -o data/neutral-face.csv [--note TEXT]\n\n"
+                "Checks a mean neutral 68-point face (point,x,y,sd_x,sd_y) and writes it with its provenance,\n"
+                "for `synth` to start from.")) {
+    return 0;
+  }
+  if (!vm.count("action") || vm["action"].as<std::string>() != "import") throw UsageError("expected the action import");
+  if (!vm.count("input")) throw UsageError("expected the CSV to import");
+  const std::string input = vm["input"].as<std::string>();
+  NeutralFace face = ReadNeutralFace(input);
+  std::string provenance = "Mean neutral 68-point face; x right, y down; eye-centre midpoint at the origin, ES0 = 100.\n";
+  if (!vm["note"].as<std::string>().empty()) provenance += vm["note"].as<std::string>() + "\n";
+  provenance += "Imported from " + std::filesystem::path(input).filename().string() + " by `fapbayes face import`.\n";
+  face.provenance = provenance + face.provenance;
+  AtomicOutput output(vm["output"].as<std::string>(), &out);
+  output.stream() << FormatNeutralFace(face);
+  output.Commit();
+  return 0;
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,215 @@
+#include "core/text.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <fstream>
+#include <system_error>
+
+#include "core/error.hpp"
+
+namespace fapbayes {
+
+void Fail(const Location& at, const std::string& message) { throw InputError(std::string(at.where), at.line, message); }
+
+namespace {
+std::string_view StripPlus(std::string_view token) {
+  if (!token.empty() && token.front() == '+' && token.size() > 1 && token[1] != '-' && token[1] != '+') token.remove_prefix(1);
+  return token;
+}
+}  // namespace
+
+double ParseDouble(std::string_view token, const Location& at, std::string_view what) {
+  const std::string_view t = StripPlus(token);
+  double value = 0.0;
+  const char* end = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), end, value);
+  if (t.empty() || ec == std::errc::invalid_argument || ptr != end) {
+    Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
+  }
+  if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
+    Fail(at, "expected " + std::string(what) + " (a finite number), found " + Quote(token));
+  }
+  return value;
+}
+
+long long ParseInteger(std::string_view token, const Location& at, std::string_view what) {
+  const std::string_view t = StripPlus(token);
+  long long value = 0;
+  const char* end = t.data() + t.size();
+  const auto [ptr, ec] = std::from_chars(t.data(), end, value);
+  if (t.empty() || ec != std::errc() || ptr != end) {
+    Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
+  }
+  return value;
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> SplitWhitespace(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    if (i > start) out.push_back(s.substr(start, i - start));
+  }
+  return out;
+}
+
+bool StartsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+
+std::string ToLower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(path, "no such file");
+  if (fs::is_directory(status)) throw InputError(path, "expected a file, found a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (text.size() + got > max_bytes) {
+      throw InputError(path, "file is larger than " + std::to_string(max_bytes >> 20) + " MiB; expected a small text file");
+    }
+    text.append(chunk.data(), got);
+  }
+  if (in.bad()) throw InputError(path, "read error");
+  if (Trim(text).empty()) throw InputError(path, "empty file");
+  const auto nul = text.find('\0');
+  if (nul != std::string::npos) {
+    std::size_t line = 1;
+    for (std::size_t i = 0; i < nul; ++i) line += text[i] == '\n';
+    throw InputError(path, line, "expected text, found binary data (a NUL byte)");
+  }
+  return text;
+}
+
+std::vector<std::string_view> SplitLines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    lines.push_back(line);
+    start = end + 1;
+  }
+  return lines;
+}
+
+LineReader::LineReader(std::istream& in, std::string where)
+    : in_(in), where_(std::move(where)), buffer_(kMaxLineBytes + 2) {}
+
+bool LineReader::Next(std::string_view& line) {
+  if (!in_.good()) return false;
+  in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  if (got == 0 && in_.eof()) return false;
+  ++line_number_;
+  if (in_.fail() && !in_.eof()) {
+    // Skip the rest of the long line so that the next call goes on after it.
+    in_.clear();
+    in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    throw InputError(where_, line_number_, "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB");
+  }
+  // gcount counts the extracted newline, which getline does not store.
+  std::size_t len = std::strlen(buffer_.data());
+  const std::size_t stored = in_.eof() ? got : got - 1;
+  if (len != stored) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
+  if (len > 0 && buffer_[len - 1] == '\r') --len;
+  line = std::string_view(buffer_.data(), len);
+  return true;
+}
+
+std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at) {
+  std::vector<std::string> fields;
+  std::size_t i = 0;
+  while (true) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    std::string field;
+    if (i < line.size() && line[i] == '"') {
+      ++i;
+      bool closed = false;
+      while (i < line.size()) {
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            field += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          closed = true;
+          break;
+        }
+        field += line[i++];
+      }
+      if (!closed) Fail(at, "expected a closing quote in a CSV field, found the end of the line");
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      if (i < line.size() && line[i] != ',') Fail(at, "expected ',' after a quoted CSV field, found " + Quote(line.substr(i, 10)));
+    } else {
+      const std::size_t start = i;
+      while (i < line.size() && line[i] != ',') ++i;
+      field = std::string(Trim(line.substr(start, i - start)));
+    }
+    fields.push_back(std::move(field));
+    if (i >= line.size()) break;
+    ++i;  // the comma
+  }
+  return fields;
+}
+
+std::string CsvField(std::string_view field) {
+  if (field.find_first_of(",\"\n\r") == std::string_view::npos && Trim(field).size() == field.size()) return std::string(field);
+  std::string out = "\"";
+  for (char c : field) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string JsonEscape(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (u < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", u);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out;
+}
+
+}  // namespace fapbayes

@@ -1,0 +1,69 @@
+// Strict text parsing shared by every reader.
+//
+// Numbers are parsed with std::from_chars: the whole token must be a finite
+// number (NaN and Inf are rejected, so is "12abc"); a leading '+' is allowed.
+// Every failure is an InputError naming the file and the line.
+#pragma once
+
+#include <cstddef>
+#include <istream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fapbayes {
+
+// A place in the input, for error messages: file (or other name) and 1-based line (0 = none).
+struct Location {
+  std::string_view where;
+  std::size_t line = 0;
+};
+
+[[noreturn]] void Fail(const Location& at, const std::string& message);
+
+// `what` names the quantity in messages, e.g. "x coordinate".
+double ParseDouble(std::string_view token, const Location& at, std::string_view what = "a number");
+long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
+
+std::string_view Trim(std::string_view s);
+std::vector<std::string_view> SplitWhitespace(std::string_view s);
+bool StartsWith(std::string_view s, std::string_view prefix);
+std::string ToLower(std::string_view s);
+
+// Reads a whole file that must be small (landmark files, models, scripts).
+// Rejects: missing or unreadable files, directories, empty files, files over
+// max_bytes, and binary data (a NUL byte), each with a message naming the path.
+std::string ReadTextFile(const std::string& path, std::size_t max_bytes = std::size_t{64} << 20);
+
+// Splits text into lines (LF or CRLF); a final line without a newline counts.
+std::vector<std::string_view> SplitLines(std::string_view text);
+
+// Reads lines from a stream one at a time without ever holding more than
+// kMaxLineBytes of one line (for manifests and CSV files that may be huge).
+// A longer line, or a NUL byte, is an InputError naming the line.
+class LineReader {
+ public:
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+  LineReader(std::istream& in, std::string where);
+  // False at the end of the input. The view is valid until the next call.
+  bool Next(std::string_view& line);
+  std::size_t line_number() const { return line_number_; }
+  const std::string& where() const { return where_; }
+
+ private:
+  std::istream& in_;
+  std::string where_;
+  std::vector<char> buffer_;
+  std::size_t line_number_ = 0;
+};
+
+// One line of comma-separated values. Fields may be quoted ("a, b" and ""
+// for a quote); white space around unquoted fields is trimmed, as in
+// OpenFace's "frame, face_id, ..." headers.
+std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at);
+// Quotes a field for CSV output when it needs it.
+std::string CsvField(std::string_view field);
+// Escapes a string for a JSON string literal (without the quotes).
+std::string JsonEscape(std::string_view s);
+
+}  // namespace fapbayes

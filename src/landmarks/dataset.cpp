@@ -1,0 +1,225 @@
+#include "landmarks/dataset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "landmarks/landmark_io.hpp"
+
+namespace fapbayes {
+
+namespace fs = std::filesystem;
+
+Sample LoadSample(const SampleRef& ref) { return Sample{ref, ReadOneLandmarkSet(ref.neutral), ReadOneLandmarkSet(ref.expressive)}; }
+
+void DatasetReader::Skip(std::string reason) {
+  ++skipped_;
+  if (skip_reasons_.size() < 20) skip_reasons_.push_back(std::move(reason));
+}
+
+bool IsDirectory(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+namespace {
+
+std::vector<fs::path> SortedEntries(const fs::path& dir, bool directories) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_directory(ec) == directories) out.push_back(it->path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class CkplusReader : public DatasetReader {
+ public:
+  explicit CkplusReader(const std::string& root) : root_(root) {
+    if (!fs::is_directory(root_ / "Landmarks")) {
+      throw InputError(root, "expected a CK+ root with Landmarks/ and Emotion/ folders, found no Landmarks/ folder");
+    }
+    if (!fs::is_directory(root_ / "Emotion")) {
+      throw InputError(root, "expected a CK+ root with Landmarks/ and Emotion/ folders, found no Emotion/ folder");
+    }
+    for (const auto& subject : SortedEntries(root_ / "Landmarks", true)) {
+      for (const auto& sequence : SortedEntries(subject, true)) sequences_.push_back(sequence);
+    }
+    if (sequences_.empty()) throw InputError((root_ / "Landmarks").string(), "expected Landmarks/<subject>/<sequence>/ folders, found none");
+  }
+
+  bool Next(SampleRef& out) override {
+    while (next_ < sequences_.size()) {
+      const fs::path seq_dir = sequences_[next_++];
+      const std::string subject = seq_dir.parent_path().filename().string();
+      const std::string seq = seq_dir.filename().string();
+      std::vector<fs::path> frames;
+      for (const auto& f : SortedEntries(seq_dir, false)) {
+        if (f.extension() == ".txt") frames.push_back(f);
+      }
+      const std::string where = seq_dir.string();
+      if (frames.size() < 2) throw InputError(where, "expected at least 2 landmark frames, found " + std::to_string(frames.size()));
+      const fs::path emotion_dir = root_ / "Emotion" / subject / seq;
+      std::vector<fs::path> labels;
+      for (const auto& f : SortedEntries(emotion_dir, false)) {
+        if (f.extension() == ".txt") labels.push_back(f);
+      }
+      if (labels.empty()) {
+        Skip(where + ": no emotion file");
+        continue;
+      }
+      if (labels.size() > 1) throw InputError(emotion_dir.string(), "expected one emotion file, found " + std::to_string(labels.size()));
+      const std::string label_path = labels.front().string();
+      const std::string text = ReadTextFile(label_path, 4096);
+      const auto tokens = SplitWhitespace(text);
+      if (tokens.size() != 1) throw InputError(label_path, 1, "expected one CK+ emotion code, found " + Quote(Trim(text)));
+      const double code = ParseDouble(tokens[0], {label_path, 1}, "a CK+ emotion code");
+      if (code == 2.0) {
+        Skip(where + ": contempt (CK+ code 2) is not one of the six emotions");
+        continue;
+      }
+      const auto emotion = code == std::floor(code) ? EmotionFromCkplusCode(static_cast<int>(code)) : std::nullopt;
+      if (!emotion) throw InputError(label_path, 1, "expected a CK+ emotion code 1-7, found " + Quote(tokens[0]));
+      out = SampleRef{subject + "_" + seq, subject, emotion, Intensity::kStrong, Gender::kUnknown,
+                      frames.front().string(), frames.back().string(), where};
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  fs::path root_;
+  std::vector<fs::path> sequences_;
+  std::size_t next_ = 0;
+};
+
+class ManifestReader : public DatasetReader {
+ public:
+  explicit ManifestReader(const std::string& path) : path_(path), file_(path, std::ios::binary), lines_(file_, path) {
+    if (!file_) throw InputError(path, "cannot open the manifest");
+    base_ = fs::path(path).parent_path();
+    std::string_view header;
+    while (lines_.Next(header) && Trim(header).empty()) {
+    }
+    if (Trim(header).empty()) throw InputError(path, "empty manifest: expected a header subject,emotion,intensity,gender,neutral,expressive");
+    const auto names = SplitCsvLine(header, {path_, lines_.line_number()});
+    columns_ = names.size();
+    std::string missing;
+    for (auto [name, slot] : {std::pair{"subject", &subject_}, {"emotion", &emotion_}, {"intensity", &intensity_},
+                              {"gender", &gender_}, {"neutral", &neutral_}, {"expressive", &expressive_}, {"id", &id_}}) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it != names.end()) {
+        *slot = static_cast<int>(it - names.begin());
+      } else if (std::string(name) != "id") {
+        missing += (missing.empty() ? "" : ", ") + std::string(name);
+      }
+    }
+    if (!missing.empty()) {
+      throw InputError(path_, lines_.line_number(),
+                       "expected manifest columns subject,emotion,intensity,gender,neutral,expressive; missing: " + missing);
+    }
+  }
+
+  bool Next(SampleRef& out) override {
+    std::string_view line;
+    while (lines_.Next(line)) {
+      if (Trim(line).empty()) continue;
+      const Location at{path_, lines_.line_number()};
+      const auto f = SplitCsvLine(line, at);
+      if (f.size() != columns_) {
+        Fail(at, "expected " + std::to_string(columns_) + " fields as in the header, found " + std::to_string(f.size()));
+      }
+      auto field = [&](int col) -> const std::string& { return f[static_cast<std::size_t>(col)]; };
+      SampleRef ref;
+      ref.origin = path_ + ":" + std::to_string(at.line);
+      ref.subject = field(subject_);
+      if (ref.subject.empty()) Fail(at, "expected a subject, found an empty field");
+      if (!field(emotion_).empty()) {
+        ref.emotion = ParseEmotion(field(emotion_));
+        if (!ref.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(field(emotion_)));
+      }
+      const auto intensity = ParseIntensity(field(intensity_));
+      if (!intensity) Fail(at, "expected an intensity (mild, strong or empty), found " + Quote(field(intensity_)));
+      ref.intensity = *intensity;
+      const auto gender = ParseGender(field(gender_));
+      if (!gender) Fail(at, "expected a gender (female, male or empty), found " + Quote(field(gender_)));
+      ref.gender = *gender;
+      ref.neutral = Resolve(field(neutral_), "neutral", at);
+      ref.expressive = Resolve(field(expressive_), "expressive", at);
+      ref.id = id_ >= 0 && !field(id_).empty() ? field(id_) : fs::path(field(expressive_)).stem().string();
+      out = std::move(ref);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  std::string Resolve(const std::string& relative, const char* column, const Location& at) const {
+    if (relative.empty()) Fail(at, std::string("expected a landmark file in column ") + column + ", found an empty field");
+    const fs::path p = fs::path(relative).is_absolute() ? fs::path(relative) : base_ / relative;
+    std::string file = p.string();
+    const auto hash = file.rfind('#');
+    const std::string on_disk = hash != std::string::npos && hash + 1 < file.size() && file.find_first_not_of("0123456789", hash + 1) == std::string::npos
+                                    ? file.substr(0, hash) : file;
+    std::error_code ec;
+    if (!fs::is_regular_file(on_disk, ec)) Fail(at, std::string("expected an existing ") + column + " file, found no file " + Quote(on_disk, 200));
+    return file;
+  }
+
+  std::string path_;
+  std::ifstream file_;
+  LineReader lines_;
+  fs::path base_;
+  std::size_t columns_ = 0;
+  int subject_ = -1, emotion_ = -1, intensity_ = -1, gender_ = -1, neutral_ = -1, expressive_ = -1, id_ = -1;
+};
+
+class PairReader : public DatasetReader {
+ public:
+  explicit PairReader(SampleRef ref) : ref_(std::move(ref)) {}
+  bool Next(SampleRef& out) override {
+    if (done_) return false;
+    done_ = true;
+    out = ref_;
+    return true;
+  }
+
+ private:
+  SampleRef ref_;
+  bool done_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<DatasetReader> DatasetReader::FromPair(SampleRef ref) { return std::make_unique<PairReader>(std::move(ref)); }
+
+BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn) {
+  BatchSummary summary;
+  while (true) {
+    try {
+      SampleRef ref;
+      if (!reader.Next(ref)) break;
+      fn(LoadSample(ref));
+      ++summary.processed;
+    } catch (const InputError& e) {
+      if (options.strict) throw;
+      ++summary.failed;
+      if (options.on_error) options.on_error(e);
+    }
+    if (options.on_progress) options.on_progress(summary.processed + summary.failed);
+  }
+  summary.skipped = static_cast<std::size_t>(reader.skipped());
+  summary.skip_reasons = reader.skip_reasons();
+  return summary;
+}
+
+std::unique_ptr<DatasetReader> DatasetReader::Open(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path, "no such file or directory: expected a CK+ root or a manifest CSV");
+  if (fs::is_directory(path, ec)) return std::make_unique<CkplusReader>(path);
+  return std::make_unique<ManifestReader>(path);
+}
+
+}  // namespace fapbayes

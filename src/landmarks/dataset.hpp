@@ -1,0 +1,97 @@
+// Labelled datasets of neutral/expressive pairs.
+//
+// A dataset is either
+//  - a CK+ root directory (Landmarks/ and Emotion/ as CK+ ships them): one
+//    sample per sequence Landmarks/<subject>/<seq>/, neutral = first frame,
+//    expressive = last (peak) frame, intensity strong, gender unknown,
+//    emotion from Emotion/<subject>/<seq>/*_emotion.txt (CK+ codes 1 anger,
+//    3 disgust, 4 fear, 5 happy = joy, 6 sadness, 7 surprise). Sequences
+//    labelled contempt (2) or without an emotion file are skipped and counted;
+//  - a manifest CSV whose header names subject, emotion, intensity, gender,
+//    neutral, expressive (any order; an `id` column is optional; other
+//    columns are ignored). Paths are relative to the manifest. An empty
+//    intensity or gender is unknown; an empty emotion is an unlabelled sample.
+// Datasets are read as a stream, one sample at a time, so memory does not
+// grow with their size.
+#pragma once
+
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/labels.hpp"
+#include "core/text.hpp"
+#include "landmarks/landmark_set.hpp"
+
+namespace fapbayes {
+
+// A labelled pair whose landmark files have not been read yet.
+struct SampleRef {
+  std::string id;
+  std::string subject;
+  std::optional<Emotion> emotion;  // nullopt: unlabelled
+  Intensity intensity = Intensity::kUnknown;
+  Gender gender = Gender::kUnknown;
+  std::string neutral;     // landmark file (see ReadOneLandmarkSet for "#k")
+  std::string expressive;
+  std::string origin;      // where the sample was listed: "manifest.csv:12", "ckplus/Landmarks/S005/001"
+};
+
+struct Sample {
+  SampleRef ref;
+  LandmarkSet neutral;
+  LandmarkSet expressive;
+};
+
+// Reads both landmark files of a sample.
+Sample LoadSample(const SampleRef& ref);
+
+class DatasetReader {
+ public:
+  virtual ~DatasetReader() = default;
+  // Opens a CK+ root (a directory) or a manifest (a file). InputError when
+  // it is neither.
+  static std::unique_ptr<DatasetReader> Open(const std::string& path);
+  // A dataset of one given pair.
+  static std::unique_ptr<DatasetReader> FromPair(SampleRef ref);
+
+  // Next sample; false at the end. A bad entry throws InputError naming the
+  // place; the reader then stays usable and the next call goes on after it.
+  virtual bool Next(SampleRef& out) = 0;
+  // Entries left out on purpose (contempt, no emotion label), with why.
+  int skipped() const { return skipped_; }
+  const std::vector<std::string>& skip_reasons() const { return skip_reasons_; }
+
+ protected:
+  void Skip(std::string reason);
+
+ private:
+  int skipped_ = 0;
+  std::vector<std::string> skip_reasons_;  // the first few, for messages
+};
+
+// Batch processing: goes on past bad samples, each reported to on_error;
+// with `strict`, the first bad sample's InputError is rethrown instead.
+struct BatchOptions {
+  bool strict = false;
+  std::function<void(const InputError&)> on_error;     // a bad sample
+  std::function<void(std::size_t done)> on_progress;   // after each sample
+};
+struct BatchSummary {
+  std::size_t processed = 0;
+  std::size_t failed = 0;
+  std::size_t skipped = 0;  // left out on purpose by the reader (see skip_reasons)
+  std::vector<std::string> skip_reasons;
+};
+// Calls fn for every sample that loads; an InputError thrown by the reader,
+// by loading or by fn counts as a failed sample.
+BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);
+
+// True when `path` names a manifest (a file) rather than a directory.
+bool IsDirectory(const std::string& path);
+
+}  // namespace fapbayes

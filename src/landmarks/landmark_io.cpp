@@ -1,0 +1,298 @@
+#include "landmarks/landmark_io.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "mpeg4/ibug68.hpp"
+
+namespace fapbayes {
+
+std::string_view Name(LandmarkFormat f) {
+  switch (f) {
+    case LandmarkFormat::kCkplus: return "ckplus";
+    case LandmarkFormat::kPts: return "pts";
+    case LandmarkFormat::kOpenFaceCsv: return "openface-csv";
+    case LandmarkFormat::kImglabXml: return "imglab-xml";
+    case LandmarkFormat::kFpFile: return "fp";
+  }
+  return "?";
+}
+
+namespace {
+bool LooksLikeFpId(std::string_view token) {
+  const auto dot = token.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == token.size()) return false;
+  for (std::size_t i = 0; i < token.size(); ++i) {
+    if (i != dot && (token[i] < '0' || token[i] > '9')) return false;
+  }
+  return true;
+}
+}  // namespace
+
+LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& where) {
+  std::size_t line_no = 0;
+  for (std::string_view line : SplitLines(text)) {
+    ++line_no;
+    std::string_view t = Trim(line);
+    if (t.empty()) continue;
+    if (t.size() >= 3 && static_cast<unsigned char>(t[0]) == 0xEF && static_cast<unsigned char>(t[1]) == 0xBB &&
+        static_cast<unsigned char>(t[2]) == 0xBF) {
+      t.remove_prefix(3);  // UTF-8 byte-order mark
+    }
+    if (StartsWith(t, "<")) return LandmarkFormat::kImglabXml;
+    if (t.front() == '#') return LandmarkFormat::kFpFile;  // only FP files have comments
+    if (StartsWith(t, "version:")) return LandmarkFormat::kPts;
+    if (t.find(',') != std::string_view::npos) {
+      for (const auto& field : SplitCsvLine(t, {where, line_no})) {
+        if (field == "x_0") return LandmarkFormat::kOpenFaceCsv;
+      }
+      Fail({where, line_no}, "unrecognised landmark file: a CSV header without x_0..x_67 columns (expected OpenFace CSV), found " + Quote(t));
+    }
+    const auto tokens = SplitWhitespace(t);
+    if (tokens.size() == 2) return LandmarkFormat::kCkplus;
+    if ((tokens.size() == 3 || tokens.size() == 4) && LooksLikeFpId(tokens[0])) return LandmarkFormat::kFpFile;
+    Fail({where, line_no},
+         "unrecognised landmark file: expected CK+ \"x y\" lines, a .pts header, an OpenFace CSV header, imglab XML or "
+         "MPEG-4 \"<group>.<index> x y\" lines, found " + Quote(t));
+  }
+  throw InputError(where, "empty file: expected landmarks");
+}
+
+namespace {
+Eigen::Vector2d ParsePoint(const std::vector<std::string_view>& tokens, const Location& at) {
+  return {ParseDouble(tokens[0], at, "an x coordinate"), ParseDouble(tokens[1], at, "a y coordinate")};
+}
+
+std::string JoinTokens(const std::vector<std::string_view>& tokens) {
+  std::string out;
+  for (auto t : tokens) out += (out.empty() ? "" : " ") + std::string(t);
+  return out;
+}
+}  // namespace
+
+LandmarkSet ParseCkplus(std::string_view text, const std::string& where) {
+  LandmarkSet set;
+  set.source = where;
+  set.points.resize(2, kNumIbugPoints);
+  int count = 0;
+  std::size_t line_no = 0, last_line = 0;
+  for (std::string_view line : SplitLines(text)) {
+    ++line_no;
+    const auto tokens = SplitWhitespace(line);
+    if (tokens.empty()) continue;
+    const Location at{where, line_no};
+    if (tokens.size() != 2) Fail(at, "expected 2 numbers (x y), found " + std::to_string(tokens.size()) + " fields: " + Quote(JoinTokens(tokens)));
+    if (count == kNumIbugPoints) Fail(at, "expected 68 points, found more");
+    set.points.col(count++) = ParsePoint(tokens, at);
+    last_line = line_no;
+  }
+  if (count != kNumIbugPoints) {
+    throw InputError(where, last_line, "expected 68 points, found " + std::to_string(count) + " (truncated file?)");
+  }
+  return set;
+}
+
+LandmarkSet ParsePts(std::string_view text, const std::string& where) {
+  const auto lines = SplitLines(text);
+  std::size_t i = 0;
+  auto next = [&](std::string_view expected) -> std::pair<std::string_view, std::size_t> {
+    while (i < lines.size() && Trim(lines[i]).empty()) ++i;
+    if (i == lines.size()) throw InputError(where, lines.size(), "expected " + std::string(expected) + ", found the end of the file (truncated?)");
+    ++i;
+    return {Trim(lines[i - 1]), i};
+  };
+  auto [version, vline] = next("\"version: 1\"");
+  const auto vt = SplitWhitespace(version);
+  if (vt.size() != 2 || vt[0] != "version:") Fail({where, vline}, "expected \"version: 1\", found " + Quote(version));
+  ParseDouble(vt[1], {where, vline}, "a version number");
+  auto [count_line, cline] = next("\"n_points: 68\"");
+  const auto ct = SplitWhitespace(count_line);
+  if (ct.size() != 2 || ct[0] != "n_points:") Fail({where, cline}, "expected \"n_points: 68\", found " + Quote(count_line));
+  const long long n = ParseInteger(ct[1], {where, cline}, "a point count");
+  if (n != kNumIbugPoints) Fail({where, cline}, "expected n_points: 68, found " + std::to_string(n));
+  auto [open, oline] = next("\"{\"");
+  if (open != "{") Fail({where, oline}, "expected \"{\", found " + Quote(open));
+  LandmarkSet set;
+  set.source = where;
+  set.points.resize(2, kNumIbugPoints);
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    auto [line, lno] = next("point " + std::to_string(k + 1) + " of 68");
+    if (line == "}") Fail({where, lno}, "expected 68 points, found " + std::to_string(k) + " before \"}\"");
+    const auto tokens = SplitWhitespace(line);
+    if (tokens.size() != 2) Fail({where, lno}, "expected 2 numbers (x y), found " + Quote(line));
+    set.points.col(k) = ParsePoint(tokens, {where, lno});
+  }
+  auto [close, eline] = next("\"}\"");
+  if (close != "}") Fail({where, eline}, "expected \"}\" after 68 points, found " + Quote(close));
+  while (i < lines.size()) {
+    if (!Trim(lines[i]).empty()) Fail({where, i + 1}, "expected the end of the file after \"}\", found " + Quote(lines[i]));
+    ++i;
+  }
+  return set;
+}
+
+LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
+  LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0};
+  const auto lines = SplitLines(text);
+  std::size_t h = 0;
+  while (h < lines.size() && Trim(lines[h]).empty()) ++h;
+  if (h == lines.size()) throw InputError(where, "empty file: expected an OpenFace CSV header");
+  const auto header = SplitCsvLine(lines[h], {where, h + 1});
+  std::vector<int> x_col(kNumIbugPoints, -1), y_col(kNumIbugPoints, -1);
+  int success_col = -1;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    const std::string& name = header[c];
+    if (name == "success") success_col = static_cast<int>(c);
+    if (name.size() > 2 && (name[0] == 'x' || name[0] == 'y') && name[1] == '_') {
+      int k = -1;
+      const auto [p, ec] = std::from_chars(name.data() + 2, name.data() + name.size(), k);
+      if (ec == std::errc() && p == name.data() + name.size() && k >= 0 && k < kNumIbugPoints) {
+        (name[0] == 'x' ? x_col : y_col)[static_cast<std::size_t>(k)] = static_cast<int>(c);
+      }
+    }
+  }
+  std::string missing;
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    if (x_col[k] < 0) missing += " x_" + std::to_string(k);
+    if (y_col[k] < 0) missing += " y_" + std::to_string(k);
+    if (missing.size() > 60) break;
+  }
+  if (!missing.empty()) Fail({where, h + 1}, "expected OpenFace columns x_0..x_67 and y_0..y_67, missing:" + missing);
+  for (std::size_t r = h + 1; r < lines.size(); ++r) {
+    if (Trim(lines[r]).empty()) continue;
+    const Location at{where, r + 1};
+    const auto fields = SplitCsvLine(lines[r], at);
+    if (fields.size() != header.size()) {
+      Fail(at, "expected " + std::to_string(header.size()) + " fields as in the header, found " + std::to_string(fields.size()));
+    }
+    if (success_col >= 0 && ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)") == 0.0) {
+      ++file.skipped;
+      continue;
+    }
+    LandmarkSet set;
+    set.source = where + ":" + std::to_string(r + 1);
+    set.points.resize(2, kNumIbugPoints);
+    for (int k = 0; k < kNumIbugPoints; ++k) {
+      set.points(0, k) = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, "x_" + std::to_string(k));
+      set.points(1, k) = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, "y_" + std::to_string(k));
+    }
+    file.sets.push_back(std::move(set));
+  }
+  return file;
+}
+
+LandmarkSet ParseFpFile(std::string_view text, const std::string& where) {
+  LandmarkSet set;
+  set.scheme = LandmarkScheme::kMpeg4Fp;
+  set.source = where;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<std::size_t> line_of;
+  std::size_t line_no = 0;
+  for (std::string_view line : SplitLines(text)) {
+    ++line_no;
+    const auto hash = line.find('#');
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+    const auto tokens = SplitWhitespace(line);
+    if (tokens.empty()) continue;
+    const Location at{where, line_no};
+    if (tokens.size() < 3 || tokens.size() > 4) {
+      Fail(at, "expected \"<group>.<index> x y [z]\", found " + std::to_string(tokens.size()) + " fields: " + Quote(JoinTokens(tokens)));
+    }
+    if (!LooksLikeFpId(tokens[0])) Fail(at, "expected a feature point such as 3.5, found " + Quote(tokens[0]));
+    const auto dot = tokens[0].find('.');
+    const FpId fp{static_cast<int>(ParseInteger(tokens[0].substr(0, dot), at)), static_cast<int>(ParseInteger(tokens[0].substr(dot + 1), at))};
+    if (!IsDefinedFp(fp)) Fail(at, "expected an MPEG-4 feature point (groups 2-11), found " + Quote(tokens[0]));
+    for (std::size_t j = 0; j < set.fps.size(); ++j) {
+      if (set.fps[j] == fp) Fail(at, "feature point " + ToString(fp) + " given twice (first on line " + std::to_string(line_of[j]) + ")");
+    }
+    points.push_back(ParsePoint({tokens[1], tokens[2]}, at));
+    if (tokens.size() == 4) ParseDouble(tokens[3], at, "a z coordinate");
+    set.fps.push_back(fp);
+    line_of.push_back(line_no);
+  }
+  if (points.empty()) throw InputError(where, "expected feature points, found none");
+  set.points.resize(2, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t j = 0; j < points.size(); ++j) set.points.col(static_cast<Eigen::Index>(j)) = points[j];
+  return set;
+}
+
+LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
+  const LandmarkFormat format = DetectLandmarkFormat(text, where);
+  switch (format) {
+    case LandmarkFormat::kCkplus: return {format, {ParseCkplus(text, where)}, 0};
+    case LandmarkFormat::kPts: return {format, {ParsePts(text, where)}, 0};
+    case LandmarkFormat::kFpFile: return {format, {ParseFpFile(text, where)}, 0};
+    case LandmarkFormat::kOpenFaceCsv: return ParseOpenFaceCsv(text, where);
+    case LandmarkFormat::kImglabXml: return ParseImglabXml(text, where);
+  }
+  throw InputError(where, "unrecognised landmark file");
+}
+
+LandmarkFile ReadLandmarkFile(const std::string& path) { return ParseLandmarks(ReadTextFile(path), path); }
+
+LandmarkSet ReadOneLandmarkSet(const std::string& spec) {
+  std::string path = spec;
+  long long index = 0;
+  const auto hash = spec.rfind('#');
+  if (hash != std::string::npos && hash + 1 < spec.size() && spec.find_first_not_of("0123456789", hash + 1) == std::string::npos) {
+    path = spec.substr(0, hash);
+    index = ParseInteger(std::string_view(spec).substr(hash + 1), {spec, 0}, "a set number after '#'");
+  }
+  LandmarkFile file = ReadLandmarkFile(path);
+  const auto n = static_cast<long long>(file.sets.size());
+  if (index == 0) {
+    if (n == 1) return std::move(file.sets.front());
+    throw InputError(path, "expected one landmark set, found " + std::to_string(n) +
+                               (n > 1 ? " (choose one with " + path + "#k, k from 1 to " + std::to_string(n) + ")" : ""));
+  }
+  if (index < 1 || index > n) {
+    throw InputError(path, "expected a set number from 1 to " + std::to_string(n) + ", found #" + std::to_string(index));
+  }
+  LandmarkSet set = std::move(file.sets[static_cast<std::size_t>(index - 1)]);
+  if (set.source == path) set.source = spec;
+  return set;
+}
+
+std::string FormatNumber(double value) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+}
+
+namespace {
+void Require68(const LandmarkSet& set, std::string_view format) {
+  if (set.scheme != LandmarkScheme::kIbug68 || set.size() != kNumIbugPoints) {
+    throw InputError(set.source, std::string(format) + " needs 68 points, the set has " + std::to_string(set.size()) +
+                                     (set.scheme == LandmarkScheme::kMpeg4Fp ? " MPEG-4 feature points" : " points"));
+  }
+}
+}  // namespace
+
+std::string FormatPts(const LandmarkSet& set) {
+  Require68(set, ".pts");
+  std::string out = "version: 1\nn_points: 68\n{\n";
+  for (int k = 0; k < kNumIbugPoints; ++k) out += FormatNumber(set.points(0, k)) + " " + FormatNumber(set.points(1, k)) + "\n";
+  return out + "}\n";
+}
+
+std::string FormatCkplus(const LandmarkSet& set) {
+  Require68(set, "CK+ landmark text");
+  std::string out;
+  for (int k = 0; k < kNumIbugPoints; ++k) out += "   " + FormatNumber(set.points(0, k)) + "   " + FormatNumber(set.points(1, k)) + "\n";
+  return out;
+}
+
+std::string FormatFpFile(const LandmarkSet& set) {
+  std::string out = "# MPEG-4 feature points: <group>.<index> x y (pixels, x right, y down)\n";
+  const FeaturePoints fps = ToFeaturePoints(set);
+  for (int slot = 0; slot < FeaturePoints::kSlots; ++slot) {
+    if (!fps.HasSlot(slot)) continue;
+    const auto& p = fps.AtSlot(slot);
+    out += ToString(FeaturePoints::FpOfSlot(slot)) + " " + FormatNumber(p.x()) + " " + FormatNumber(p.y()) + "\n";
+  }
+  return out;
+}
+
+}  // namespace fapbayes

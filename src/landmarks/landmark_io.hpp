@@ -1,0 +1,62 @@
+// Reading and writing landmark files.
+//
+// Formats, recognised by content (the extension is not trusted):
+//  - CK+ landmark text: 68 lines of "x y" ("   2.1779900e+02   2.1708700e+02").
+//  - iBUG/300-W .pts: "version: 1", "n_points: 68", "{", 68 lines, "}".
+//  - OpenFace 2.x CSV (FeatureExtraction, FaceLandmarkImg): a header naming
+//    x_0..x_67 and y_0..y_67 among other columns; one set per row; rows whose
+//    `success` is 0 are skipped and counted.
+//  - dlib imglab XML: one set per <box> with 68 <part name='NN' x y/>.
+//  - MPEG-4 feature-point files: "<group>.<index> <x> <y> [z]" per line (z
+//    ignored), '#' starts a comment; only defined FPs, each at most once.
+// All coordinates: pixels, x right, y down. Every error is an InputError
+// naming the file and the line: wrong counts, non-numbers, NaN/Inf,
+// truncation, binary data.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "landmarks/landmark_set.hpp"
+
+namespace fapbayes {
+
+enum class LandmarkFormat { kCkplus, kPts, kOpenFaceCsv, kImglabXml, kFpFile };
+std::string_view Name(LandmarkFormat f);  // ckplus, pts, openface-csv, imglab-xml, fp
+
+struct LandmarkFile {
+  LandmarkFormat format;
+  std::vector<LandmarkSet> sets;
+  int skipped = 0;  // OpenFace rows with success = 0; imglab boxes without parts
+};
+
+// Recognises the format of `text` (named `where` in messages).
+LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& where);
+
+// Each parser takes the whole text of a file; `where` names it in messages.
+LandmarkSet ParseCkplus(std::string_view text, const std::string& where);
+LandmarkSet ParsePts(std::string_view text, const std::string& where);
+LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where);
+LandmarkFile ParseImglabXml(std::string_view text, const std::string& where);
+LandmarkSet ParseFpFile(std::string_view text, const std::string& where);
+
+LandmarkFile ParseLandmarks(std::string_view text, const std::string& where);
+LandmarkFile ReadLandmarkFile(const std::string& path);
+
+// Reads exactly one landmark set. `spec` is a path, or "path#k" for the
+// k-th set (1-based) of a file that holds several (OpenFace rows, imglab
+// boxes). A file with several sets and no "#k" is an error.
+LandmarkSet ReadOneLandmarkSet(const std::string& spec);
+
+// Writers; each output parses back with its reader to the same points.
+// Numbers are written in the shortest form that reads back exactly.
+std::string FormatPts(const LandmarkSet& set);     // requires a 68-point set
+std::string FormatCkplus(const LandmarkSet& set);  // requires a 68-point set
+// The FPs of the set (for a 68-point set, the FPs its points give).
+std::string FormatFpFile(const LandmarkSet& set);
+
+// Shortest decimal text that parses back to the same double.
+std::string FormatNumber(double value);
+
+}  // namespace fapbayes

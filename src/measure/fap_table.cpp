@@ -1,0 +1,117 @@
+#include "measure/fap_table.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "landmarks/landmark_io.hpp"
+#include "mpeg4/faps.hpp"
+
+namespace fapbayes {
+
+namespace {
+const std::vector<std::string> kIdentityColumns = {"id", "subject", "emotion", "intensity", "gender"};
+}
+
+TableFormat ParseTableFormat(const std::string& name) {
+  if (name == "csv") return TableFormat::kCsv;
+  if (name == "jsonl") return TableFormat::kJsonl;
+  throw UsageError("unknown --format \"" + name + "\": expected csv or jsonl");
+}
+
+FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format)
+    : out_(out), faps_(std::move(faps)), format_(format) {
+  if (format_ != TableFormat::kCsv) return;
+  for (const auto& c : kIdentityColumns) out_ << c << ',';
+  for (std::size_t k = 0; k < faps_.size(); ++k) out_ << FapColumnName(faps_[k]) << (k + 1 < faps_.size() ? "," : "\n");
+}
+
+void FapTableWriter::Write(const FapRow& row) {
+  const std::string emotion = row.emotion ? std::string(Name(*row.emotion)) : "";
+  if (format_ == TableFormat::kCsv) {
+    out_ << CsvField(row.id) << ',' << CsvField(row.subject) << ',' << emotion << ',' << Name(row.intensity) << ','
+         << Name(row.gender);
+    for (Eigen::Index k = 0; k < row.values.size(); ++k) {
+      out_ << ',';
+      if (!std::isnan(row.values[k])) out_ << FormatNumber(row.values[k]);
+    }
+    out_ << '\n';
+    return;
+  }
+  out_ << "{\"id\":\"" << JsonEscape(row.id) << "\",\"subject\":\"" << JsonEscape(row.subject) << "\",\"emotion\":";
+  if (row.emotion) {
+    out_ << '"' << emotion << '"';
+  } else {
+    out_ << "null";
+  }
+  out_ << ",\"intensity\":\"" << Name(row.intensity) << "\",\"gender\":\"" << Name(row.gender) << '"';
+  for (std::size_t k = 0; k < faps_.size(); ++k) {
+    const double v = row.values[static_cast<Eigen::Index>(k)];
+    out_ << ",\"" << FapColumnName(faps_[k]) << "\":" << (std::isnan(v) ? std::string("null") : FormatNumber(v));
+  }
+  out_ << "}\n";
+}
+
+FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(path, std::ios::binary) {
+  if (!file_) throw InputError(path, "cannot open the FAP table");
+  lines_ = std::make_unique<LineReader>(file_, path);
+  std::string_view header;
+  if (!lines_->Next(header) || Trim(header).empty()) throw InputError(path, 1, "expected a FAP table header, found an empty line");
+  const auto names = SplitCsvLine(header, {path_, 1});
+  for (std::size_t c = 0; c < kIdentityColumns.size(); ++c) {
+    if (c >= names.size() || names[c] != kIdentityColumns[c]) {
+      Fail({path_, 1}, "expected FAP table columns id,subject,emotion,intensity,gender,f<number>_<name>..., found " +
+                           Quote(c < names.size() ? names[c] : std::string("end of line")) + " as column " + std::to_string(c + 1));
+    }
+  }
+  for (std::size_t c = kIdentityColumns.size(); c < names.size(); ++c) {
+    const auto fap = ParseFapColumnName(names[c]);
+    if (!fap) Fail({path_, 1}, "expected a FAP column such as f31_raise_l_i_eyebrow, found " + Quote(names[c]));
+    for (int seen : faps_) {
+      if (seen == *fap) Fail({path_, 1}, "FAP column " + names[c] + " given twice");
+    }
+    faps_.push_back(*fap);
+  }
+  if (faps_.empty()) Fail({path_, 1}, "expected at least one FAP column after gender, found none");
+}
+
+bool FapTableReader::Next(FapRow& row) {
+  std::string_view line;
+  while (lines_->Next(line)) {
+    if (Trim(line).empty()) continue;
+    const Location at{path_, lines_->line_number()};
+    const auto f = SplitCsvLine(line, at);
+    const std::size_t expected = kIdentityColumns.size() + faps_.size();
+    if (f.size() != expected) Fail(at, "expected " + std::to_string(expected) + " fields as in the header, found " + std::to_string(f.size()));
+    row.id = f[0];
+    row.subject = f[1];
+    row.emotion.reset();
+    if (!f[2].empty()) {
+      row.emotion = ParseEmotion(f[2]);
+      if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(f[2]));
+    }
+    const auto intensity = ParseIntensity(f[3]);
+    if (!intensity) Fail(at, "expected an intensity (mild, strong, unknown), found " + Quote(f[3]));
+    row.intensity = *intensity;
+    const auto gender = ParseGender(f[4]);
+    if (!gender) Fail(at, "expected a gender (female, male, unknown), found " + Quote(f[4]));
+    row.gender = *gender;
+    row.values.resize(static_cast<Eigen::Index>(faps_.size()));
+    for (std::size_t k = 0; k < faps_.size(); ++k) {
+      const std::string& cell = f[kIdentityColumns.size() + k];
+      row.values[static_cast<Eigen::Index>(k)] =
+          cell.empty() ? std::nan("") : ParseDouble(cell, at, "a value of " + FapColumnName(faps_[k]));
+    }
+    return true;
+  }
+  return false;
+}
+
+bool LooksLikeFapTable(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first(256, '\0');
+  in.read(first.data(), static_cast<std::streamsize>(first.size()));
+  first.resize(static_cast<std::size_t>(in.gcount()));
+  return StartsWith(first, "id,subject,emotion,intensity,gender,f");
+}
+
+}  // namespace fapbayes

@@ -1,0 +1,67 @@
+// FAP tables: one row per sample (id, subject, emotion, intensity, gender,
+// then one column per FAP named f<number>_<name>), as `extract` writes them
+// and `train`, `classify` and `evaluate` read them. Values are FAPU counts;
+// an empty cell (CSV) or null (JSON Lines) is a FAP that was not available.
+#pragma once
+
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/labels.hpp"
+#include "core/text.hpp"
+
+namespace fapbayes {
+
+struct FapRow {
+  std::string id;
+  std::string subject;
+  std::optional<Emotion> emotion;
+  Intensity intensity = Intensity::kUnknown;
+  Gender gender = Gender::kUnknown;
+  Eigen::VectorXd values;  // NaN = unavailable
+};
+
+enum class TableFormat { kCsv, kJsonl };
+TableFormat ParseTableFormat(const std::string& name);  // "csv", "jsonl"; UsageError otherwise
+
+class FapTableWriter {
+ public:
+  FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format);
+  void Write(const FapRow& row);
+
+ private:
+  std::ostream& out_;
+  std::vector<int> faps_;
+  TableFormat format_;
+};
+
+// Streams a FAP CSV. The header must start with id, subject, emotion,
+// intensity, gender; the other columns must all be FAP columns.
+class FapTableReader {
+ public:
+  explicit FapTableReader(const std::string& path);
+  const std::vector<int>& faps() const { return faps_; }
+  // False at the end; a bad row throws InputError naming the file and line,
+  // and the next call goes on after it.
+  bool Next(FapRow& row);
+  const std::string& path() const { return path_; }
+  std::size_t line_number() const { return lines_->line_number(); }
+
+ private:
+  std::string path_;
+  std::ifstream file_;
+  std::unique_ptr<LineReader> lines_;
+  std::vector<int> faps_;
+};
+
+// True when the file starts like a FAP table (its first line names the
+// identity columns and at least one f<number>_<name> column).
+bool LooksLikeFapTable(const std::string& path);
+
+}  // namespace fapbayes

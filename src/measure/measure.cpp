@@ -1,0 +1,194 @@
+#include "measure/measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+
+#include "core/error.hpp"
+#include "mpeg4/ibug68.hpp"
+
+namespace fapbayes {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr FpId kLeftEye{3, 5}, kRightEye{3, 6};
+// A unit's X0 must be at least this fraction of the face size (see header).
+constexpr double kMinUnitFraction = 0.02;
+
+double RmsRadius(const Eigen::Matrix2Xd& points) {
+  if (points.cols() == 0) return 0.0;
+  const Eigen::Vector2d c = points.rowwise().mean();
+  return std::sqrt((points.colwise() - c).squaredNorm() / static_cast<double>(points.cols()));
+}
+
+double MaxAbs(const Eigen::Matrix2Xd& points) {
+  double m = 0.0;
+  for (Eigen::Index j = 0; j < points.cols(); ++j) m = std::max({m, std::abs(points(0, j)), std::abs(points(1, j))});
+  return m;
+}
+
+void ApplyToAll(const Similarity& t, FeaturePoints& fps) {
+  for (int s = 0; s < FeaturePoints::kSlots; ++s) {
+    if (fps.HasSlot(s)) fps.AtSlot(s) = t.Apply(fps.AtSlot(s));
+  }
+}
+
+// X0 of each length unit (fap-measurement.md section 4); NaN where an FP is missing.
+std::array<double, kNumLengthUnits> NeutralDistances(const FeaturePoints& n) {
+  auto y = [&](int g, int i) { return n.Has({g, i}) ? n.At({g, i}).y() : kNaN; };
+  auto x = [&](int g, int i) { return n.Has({g, i}) ? n.At({g, i}).x() : kNaN; };
+  std::array<double, kNumLengthUnits> d{};
+  d[static_cast<int>(FapUnit::kES)] = x(3, 5) - x(3, 6);
+  d[static_cast<int>(FapUnit::kIRISD)] = ((y(3, 3) - y(3, 1)) + (y(3, 4) - y(3, 2))) / 2.0;
+  d[static_cast<int>(FapUnit::kENS)] = y(9, 15) - (y(3, 5) + y(3, 6)) / 2.0;
+  d[static_cast<int>(FapUnit::kMNS)] = y(2, 2) - y(9, 15);
+  d[static_cast<int>(FapUnit::kMW)] = x(8, 3) - x(8, 4);
+  return d;
+}
+}  // namespace
+
+Similarity FitSimilarity(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& to) {
+  if (from.cols() != to.cols() || from.cols() < 2) {
+    throw std::invalid_argument("FitSimilarity: needs two 2 x n matrices with n >= 2, got n = " + std::to_string(from.cols()) +
+                                " and " + std::to_string(to.cols()));
+  }
+  // Umeyama's least-squares similarity in closed form for 2-D: with centred
+  // points a (from) and b (to), the rotation angle is atan2(sum a x b,
+  // sum a . b) and the scale |(sum a . b, sum a x b)| / sum |a|^2. A rotation
+  // angle, never a reflection, by construction.
+  const Eigen::Vector2d mean_from = from.rowwise().mean();
+  const Eigen::Vector2d mean_to = to.rowwise().mean();
+  double dot = 0.0, cross = 0.0, norm = 0.0;
+  for (Eigen::Index j = 0; j < from.cols(); ++j) {
+    const Eigen::Vector2d a = from.col(j) - mean_from;
+    const Eigen::Vector2d b = to.col(j) - mean_to;
+    dot += a.dot(b);
+    cross += a.x() * b.y() - a.y() * b.x();
+    norm += a.squaredNorm();
+  }
+  if (!(norm > 0.0)) throw std::invalid_argument("FitSimilarity: the points to map all coincide");
+  Similarity t;
+  t.linear << dot, -cross, cross, dot;
+  t.linear /= norm;
+  t.translation = mean_to - t.linear * mean_from;
+  return t;
+}
+
+Fapu FapuFromNeutral(const FeaturePoints& neutral, double face_size, const std::string& where) {
+  static constexpr std::array<FapUnit, kNumLengthUnits> kUnits = {FapUnit::kES, FapUnit::kIRISD, FapUnit::kENS, FapUnit::kMNS,
+                                                                  FapUnit::kMW};
+  const auto x0 = NeutralDistances(neutral);
+  Fapu fapu;
+  for (FapUnit u : kUnits) {
+    const double d = x0[static_cast<std::size_t>(u)];
+    if (std::isnan(d)) {
+      fapu.unit[static_cast<std::size_t>(u)] = kNaN;
+      continue;
+    }
+    if (!(d >= kMinUnitFraction * face_size) || !(face_size > 0)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "degenerate neutral face: %s0 = %.4g px, expected a clearly positive distance (at least %.3g px)",
+                    std::string(Name(u)).c_str(), d, kMinUnitFraction * face_size);
+      throw InputError(where, buf);
+    }
+    fapu.unit[static_cast<std::size_t>(u)] = d / 1024.0;
+  }
+  return fapu;
+}
+
+MeasureOptions MeasureOptionsByName(const std::string& name) {
+  MeasureOptions options;
+  options.name = name;
+  if (name == "ckplus-reference") return options;
+  if (name == "no-rigid") {
+    options.remove_rigid = false;
+    return options;
+  }
+  if (name == "raw") {
+    options.remove_rigid = false;
+    options.deroll = false;
+    return options;
+  }
+  throw UsageError("unknown measurement \"" + name + "\": expected ckplus-reference, no-rigid or raw");
+}
+
+FapMeasurement MeasureFaps(const LandmarkSet& neutral, const LandmarkSet& expressive, const MeasureOptions& options,
+                           const std::string& sample) {
+  const std::string prefix = sample.empty() ? std::string() : "sample " + sample + ": ";
+  const auto fail = [&](const LandmarkSet& frame, const std::string& message) { throw InputError(frame.source, prefix + message); };
+  FeaturePoints n = ToFeaturePoints(neutral);
+  FeaturePoints e = ToFeaturePoints(expressive);
+
+  if (options.remove_rigid) {
+    Eigen::Matrix2Xd from, to;
+    const bool both68 = neutral.scheme == LandmarkScheme::kIbug68 && expressive.scheme == LandmarkScheme::kIbug68;
+    if (both68) {
+      const auto& idx = IbugStablePoints();
+      from.resize(2, static_cast<Eigen::Index>(idx.size()));
+      to.resize(2, static_cast<Eigen::Index>(idx.size()));
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        from.col(static_cast<Eigen::Index>(k)) = expressive.points.col(idx[k]);
+        to.col(static_cast<Eigen::Index>(k)) = neutral.points.col(idx[k]);
+      }
+    } else {
+      std::vector<FpId> common;
+      for (FpId fp : StableFps()) {
+        if (n.Has(fp) && e.Has(fp)) common.push_back(fp);
+      }
+      if (common.size() < 2) {
+        fail(expressive, "cannot remove the head motion: expected at least 2 of the stable FPs 9.3, 3.12, 3.8, 3.11, 3.7 in both frames, found " +
+                             std::to_string(common.size()));
+      }
+      from.resize(2, static_cast<Eigen::Index>(common.size()));
+      to.resize(2, static_cast<Eigen::Index>(common.size()));
+      for (std::size_t k = 0; k < common.size(); ++k) {
+        from.col(static_cast<Eigen::Index>(k)) = e.At(common[k]);
+        to.col(static_cast<Eigen::Index>(k)) = n.At(common[k]);
+      }
+    }
+    if (!(RmsRadius(to) > 1e-9 * (1.0 + MaxAbs(to)))) fail(neutral, "cannot remove the head motion: the stable points all coincide");
+    if (!(RmsRadius(from) > 1e-9 * (1.0 + MaxAbs(from)))) fail(expressive, "cannot remove the head motion: the stable points all coincide");
+    ApplyToAll(FitSimilarity(from, to), e);
+  }
+
+  for (const auto* frame : {&n, &e}) {
+    if (!frame->Has(kLeftEye) || !frame->Has(kRightEye)) {
+      fail(frame == &n ? neutral : expressive, "expected the eye centres (FPs 3.5 and 3.6), found them missing");
+    }
+  }
+  if (options.deroll) {
+    const Eigen::Vector2d c = (n.At(kLeftEye) + n.At(kRightEye)) / 2.0;
+    const Eigen::Vector2d v = n.At(kLeftEye) - n.At(kRightEye);
+    const double angle = -std::atan2(v.y(), v.x());
+    Eigen::Matrix2d r;
+    r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    const Similarity deroll{r, c - r * c};
+    ApplyToAll(deroll, n);
+    ApplyToAll(deroll, e);
+  }
+
+  FapMeasurement out;
+  try {
+    out.fapu = FapuFromNeutral(n, RmsRadius(neutral.points), neutral.source);
+  } catch (const InputError& e) {
+    throw InputError(e.where(), prefix + e.message());
+  }
+  out.values.resize(static_cast<Eigen::Index>(options.faps.size()));
+  for (std::size_t k = 0; k < options.faps.size(); ++k) {
+    const FapInfo& fap = Fap(options.faps[k]);
+    const auto axis = ImageAxisOf(fap);
+    double value = kNaN;
+    if (axis && n.Has(fap.fp) && e.Has(fap.fp)) {
+      const double unit = out.fapu.Get(fap.unit);
+      const double delta = e.At(fap.fp)[axis->axis] - n.At(fap.fp)[axis->axis];
+      value = axis->sign * delta / unit;  // NaN when the unit is unavailable
+    }
+    out.values[static_cast<Eigen::Index>(k)] = value;
+  }
+  return out;
+}
+
+}  // namespace fapbayes

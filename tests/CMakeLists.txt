@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB FAPBAYES_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp test_util.cpp)
+# The CLI's command files are compiled into the tests too, so that the CLI
+# runs in-process with string streams.
+file(GLOB FAPBAYES_CLI_COMMANDS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
+list(FILTER FAPBAYES_CLI_COMMANDS EXCLUDE REGEX "/main\\.cpp$")
+add_executable(fapbayes_tests ${FAPBAYES_TEST_SOURCES} ${FAPBAYES_CLI_COMMANDS})
+target_include_directories(fapbayes_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_warnings Boost::program_options GTest::gtest_main)
+target_compile_definitions(fapbayes_tests PRIVATE
+  FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>")
+add_dependencies(fapbayes_tests fapbayes)
+gtest_discover_tests(fapbayes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
