@@ -70,6 +70,17 @@ void ExpectInputError(F&& f, std::initializer_list<std::string> parts) {
   }
 }
 
+// Runs the CLI in-process (argv without the program name).
+struct CliResult {
+  int status;
+  std::string out;
+  std::string err;
+};
+CliResult RunCli(const std::vector<std::string>& argv);
+// Runs the built fapbayes executable through the shell; returns its exit
+// status, stdout and stderr.
+CliResult RunBinary(const std::string& arguments);
+
 // The mean neutral face of ../shared/reference/ckplus-neutral-shape.csv, as
 // shipped in data/ (ES0 = 100, eye midpoint at the origin), shifted and scaled
 // to an image-like position. Needs no shared folder.

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include "landmarks/landmark_io.hpp"
+#include "measure/fap_table.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::RunCli;
+using test::TempDir;
+using test::WriteText;
+
+// A manifest of three pairs; the second points at a truncated file.
+struct Fixture {
+  TempDir dir;
+  Fixture() {
+    const LandmarkSet n = test::MeanNeutralFace(1.2, 300, 220);
+    LandmarkSet e = n;
+    e.points(1, 22) -= 6.0;  // FP 4.1 up
+    WriteText(dir / "n.pts", FormatPts(n));
+    WriteText(dir / "e.pts", FormatPts(e));
+    const std::string pts = FormatPts(e);
+    WriteText(dir / "cut.pts", pts.substr(0, pts.find("\n", 200) + 1));  // cut after a whole line
+    WriteText(dir / "m.csv",
+              "subject,emotion,intensity,gender,neutral,expressive,id\n"
+              "s1,surprise,strong,female,n.pts,e.pts,one\n"
+              "s2,joy,mild,male,n.pts,cut.pts,two\n"
+              "s3,,,,n.pts,e.pts,three\n");
+  }
+};
+
+TEST(CliExtract, WritesOneRowPerSampleWithThe33FapColumns) {
+  Fixture f;
+  const auto r = RunCli({"extract", f.dir / "m.csv", "-o", f.dir / "out.csv"});
+  EXPECT_EQ(r.status, 1);  // one sample failed
+  EXPECT_NE(r.err.find(f.dir / "cut.pts:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 samples failed"), std::string::npos) << r.err;
+  FapTableReader table(f.dir / "out.csv");
+  EXPECT_EQ(table.faps(), Table1Faps());
+  FapRow row;
+  ASSERT_TRUE(table.Next(row));
+  EXPECT_EQ(row.id, "one");
+  EXPECT_EQ(row.emotion, Emotion::kSurprise);
+  EXPECT_EQ(row.gender, Gender::kFemale);
+  EXPECT_NEAR(row.values[15], 6.0 / (1.2 * 70.87 / 1024), 1e-6);  // f31 = k / ENS
+  EXPECT_NEAR(row.values.cwiseAbs().sum(), std::abs(row.values[15]), 1e-6);
+  ASSERT_TRUE(table.Next(row));
+  EXPECT_EQ(row.id, "three");
+  EXPECT_FALSE(row.emotion.has_value());
+  EXPECT_FALSE(table.Next(row));
+  const std::string header = test::ReadAll(f.dir / "out.csv").substr(0, 120);
+  EXPECT_EQ(header.rfind("id,subject,emotion,intensity,gender,f3_open_jaw,f4_lower_t_midlip,", 0), 0u) << header;
+}
+
+TEST(CliExtract, StrictStopsAtTheFirstBadSampleAndLeavesNoOutputFile) {
+  Fixture f;
+  const auto r = RunCli({"extract", f.dir / "m.csv", "--strict", "-o", f.dir / "out.csv"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(f.dir / "cut.pts:"), std::string::npos) << r.err;
+  EXPECT_FALSE(test::fs::exists(f.dir / "out.csv"));
+  for (const auto& entry : test::fs::directory_iterator(f.dir.path())) {
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "left behind: " << entry.path();
+  }
+}
+
+TEST(CliExtract, PairToJsonLines) {
+  Fixture f;
+  const auto r = RunCli({"extract", "--neutral", f.dir / "n.pts", "--expressive", f.dir / "e.pts", "--format", "jsonl", "--emotion", "fear"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"id\":\"pair\",\"subject\":\"unknown\",\"emotion\":\"fear\",\"intensity\":\"unknown\"", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\"f31_raise_l_i_eyebrow\":" + FormatNumber(6.0 / (1.2 * 70.87 / 1024)).substr(0, 6)), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+}
+
+TEST(CliExtract, UsageErrorsExitWith2) {
+  Fixture f;
+  EXPECT_EQ(RunCli({"extract"}).status, 2);
+  EXPECT_EQ(RunCli({"extract", f.dir / "m.csv", "--format", "xml"}).status, 2);
+  EXPECT_EQ(RunCli({"extract", "--neutral", f.dir / "n.pts"}).status, 2);
+  EXPECT_EQ(RunCli({"extract", f.dir / "m.csv", "--bogus"}).status, 2);
+  EXPECT_EQ(RunCli({"nosuchcommand"}).status, 2);
+  const auto help = RunCli({"extract", "--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("Reads neutral/expressive landmark pairs"), std::string::npos);
+}
+
+TEST(CliExtract, MissingInputsNameTheFile) {
+  Fixture f;
+  const auto r = RunCli({"extract", f.dir / "nothere.csv"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("fapbayes extract: " + f.dir / "nothere.csv"), std::string::npos) << r.err;
+}
+
+TEST(CliExtract, TheExecutableRunsEndToEnd) {
+  Fixture f;
+  const auto r = test::RunBinary("extract " + f.dir / "m.csv");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + the two good samples
+  EXPECT_NE(r.err.find("cut.pts"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fapbayes
