@@ -26,5 +26,8 @@ int RunCli(const Args& argv, std::ostream& out, std::ostream& err);
 
 int RunExtract(const Args& args, std::ostream& out, std::ostream& err);
 int RunFace(const Args& args, std::ostream& out, std::ostream& err);
+int RunModel(const Args& args, std::ostream& out, std::ostream& err);
+int RunTrain(const Args& args, std::ostream& out, std::ostream& err);
+int RunClassify(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <ctime>
 #include <iostream>
 
 #include "core/labels.hpp"
@@ -57,16 +58,23 @@ int FinishBatch(const std::string& command, const BatchSummary& summary, std::os
   return 0;
 }
 
+std::string Today() {
+  const std::time_t now = std::time(nullptr);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&now));
+  return buf;
+}
+
 void AddDatasetOptions(po::options_description& options) {
   options.add_options()
-      ("dataset", po::value<std::string>(), "a CK+ root directory or a manifest CSV (subject,emotion,intensity,gender,neutral,expressive)")
+      ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract")
       ("neutral", po::value<std::string>(), "neutral landmark file of a single pair (path, or path#k for the k-th set of a file)")
       ("expressive", po::value<std::string>(), "expressive landmark file of the pair")
       ("id", po::value<std::string>()->default_value("pair"), "with a pair: its id")
       ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
       ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
-      ("intensity", po::value<std::string>()->default_value(""), "with a pair: mild or strong, if known")
-      ("gender", po::value<std::string>()->default_value(""), "with a pair: female or male, if known");
+      ("intensity", po::value<std::string>()->default_value(""), "mild or strong: of the pair, or of every sample (replaces the dataset's labels)")
+      ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)");
 }
 
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
@@ -95,6 +103,24 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
   ref.expressive = vm["expressive"].as<std::string>();
   ref.origin = "command line";
   return DatasetReader::FromPair(ref);
+}
+
+std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement) {
+  if (vm.count("neutral") || vm.count("expressive")) return FapSource::FromDataset(OpenDataset(vm), measurement);
+  if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
+  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement);
+  std::optional<Gender> gender;
+  std::optional<Intensity> intensity;
+  if (!vm["gender"].as<std::string>().empty()) {
+    gender = ParseGender(vm["gender"].as<std::string>());
+    if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female, male or unknown");
+  }
+  if (!vm["intensity"].as<std::string>().empty()) {
+    intensity = ParseIntensity(vm["intensity"].as<std::string>());
+    if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild, strong or unknown");
+  }
+  source->OverrideLabels(gender, intensity);
+  return source;
 }
 
 }  // namespace fapbayes::cli

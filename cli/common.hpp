@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "landmarks/dataset.hpp"
+#include "measure/fap_source.hpp"
 
 namespace fapbayes::cli {
 
@@ -41,8 +42,14 @@ BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std:
 // Prints the closing summary of a batch (failed and skipped counts); returns the exit status.
 int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err);
 
+// Today's date (UTC), ISO 8601, for provenance.
+std::string Today();
+
 // Dataset (positional) or a pair (--neutral/--expressive with optional labels).
 void AddDatasetOptions(po::options_description& options);
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
+// The rows to work on: the pair, the dataset or the FAP table named in vm,
+// with --gender and --intensity (when given) replacing every row's labels.
+std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement);
 
 }  // namespace fapbayes::cli

@@ -9,6 +9,9 @@ namespace fapbayes::cli {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
+      {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
+      {"train", RunTrain, "train a model from labelled data"},
+      {"model", RunModel, "import statistics, show or merge models"},
       {"face", RunFace, "import a mean neutral face for synthesis"},
   };
   return commands;

@@ -1,8 +1,7 @@
 // fapbayes extract: landmark pairs -> FAP table.
 #include "common.hpp"
 #include "core/output.hpp"
-#include "measure/fap_table.hpp"
-#include "measure/measure.hpp"
+#include "measure/fap_source.hpp"
 
 namespace fapbayes::cli {
 
@@ -29,15 +28,12 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   }
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const TableFormat format = ParseTableFormat(vm["format"].as<std::string>());
-  auto dataset = OpenDataset(vm);
+  auto source = FapSource::FromDataset(OpenDataset(vm), measure);
   AtomicOutput output(vm["output"].as<std::string>(), &out);
   FapTableWriter writer(output.stream(), measure.faps, format);
   Progress progress(err, "extract");
-  const BatchSummary summary =
-      ForEachSample(*dataset, ReportingBatchOptions("extract", vm.count("strict") > 0, err, progress), [&](const Sample& s) {
-        const FapMeasurement m = MeasureFaps(s.neutral, s.expressive, measure, s.ref.id);
-        writer.Write(FapRow{s.ref.id, s.ref.subject, s.ref.emotion, s.ref.intensity, s.ref.gender, m.values});
-      });
+  const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm.count("strict") > 0, err, progress),
+                                               [&](const FapRow& row) { writer.Write(row); });
   output.Commit();
   return FinishBatch("extract", summary, err);
 }

@@ -189,6 +189,12 @@ std::string CsvField(std::string_view field) {
   return out + "\"";
 }
 
+std::string FormatNumber(double value) {
+  char buf[32];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+}
+
 std::string JsonEscape(std::string_view s) {
   std::string out;
   for (char c : s) {

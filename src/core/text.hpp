@@ -63,6 +63,8 @@ class LineReader {
 std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at);
 // Quotes a field for CSV output when it needs it.
 std::string CsvField(std::string_view field);
+// Shortest decimal text that parses back to the same double.
+std::string FormatNumber(double value);
 // Escapes a string for a JSON string literal (without the quotes).
 std::string JsonEscape(std::string_view s);
 

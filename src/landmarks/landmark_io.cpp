@@ -255,12 +255,6 @@ LandmarkSet ReadOneLandmarkSet(const std::string& spec) {
   return set;
 }
 
-std::string FormatNumber(double value) {
-  char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
-}
-
 namespace {
 void Require68(const LandmarkSet& set, std::string_view format) {
   if (set.scheme != LandmarkScheme::kIbug68 || set.size() != kNumIbugPoints) {

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/text.hpp"
 #include "landmarks/landmark_set.hpp"
 
 namespace fapbayes {
@@ -55,8 +56,5 @@ std::string FormatPts(const LandmarkSet& set);     // requires a 68-point set
 std::string FormatCkplus(const LandmarkSet& set);  // requires a 68-point set
 // The FPs of the set (for a 68-point set, the FPs its points give).
 std::string FormatFpFile(const LandmarkSet& set);
-
-// Shortest decimal text that parses back to the same double.
-std::string FormatNumber(double value);
 
 }  // namespace fapbayes

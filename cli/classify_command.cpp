@@ -1,0 +1,113 @@
+// fapbayes classify: FAPs (or landmark pairs) -> emotions with posteriors.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "classify/naive_bayes.hpp"
+#include "classify/prediction_io.hpp"
+#include "common.hpp"
+#include "core/output.hpp"
+#include "eval/confusion.hpp"
+#include "model/model_io.hpp"
+
+namespace fapbayes::cli {
+
+ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
+  ClassifierOptions o;
+  const std::string priors = vm["priors"].as<std::string>();
+  if (priors != "uniform" && priors != "trained") throw UsageError("unknown --priors \"" + priors + "\": expected uniform or trained");
+  o.trained_priors = priors == "trained";
+  const std::string variance = vm["variance"].as<std::string>();
+  if (variance != "sample" && variance != "ml") throw UsageError("unknown --variance \"" + variance + "\": expected sample or ml");
+  o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
+  o.var_smoothing = vm["var-smoothing"].as<double>();
+  if (!(o.var_smoothing >= 0)) throw UsageError("--var-smoothing must be >= 0");
+  return o;
+}
+
+void AddClassifierOptions(po::options_description& options) {
+  options.add_options()
+      ("priors", po::value<std::string>()->default_value("uniform"), "class priors: uniform or trained (the model's training counts)")
+      ("variance", po::value<std::string>()->default_value("sample"), "sample (the model's sd^2) or ml (m2/n, as scikit-learn)")
+      ("var-smoothing", po::value<double>()->default_value(1e-9), "variance floor: this times the largest pooled FAP variance");
+}
+
+std::string AccuracyLine(const ConfusionMatrix& cm) {
+  const Interval ci = WilsonInterval(cm.correct(), cm.total());
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "accuracy: %.4f (%.0f of %.0f labelled samples correct; 95%% Wilson interval [%.4f, %.4f])", cm.Accuracy(),
+                cm.correct(), cm.total(), ci.low, ci.high);
+  std::string line = buf;
+  line += "; per class correct/total:";
+  for (const auto& info : Emotions()) {
+    const double n = cm.counts().row(static_cast<int>(info.emotion)).sum();
+    if (n == 0) continue;
+    std::snprintf(buf, sizeof buf, " %s %.0f/%.0f", std::string(info.name).c_str(), cm.counts()(static_cast<int>(info.emotion), static_cast<int>(info.emotion)), n);
+    line += buf;
+  }
+  return line;
+}
+
+void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where) {
+  const auto gender = ParseGender(vm["gender"].as<std::string>());
+  if (gender && *gender != Gender::kUnknown && !model.HasGender(ToCellGender(*gender))) {
+    throw InputError(where, "the model has no " + std::string(Name(*gender)) + " cells (it has only mixt ones): leave out --gender to use them");
+  }
+  const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
+  if (intensity && *intensity != Intensity::kUnknown && !model.HasIntensity(*intensity)) {
+    throw InputError(where, "the model has no " + std::string(Name(*intensity)) + " cells: it cannot classify --intensity " +
+                                std::string(Name(*intensity)));
+  }
+}
+
+int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("classify options", 110, 50);
+  options.add_options()("help,h", "show this help");
+  AddDatasetOptions(options);
+  options.add_options()
+      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model (default: the shipped CK+ model)")
+      ("format", po::value<std::string>(), "table (default on a terminal), csv (default otherwise) or jsonl")
+      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data")
+      ("strict", "stop at the first bad sample");
+  AddClassifierOptions(options);
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
+                "       fapbayes classify --neutral A --expressive B [--model M]\n\n"
+                "Classifies each sample as one of the six emotions with the Gaussian naive-Bayes classifier and writes\n"
+                "id, true emotion (if known), predicted emotion and intensity, and the posterior of each emotion. When\n"
+                "labels are known, a last line gives the accuracy (on stdout for the table, on stderr for csv/jsonl).\n"
+                "Exit status: 0 all good, 1 some samples failed (each reported on stderr), 2 usage error.")) {
+    return 0;
+  }
+  const std::string model_path = vm["model"].as<std::string>();
+  const std::string output_path = vm["output"].as<std::string>();
+  const bool terminal = output_path == "-" && &out == &std::cout && ::isatty(1) == 1;
+  const PredictionFormat format = ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv");
+  const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
+  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
+  const Model model = ReadModel(model_path);
+  CheckRequestedLabels(vm, model, model_path);
+  const GaussianNaiveBayes classifier(model, classifier_options, model_path);
+  auto source = OpenFapSource(vm, measure);
+  const ColumnSelection columns(source->faps(), model.faps(), vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
+
+  AtomicOutput output(output_path, &out);
+  PredictionWriter writer(output.stream(), format);
+  ConfusionMatrix cm;
+  Progress progress(err, "classify");
+  const BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+    const Prediction p = classifier.Classify(columns.Select(row.values), row.gender, row.intensity);
+    writer.Write(row.id, row.emotion, p);
+    if (row.emotion) cm.Add(*row.emotion, p.emotion);
+  });
+  if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
+  output.Commit();
+  return FinishBatch("classify", summary, err);
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,53 @@
+// fapbayes train: labelled data -> model.
+#include <filesystem>
+
+#include "common.hpp"
+#include "model/model_io.hpp"
+#include "model/train.hpp"
+
+namespace fapbayes::cli {
+
+int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("train options", 110, 50);
+  options.add_options()("help,h", "show this help");
+  AddDatasetOptions(options);
+  options.add_options()
+      ("output,o", po::value<std::string>(), "the model file to write (JSON)")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data (recorded in the model)")
+      ("source", po::value<std::string>(), "provenance: what the data is (default: the input's name)")
+      ("notes", po::value<std::string>()->default_value(""), "provenance notes")
+      ("strict", "stop at the first bad sample");
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes train DATASET|FAPS.csv -o MODEL.json\n\n"
+                "Measures (or reads) the FAPs of labelled samples and writes a model with one cell per emotion x gender x\n"
+                "intensity present, plus mixt cells pooling every gender. Samples without an emotion or an intensity\n"
+                "are not used (counted). Exit status: 0 all good, 1 some samples failed, 2 usage error.")) {
+    return 0;
+  }
+  if (!vm.count("output")) throw UsageError("train needs -o MODEL.json");
+  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
+  auto source = OpenFapSource(vm, measure);
+  Trainer trainer(source->faps());
+  std::size_t unusable = 0;
+  Progress progress(err, "train");
+  const BatchSummary summary = source->ForEach(ReportingBatchOptions("train", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+    if (!trainer.Add(row.emotion, row.gender, row.intensity, row.values)) ++unusable;
+  });
+  if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";
+  if (trainer.added() == 0) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to train on");
+  const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : vm["expressive"].as<std::string>();
+  Provenance p;
+  p.source = vm.count("source") ? vm["source"].as<std::string>() : std::filesystem::path(input).filename().string();
+  p.created = Today();
+  p.measurement = source->measurement().empty() ? measure.name : source->measurement();
+  p.notes = vm["notes"].as<std::string>();
+  if (!p.notes.empty()) p.notes += "; ";
+  p.notes += "trained by fapbayes on " + std::to_string(trainer.added()) + " samples";
+  WriteModel(trainer.Finish(p), vm["output"].as<std::string>());
+  return FinishBatch("train", summary, err);
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,57 @@
+// Where FAP rows come from: a FAP table written by `extract` (read as is),
+// or a dataset of landmark pairs (CK+ root, manifest, one pair) measured on
+// the fly. Either way rows stream one at a time.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "landmarks/dataset.hpp"
+#include "measure/fap_table.hpp"
+#include "measure/measure.hpp"
+
+namespace fapbayes {
+
+class FapSource {
+ public:
+  // A FAP table when the file starts like one, else a dataset.
+  static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement);
+  static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement);
+
+  virtual ~FapSource() = default;
+  virtual const std::vector<int>& faps() const = 0;
+  // The measurement the rows were made with, when known ("" for a FAP table).
+  virtual std::string measurement() const = 0;
+  // Calls fn for every row; bad rows or samples count as failed (see ForEachSample).
+  BatchSummary ForEach(const BatchOptions& options, const std::function<void(const FapRow&)>& fn);
+
+  // Labels that replace those of every row (a user's --gender, --intensity).
+  void OverrideLabels(std::optional<Gender> gender, std::optional<Intensity> intensity) {
+    gender_ = gender;
+    intensity_ = intensity;
+  }
+
+ protected:
+  virtual BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) = 0;
+
+ private:
+  std::optional<Gender> gender_;
+  std::optional<Intensity> intensity_;
+};
+
+// Picks `wanted` FAP columns out of rows with columns `have`.
+class ColumnSelection {
+ public:
+  // Throws InputError naming `where` and every wanted column that is missing.
+  ColumnSelection(const std::vector<int>& have, const std::vector<int>& wanted, const std::string& where);
+  Eigen::VectorXd Select(const Eigen::VectorXd& row) const;
+  bool identity() const { return identity_; }
+
+ private:
+  std::vector<int> index_;
+  bool identity_ = true;
+};
+
+}  // namespace fapbayes

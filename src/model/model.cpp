@@ -1,0 +1,79 @@
+#include "model/model.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "mpeg4/faps.hpp"
+
+namespace fapbayes {
+
+std::string ToString(const CellKey& key) {
+  return std::string(Name(key.emotion)) + "/" + std::string(Name(key.gender)) + "/" + std::string(Name(key.intensity));
+}
+
+int Model::Column(int fap) const {
+  const auto it = std::find(faps_.begin(), faps_.end(), fap);
+  return it == faps_.end() ? -1 : static_cast<int>(it - faps_.begin());
+}
+
+const Model::Cell* Model::FindCell(const CellKey& key) const {
+  const auto it = cells_.find(key);
+  return it == cells_.end() ? nullptr : &it->second;
+}
+
+Model::Cell& Model::MutableCell(const CellKey& key) {
+  auto it = cells_.find(key);
+  if (it == cells_.end()) it = cells_.emplace(key, Cell(faps_.size())).first;
+  return it->second;
+}
+
+void Model::SetStats(const CellKey& key, int column, const FapStats& stats) {
+  MutableCell(key)[static_cast<std::size_t>(column)] = stats;
+}
+
+std::vector<Emotion> Model::Emotions() const {
+  std::vector<Emotion> out;
+  for (const auto& [key, cell] : cells_) {
+    if (std::find(out.begin(), out.end(), key.emotion) == out.end()) out.push_back(key.emotion);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool Model::HasGender(CellGender g) const {
+  return std::any_of(cells_.begin(), cells_.end(), [g](const auto& c) { return c.first.gender == g; });
+}
+
+bool Model::HasIntensity(Intensity i) const {
+  return std::any_of(cells_.begin(), cells_.end(), [i](const auto& c) { return c.first.intensity == i; });
+}
+
+Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b) {
+  if (a.faps() != b.faps()) throw InputError(where_b, "cannot merge: its FAP columns differ from those of " + where_a);
+  if (a.provenance.measurement != b.provenance.measurement) {
+    throw InputError(where_b, "cannot merge: measured with \"" + b.provenance.measurement + "\", " + where_a + " with \"" +
+                                  a.provenance.measurement + "\"");
+  }
+  Model out = a;
+  for (const auto& [key, cell] : b.cells()) {
+    for (std::size_t c = 0; c < cell.size(); ++c) {
+      if (!cell[c]) continue;
+      auto& mine = out.MutableCell(key)[c];
+      if (!mine) {
+        mine = cell[c];
+        continue;
+      }
+      if (!mine->has_counts() || !cell[c]->has_counts()) {
+        throw InputError(mine->has_counts() ? where_b : where_a,
+                         "cannot merge cell " + ToString(key) + " " + FapColumnName(a.faps()[c]) + ": its statistics have no sample counts");
+      }
+      mine = Merge(*mine, *cell[c]);
+    }
+  }
+  for (const auto& [key, n] : b.counts()) out.SetCount(key.first, key.second, (a.counts().count(key) ? a.counts().at(key) : 0.0) + n);
+  out.provenance.source = a.provenance.source + " + " + b.provenance.source;
+  out.provenance.notes = "merged from " + where_a + " and " + where_b;
+  return out;
+}
+
+}  // namespace fapbayes

@@ -1,0 +1,88 @@
+// The statistical observation model of the paper (section 4.2): for each
+// emotion e, FAP f, gender g (female, male, mixt) and intensity i (mild,
+// strong), a mean m and a standard deviation sd, in FAPU.
+//
+// A cell is one (emotion, gender, intensity); it holds FapStats for the FAPs
+// it has (a missing FAP is an absent cell of the paper's Table 2, "*").
+// Cells trained from data keep counts, so models trained on disjoint data
+// merge exactly. A model also records its FAP list (column order), the
+// number of training samples per emotion and intensity (for trained priors),
+// and its provenance (source, date, counts, measurement).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/labels.hpp"
+#include "model/stats.hpp"
+
+namespace fapbayes {
+
+struct CellKey {
+  Emotion emotion;
+  CellGender gender;
+  Intensity intensity;  // mild or strong
+  friend bool operator<(const CellKey& a, const CellKey& b) {
+    if (a.emotion != b.emotion) return a.emotion < b.emotion;
+    if (a.gender != b.gender) return a.gender < b.gender;
+    return a.intensity < b.intensity;
+  }
+  friend bool operator==(const CellKey& a, const CellKey& b) {
+    return a.emotion == b.emotion && a.gender == b.gender && a.intensity == b.intensity;
+  }
+};
+std::string ToString(const CellKey& key);  // "joy/mixt/strong"
+
+struct Provenance {
+  std::string source;       // what the statistics were made from
+  std::string created;      // ISO date
+  std::string measurement;  // name of the FAP measurement (MeasureOptions::name)
+  std::string notes;
+};
+
+class Model {
+ public:
+  // Per FAP column, the statistics of a cell (nullopt = absent).
+  using Cell = std::vector<std::optional<FapStats>>;
+
+  Model() = default;
+  explicit Model(std::vector<int> faps) : faps_(std::move(faps)) {}
+
+  const std::vector<int>& faps() const { return faps_; }
+  int num_faps() const { return static_cast<int>(faps_.size()); }
+  // Column of a FAP number, or -1.
+  int Column(int fap) const;
+
+  const std::map<CellKey, Cell>& cells() const { return cells_; }
+  const Cell* FindCell(const CellKey& key) const;
+  // Creates the cell (all FAPs absent) when needed.
+  Cell& MutableCell(const CellKey& key);
+  void SetStats(const CellKey& key, int column, const FapStats& stats);
+
+  // Training samples per emotion and intensity (empty when unknown).
+  const std::map<std::pair<Emotion, Intensity>, double>& counts() const { return counts_; }
+  void SetCount(Emotion e, Intensity i, double n) { counts_[{e, i}] = n; }
+  bool has_counts() const { return !counts_.empty(); }
+
+  // The emotions, genders and intensities that have at least one cell.
+  std::vector<Emotion> Emotions() const;
+  bool HasGender(CellGender g) const;
+  bool HasIntensity(Intensity i) const;
+
+  Provenance provenance;
+
+ private:
+  std::vector<int> faps_;
+  std::map<CellKey, Cell> cells_;
+  std::map<std::pair<Emotion, Intensity>, double> counts_;
+};
+
+// Merges two models trained on disjoint data: statistics cell by cell
+// (exactly), counts added. Throws InputError (naming `where_a`/`where_b`)
+// when their FAP lists or measurements differ, or when a cell to merge has
+// no counts (imported statistics).
+Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b);
+
+}  // namespace fapbayes

@@ -1,0 +1,197 @@
+#include "model/model_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "core/text.hpp"
+#include "mpeg4/faps.hpp"
+
+#ifndef FAPBAYES_MODELS_DIR
+#define FAPBAYES_MODELS_DIR "models"
+#endif
+
+namespace fapbayes {
+
+using nlohmann::json;
+
+std::string DefaultModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus-strong.json").string(); }
+
+std::string FormatModel(const Model& model) {
+  std::string out = "{\n";
+  out += "  \"format\": \"fapbayes-model\",\n  \"version\": " + std::to_string(kModelFormatVersion) + ",\n";
+  const json provenance = {{"source", model.provenance.source},
+                           {"created", model.provenance.created},
+                           {"measurement", model.provenance.measurement},
+                           {"notes", model.provenance.notes}};
+  out += "  \"provenance\": " + provenance.dump() + ",\n";
+  json faps = json::array();
+  for (int f : model.faps()) faps.push_back(FapColumnName(f));
+  out += "  \"faps\": " + faps.dump() + ",\n";
+  out += "  \"counts\": [";
+  bool first = true;
+  for (const auto& [key, n] : model.counts()) {
+    out += std::string(first ? "\n" : ",\n") + "    " +
+           json{{"emotion", Name(key.first)}, {"intensity", Name(key.second)}, {"n", n}}.dump();
+    first = false;
+  }
+  out += first ? "],\n" : "\n  ],\n";
+  out += "  \"cells\": [";
+  first = true;
+  for (const auto& [key, cell] : model.cells()) {
+    out += std::string(first ? "\n" : ",\n") + "    {\"emotion\": " + json(Name(key.emotion)).dump() +
+           ", \"gender\": " + json(Name(key.gender)).dump() + ", \"intensity\": " + json(Name(key.intensity)).dump() +
+           ", \"stats\": {";
+    first = false;
+    bool first_stat = true;
+    for (std::size_t c = 0; c < cell.size(); ++c) {
+      if (!cell[c]) continue;
+      const FapStats& s = *cell[c];
+      json stat = {{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}};
+      if (s.has_counts()) stat["m2"] = s.m2;
+      out += std::string(first_stat ? "\n" : ",\n") + "      " + json(FapColumnName(model.faps()[c])).dump() + ": " + stat.dump();
+      first_stat = false;
+    }
+    out += first_stat ? "}}" : "\n    }}";
+  }
+  out += first ? "]\n}\n" : "\n  ]\n}\n";
+  return out;
+}
+
+namespace {
+
+class Checker {
+ public:
+  explicit Checker(std::string where) : where_(std::move(where)) {}
+  [[noreturn]] void Fail(const std::string& field, const std::string& message) const {
+    throw InputError(where_, field + ": " + message);
+  }
+  const json& Member(const json& obj, const std::string& field, const char* name, json::value_t type, const char* what) const {
+    if (!obj.is_object() || !obj.contains(name)) Fail(field + (field.empty() ? "" : ".") + name, std::string("expected ") + what + ", found nothing");
+    const json& v = obj.at(name);
+    if (v.type() != type && !(type == json::value_t::number_float && v.is_number())) {
+      Fail(field + (field.empty() ? "" : ".") + name, std::string("expected ") + what + ", found " + Quote(v.dump(), 30));
+    }
+    return v;
+  }
+  std::string String(const json& obj, const std::string& field, const char* name) const {
+    return Member(obj, field, name, json::value_t::string, "a string").get<std::string>();
+  }
+  double Number(const json& obj, const std::string& field, const char* name) const {
+    const double v = Member(obj, field, name, json::value_t::number_float, "a number").get<double>();
+    if (!std::isfinite(v)) Fail(field + "." + name, "expected a finite number");
+    return v;
+  }
+
+ private:
+  std::string where_;
+};
+
+std::size_t LineOfByte(const std::string& text, std::size_t byte) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) line += text[i] == '\n';
+  return line;
+}
+
+}  // namespace
+
+Model ParseModel(const std::string& text, const std::string& where) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto pos = what.find("parse error");
+    throw InputError(where, LineOfByte(text, e.byte), "expected a JSON model file (truncated or malformed?): " + (pos == std::string::npos ? what : what.substr(pos)));
+  }
+  const Checker check(where);
+  if (!doc.is_object()) check.Fail("(top level)", "expected a JSON object");
+  if (check.String(doc, "", "format") != "fapbayes-model") check.Fail("format", "expected \"fapbayes-model\", found " + Quote(doc["format"].get<std::string>()));
+  const json& version = check.Member(doc, "", "version", json::value_t::number_unsigned, "a whole version number");
+  if (version.get<long long>() != kModelFormatVersion) {
+    check.Fail("version", "expected version " + std::to_string(kModelFormatVersion) + " (this fapbayes), found " + version.dump() +
+                              " (unknown version: made by another fapbayes?)");
+  }
+  const json& prov = check.Member(doc, "", "provenance", json::value_t::object, "an object");
+  std::vector<int> faps;
+  const json& fap_names = check.Member(doc, "", "faps", json::value_t::array, "an array of FAP names");
+  for (std::size_t k = 0; k < fap_names.size(); ++k) {
+    const std::string field = "faps[" + std::to_string(k) + "]";
+    if (!fap_names[k].is_string()) check.Fail(field, "expected a FAP name such as \"f31_raise_l_i_eyebrow\"");
+    const auto fap = ParseFapColumnName(fap_names[k].get<std::string>());
+    if (!fap) check.Fail(field, "expected a FAP name such as \"f31_raise_l_i_eyebrow\", found " + Quote(fap_names[k].get<std::string>()));
+    if (std::find(faps.begin(), faps.end(), *fap) != faps.end()) check.Fail(field, "FAP given twice");
+    faps.push_back(*fap);
+  }
+  if (faps.empty()) check.Fail("faps", "expected at least one FAP");
+  Model model(faps);
+  model.provenance = {check.String(prov, "provenance", "source"), check.String(prov, "provenance", "created"),
+                      check.String(prov, "provenance", "measurement"), check.String(prov, "provenance", "notes")};
+
+  const auto emotion_of = [&](const json& obj, const std::string& field) {
+    const std::string name = check.String(obj, field, "emotion");
+    const auto e = ParseEmotion(name);
+    if (!e || ToLower(name) != Name(*e)) check.Fail(field + ".emotion", "expected one of " + EmotionNameList() + ", found " + Quote(name));
+    return *e;
+  };
+  const auto intensity_of = [&](const json& obj, const std::string& field) {
+    const std::string name = check.String(obj, field, "intensity");
+    const auto i = ParseIntensity(name);
+    if (!i || *i == Intensity::kUnknown || name.empty()) check.Fail(field + ".intensity", "expected mild or strong, found " + Quote(name));
+    return *i;
+  };
+
+  const json& counts = check.Member(doc, "", "counts", json::value_t::array, "an array");
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    const std::string field = "counts[" + std::to_string(k) + "]";
+    const double n = check.Number(counts[k], field, "n");
+    if (n < 0 || n != std::floor(n)) check.Fail(field + ".n", "expected a whole number >= 0, found " + counts[k]["n"].dump());
+    model.SetCount(emotion_of(counts[k], field), intensity_of(counts[k], field), n);
+  }
+
+  const json& cells = check.Member(doc, "", "cells", json::value_t::array, "an array of cells");
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const std::string field = "cells[" + std::to_string(k) + "]";
+    const std::string gender_name = check.String(cells[k], field, "gender");
+    const auto gender = ParseCellGender(gender_name);
+    if (!gender) check.Fail(field + ".gender", "expected female, male or mixt, found " + Quote(gender_name));
+    const CellKey key{emotion_of(cells[k], field), *gender, intensity_of(cells[k], field)};
+    if (model.FindCell(key)) check.Fail(field, "cell " + ToString(key) + " given twice");
+    model.MutableCell(key);
+    const json& stats = check.Member(cells[k], field, "stats", json::value_t::object, "an object of FAP statistics");
+    for (const auto& [name, stat] : stats.items()) {
+      const std::string sfield = field + ".stats." + name;
+      const auto fap = ParseFapColumnName(name);
+      if (!fap) check.Fail(sfield, "expected a FAP name such as \"f31_raise_l_i_eyebrow\"");
+      const int column = model.Column(*fap);
+      if (column < 0) check.Fail(sfield, "FAP not in the model's \"faps\" list");
+      FapStats s;
+      s.n = check.Number(stat, sfield, "n");
+      if (s.n < 0 || s.n != std::floor(s.n)) check.Fail(sfield + ".n", "expected a whole number >= 0, found " + stat["n"].dump());
+      s.mean = check.Number(stat, sfield, "mean");
+      s.sd = check.Number(stat, sfield, "sd");
+      if (s.has_counts()) {
+        s.m2 = check.Number(stat, sfield, "m2");
+        if (s.sd < 0) check.Fail(sfield + ".sd", "expected a number >= 0, found " + stat["sd"].dump());
+        if (s.m2 < 0) check.Fail(sfield + ".m2", "expected a number >= 0, found " + stat["m2"].dump());
+        const double expected = s.n >= 2 ? std::sqrt(s.m2 / (s.n - 1)) : 0.0;
+        if (std::abs(expected - s.sd) > 1e-6 * std::max(1.0, s.sd)) {
+          check.Fail(sfield + ".sd", "expected sqrt(m2 / (n - 1)) = " + FormatNumber(expected) + ", found " + stat["sd"].dump());
+        }
+      } else if (!(s.sd > 0)) {
+        check.Fail(sfield + ".sd", "expected a number > 0, found " + stat["sd"].dump());
+      }
+      model.SetStats(key, column, s);
+    }
+  }
+  return model;
+}
+
+Model ReadModel(const std::string& path) { return ParseModel(ReadTextFile(path), path); }
+
+void WriteModel(const Model& model, const std::string& path) { WriteFileAtomically(path, FormatModel(model)); }
+
+}  // namespace fapbayes

@@ -1,0 +1,34 @@
+// Training: statistics of measured FAPs per emotion x gender x intensity.
+//
+// Each labelled sample adds its FAP values to the cell of its emotion,
+// gender and intensity, and to the mixt cell of its emotion and intensity
+// (every sample whatever its gender; unknown gender counts only in mixt).
+// Unavailable FAPs (NaN) are left out of that FAP's statistics. Samples
+// without an emotion or an intensity cannot be placed in a cell and are
+// counted as unusable. Cells keep every count, even n = 1, so that models
+// trained on disjoint data merge exactly; the classifier leaves out
+// statistics with fewer than 2 samples (see classify/naive_bayes.hpp for
+// the fallback).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "model/model.hpp"
+
+namespace fapbayes {
+
+class Trainer {
+ public:
+  explicit Trainer(std::vector<int> faps) : model_(std::move(faps)) {}
+  // values: one per FAP column (NaN = unavailable). Returns false (and adds
+  // nothing) when the sample has no emotion or no intensity.
+  bool Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values);
+  std::size_t added() const { return added_; }
+  Model Finish(Provenance provenance) const;
+
+ private:
+  Model model_;
+  std::size_t added_ = 0;
+};
+
+}  // namespace fapbayes
