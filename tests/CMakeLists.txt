@@ -1,4 +1,10 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+# Debian's python3-sklearn installs for the system interpreter.
+find_program(FAPBAYES_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FAPBAYES_PYTHON)
+  set(FAPBAYES_PYTHON python3)
+endif()
 include(GoogleTest)
 
 file(GLOB FAPBAYES_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp test_util.cpp)
@@ -8,9 +14,10 @@ file(GLOB FAPBAYES_CLI_COMMANDS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cp
 list(FILTER FAPBAYES_CLI_COMMANDS EXCLUDE REGEX "/main\\.cpp$")
 add_executable(fapbayes_tests ${FAPBAYES_TEST_SOURCES} ${FAPBAYES_CLI_COMMANDS})
 target_include_directories(fapbayes_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_warnings Boost::program_options GTest::gtest_main)
+target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_warnings Boost::program_options nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(fapbayes_tests PRIVATE
   FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>")
+  FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>"
+  FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
 add_dependencies(fapbayes_tests fapbayes)
 gtest_discover_tests(fapbayes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

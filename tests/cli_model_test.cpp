@@ -1,0 +1,151 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "landmarks/landmark_io.hpp"
+#include "measure/fap_table.hpp"
+#include "model/model_io.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::RunCli;
+using test::TempDir;
+using test::WriteText;
+
+const std::string kRepo = FAPBAYES_SOURCE_DIR;
+
+// A FAP table of n labelled rows drawn around the CK+ model's means.
+void WriteFapTable(const std::string& path, int n, unsigned seed, int first_id = 0) {
+  const Model m = ReadModel(kRepo + "/models/ckplus-strong.json");
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> d(0, 1);
+  std::ofstream out(path);
+  FapTableWriter w(out, m.faps(), TableFormat::kCsv);
+  for (int s = 0; s < n; ++s) {
+    const auto e = static_cast<Emotion>(s % 6);
+    const auto& cell = *m.FindCell({e, CellGender::kMixt, Intensity::kStrong});
+    FapRow row{"id" + std::to_string(first_id + s), "subj" + std::to_string(s % 7), e, Intensity::kStrong,
+               (s / 6) % 2 ? Gender::kFemale : Gender::kMale, Eigen::VectorXd(m.num_faps())};
+    for (int f = 0; f < m.num_faps(); ++f) row.values[f] = cell[static_cast<std::size_t>(f)]->mean + 0.5 * cell[static_cast<std::size_t>(f)]->sd * d(rng);
+    w.Write(row);
+  }
+}
+
+TEST(CliModel, ShowPrintsCellsWithVariationRanges) {
+  const auto r = RunCli({"model", "show", kRepo + "/models/paper-table2.json"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("joy/female/mild"), std::string::npos);
+  EXPECT_NE(r.out.find("f12_raise_l_cornerlip"), std::string::npos);
+  EXPECT_NE(r.out.find("[96.0, 262.0]"), std::string::npos) << r.out.substr(0, 1500);  // 179 +- 83
+}
+
+TEST(CliModel, ImportWritesTheShippedModel) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  TempDir dir;
+  const auto r = RunCli({"model", "import", shared + "/reference/ckplus-fap-statistics.csv", "-o", dir / "m.json", "--source", "CK+"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Model fresh = ReadModel(dir / "m.json"), shipped = ReadModel(kRepo + "/models/ckplus-strong.json");
+  EXPECT_EQ(FormatModel(fresh).substr(FormatModel(fresh).find("\"faps\"")), FormatModel(shipped).substr(FormatModel(shipped).find("\"faps\"")));
+  EXPECT_EQ(fresh.provenance.source, "CK+");
+}
+
+TEST(CliModel, TrainThenMergeEqualsTrainingOnTheUnion) {
+  TempDir dir;
+  WriteFapTable(dir / "a.csv", 60, 1, 0);
+  WriteFapTable(dir / "b.csv", 90, 2, 100);
+  std::string all = test::ReadAll(dir / "a.csv");
+  const std::string b = test::ReadAll(dir / "b.csv");
+  all += b.substr(b.find('\n') + 1);
+  WriteText(dir / "all.csv", all);
+  for (const char* name : {"a", "b", "all"}) {
+    const auto r = RunCli({"train", dir / (std::string(name) + ".csv"), "-o", dir / (std::string(name) + ".json")});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  ASSERT_EQ(RunCli({"model", "merge", dir / "a.json", dir / "b.json", "-o", dir / "ab.json"}).status, 0);
+  const Model merged = ReadModel(dir / "ab.json"), union_model = ReadModel(dir / "all.json");
+  ASSERT_EQ(merged.cells().size(), union_model.cells().size());
+  EXPECT_EQ(union_model.cells().size(), 6u * 3u);  // female, male and mixt per emotion
+  for (const auto& [key, cell] : union_model.cells()) {
+    for (std::size_t c = 0; c < cell.size(); ++c) {
+      EXPECT_NEAR((*merged.FindCell(key))[c]->mean, cell[c]->mean, 1e-9);
+      EXPECT_NEAR((*merged.FindCell(key))[c]->sd, cell[c]->sd, 1e-9);
+    }
+  }
+}
+
+TEST(CliClassify, ClassifiesAFapTableAndReportsAccuracy) {
+  TempDir dir;
+  WriteFapTable(dir / "t.csv", 120, 3);
+  const auto r = RunCli({"classify", dir / "t.csv", "-o", dir / "p.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string p = test::ReadAll(dir / "p.csv");
+  EXPECT_EQ(p.rfind("id,true,predicted,intensity,p_anger,p_disgust,p_fear,p_joy,p_sadness,p_surprise\n", 0), 0u);
+  EXPECT_EQ(std::count(p.begin(), p.end(), '\n'), 121);
+  EXPECT_NE(r.err.find("accuracy: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("of 120 labelled samples correct"), std::string::npos) << r.err;
+  // Rows drawn at half an sd around the class means are mostly recognised.
+  const double accuracy = std::stod(r.err.substr(r.err.find("accuracy: ") + 10));
+  EXPECT_GT(accuracy, 0.7);
+  const auto table = RunCli({"classify", dir / "t.csv", "--format", "table"});
+  EXPECT_EQ(table.status, 0);
+  const std::string last = table.out.substr(table.out.rfind('\n', table.out.size() - 2) + 1);
+  EXPECT_EQ(last.rfind("accuracy: ", 0), 0u) << last;
+  const auto jsonl = RunCli({"classify", dir / "t.csv", "--format", "jsonl", "--priors", "trained"});
+  EXPECT_EQ(jsonl.status, 0);
+  EXPECT_EQ(jsonl.out.rfind("{\"id\":\"id0\",\"true\":\"anger\",\"predicted\":", 0), 0u) << jsonl.out.substr(0, 200);
+}
+
+TEST(CliClassify, ClassifiesALandmarkPair) {
+  TempDir dir;
+  const LandmarkSet n = test::MeanNeutralFace(2.0, 300, 260);
+  LandmarkSet e = n;
+  for (int p : {17, 18, 19, 20, 21, 22, 23, 24, 25, 26}) e.points(1, p) -= 15.0;  // brows up
+  e.points(1, 8) += 25;  // jaw drops
+  for (int p : {56, 57, 58, 65, 66, 67}) e.points(1, p) += 25;
+  WriteText(dir / "n.pts", FormatPts(n));
+  WriteText(dir / "e.pts", FormatPts(e));
+  const auto r = RunCli({"classify", "--neutral", dir / "n.pts", "--expressive", dir / "e.pts", "--emotion", "surprise"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.substr(r.out.find('\n') + 1).rfind("pair,surprise,surprise,strong,", 0), 0u) << r.out;
+}
+
+TEST(CliClassify, ModelMismatchesAreClearErrors) {
+  TempDir dir;
+  WriteFapTable(dir / "t.csv", 12, 4);
+  const auto mild = RunCli({"classify", dir / "t.csv", "--intensity", "mild"});
+  EXPECT_EQ(mild.status, 1);
+  EXPECT_NE(mild.err.find("ckplus-strong.json: the model has no mild cells"), std::string::npos) << mild.err;
+  const auto female = RunCli({"classify", dir / "t.csv", "--gender", "female"});
+  EXPECT_EQ(female.status, 1);
+  EXPECT_NE(female.err.find("no female cells"), std::string::npos) << female.err;
+  WriteText(dir / "few.csv", "id,subject,emotion,intensity,gender,f3_open_jaw,f31_raise_l_i_eyebrow\nx,s,joy,strong,male,1,2\n");
+  const auto few = RunCli({"classify", dir / "few.csv"});
+  EXPECT_EQ(few.status, 1);
+  EXPECT_NE(few.err.find(dir / "few.csv: expected the model's FAP columns, missing: f4_lower_t_midlip"), std::string::npos) << few.err;
+  WriteText(dir / "bad.json", "{\"format\": \"fapbayes-model\", \"version\": 2}");
+  const auto bad = RunCli({"classify", dir / "t.csv", "--model", dir / "bad.json"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find(dir / "bad.json: version:"), std::string::npos) << bad.err;
+  EXPECT_EQ(RunCli({"classify", dir / "t.csv", "--priors", "fancy"}).status, 2);
+  const auto trained = RunCli({"classify", dir / "t.csv", "--model", kRepo + "/models/paper-table2.json", "--priors", "trained"});
+  EXPECT_EQ(trained.status, 1);
+  EXPECT_NE(trained.err.find("no training counts"), std::string::npos) << trained.err;
+}
+
+TEST(CliClassify, BadRowsAreReportedAndTheOthersClassified) {
+  TempDir dir;
+  WriteFapTable(dir / "t.csv", 6, 5);
+  std::string text = test::ReadAll(dir / "t.csv");
+  const auto third = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // start of line 4
+  text.insert(third, "bad,s,joy,strong,male,1,2\n");
+  WriteText(dir / "t.csv", text);
+  const auto r = RunCli({"classify", dir / "t.csv", "--format", "csv"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(dir / "t.csv:4: expected 38 fields"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 good rows
+}
+
+}  // namespace
+}  // namespace fapbayes
