@@ -29,5 +29,6 @@ int RunFace(const Args& args, std::ostream& out, std::ostream& err);
 int RunModel(const Args& args, std::ostream& out, std::ostream& err);
 int RunTrain(const Args& args, std::ostream& out, std::ostream& err);
 int RunClassify(const Args& args, std::ostream& out, std::ostream& err);
+int RunSynth(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

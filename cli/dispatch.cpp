@@ -11,6 +11,7 @@ const std::vector<Command>& Commands() {
       {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
       {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
       {"train", RunTrain, "train a model from labelled data"},
+      {"synth", RunSynth, "make labelled synthetic datasets from a model"},
       {"model", RunModel, "import statistics, show or merge models"},
       {"face", RunFace, "import a mean neutral face for synthesis"},
   };

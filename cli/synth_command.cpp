@@ -1,0 +1,70 @@
+// fapbayes synth: labelled synthetic datasets drawn from a model.
+#include "common.hpp"
+#include "model/model_io.hpp"
+#include "synth/dataset_synth.hpp"
+
+namespace fapbayes::cli {
+
+namespace {
+std::optional<Gender> GenderOption(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const auto g = ParseGender(text);
+  if (!g || text.empty()) throw UsageError("unknown --gender \"" + text + "\": expected female, male or unknown");
+  return g;
+}
+std::optional<Intensity> IntensityOption(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const auto i = ParseIntensity(text);
+  if (!i || *i == Intensity::kUnknown) throw UsageError("unknown --intensity \"" + text + "\": expected mild or strong");
+  return i;
+}
+}  // namespace
+
+int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("synth options", 110, 50);
+  options.add_options()("help,h", "show this help")
+      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model to draw from")
+      ("out", po::value<std::string>(), "the dataset folder to write (appears whole or not at all)")
+      ("format", po::value<std::string>()->default_value("pts"), "landmark files: ckplus, pts or fp; or fapcsv for a FAP table")
+      ("per-class", po::value<int>()->default_value(10), "samples per emotion")
+      ("subjects", po::value<int>()->default_value(5), "synthetic subjects (each with a face of their own)")
+      ("gender", po::value<std::string>()->default_value(""), "female, male or unknown (default: alternate when the model has gender cells)")
+      ("intensity", po::value<std::string>()->default_value(""), "mild or strong (default: every intensity of the model, in turn)")
+      ("noise", po::value<double>()->default_value(0.0), "landmark noise, sd in pixels")
+      ("pose", "a random head pose (similarity transform) per frame")
+      ("range", "draw FAPs within the variation ranges of the paper's equations 1 and 2 (truncated Gaussians)")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "random seed; the same seed gives the same dataset anywhere")
+      ("face", po::value<std::string>()->default_value(DefaultNeutralFacePath()), "the neutral face model (point,x,y,sd_x,sd_y)")
+      ("face-size", po::value<double>()->default_value(200.0), "face size in pixels (eye distance = size / 2.3)")
+      ("force", "replace an existing output folder");
+  po::variables_map vm;
+  if (ParseArgs(args, options, {}, vm, out,
+                "usage: fapbayes synth --out DIR [--model M] [--per-class N] [--subjects S] [--format ckplus|pts|fp|fapcsv]\n"
+                "                      [--gender g] [--intensity i] [--noise PX] [--pose] [--range] [--seed K]\n\n"
+                "Draws FAP vectors from the model's cells and turns them into landmark pairs of synthetic subjects\n"
+                "(the inverse of the measurement), written with a manifest (synthetic-manifest.csv) that every\n"
+                "command reads as a dataset; or a FAP table (faps.csv) with --format fapcsv.")) {
+    return 0;
+  }
+  if (!vm.count("out")) throw UsageError("synth needs --out DIR");
+  SynthOptions o;
+  o.format = ParseSynthFormat(vm["format"].as<std::string>());
+  o.per_class = vm["per-class"].as<int>();
+  o.subjects = vm["subjects"].as<int>();
+  o.gender = GenderOption(vm["gender"].as<std::string>());
+  o.intensity = IntensityOption(vm["intensity"].as<std::string>());
+  o.noise = vm["noise"].as<double>();
+  o.pose = vm.count("pose") > 0;
+  o.within_range = vm.count("range") > 0;
+  o.seed = vm["seed"].as<std::uint64_t>();
+  o.face_size = vm["face-size"].as<double>();
+  if (!(o.face_size >= 20 && o.face_size <= 1e5)) throw UsageError("--face-size must be between 20 and 100000 pixels");
+  const std::string model_path = vm["model"].as<std::string>();
+  const Model model = ReadModel(model_path);
+  const NeutralFace face = ReadNeutralFace(vm["face"].as<std::string>());
+  const std::size_t n = WriteSyntheticDataset(model, face, o, model_path, vm["out"].as<std::string>(), vm.count("force") > 0);
+  err << "fapbayes synth: wrote " << n << " synthetic samples to " << vm["out"].as<std::string>() << "\n";
+  return 0;
+}
+
+}  // namespace fapbayes::cli

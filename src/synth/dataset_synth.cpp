@@ -1,0 +1,170 @@
+#include "synth/dataset_synth.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "core/text.hpp"
+#include "landmarks/landmark_io.hpp"
+#include "measure/fap_table.hpp"
+#include "synth/face_synth.hpp"
+#include "synth/sampler.hpp"
+
+namespace fapbayes {
+
+namespace fs = std::filesystem;
+
+SynthFormat ParseSynthFormat(const std::string& name) {
+  if (name == "ckplus") return SynthFormat::kCkplus;
+  if (name == "pts") return SynthFormat::kPts;
+  if (name == "fp") return SynthFormat::kFp;
+  if (name == "fapcsv") return SynthFormat::kFapCsv;
+  throw UsageError("unknown --format \"" + name + "\": expected ckplus, pts, fp or fapcsv");
+}
+
+namespace {
+// SplitMix64: independent seeds for each subject and sample.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string Padded(int k, int width) {
+  std::string s = std::to_string(k);
+  return std::string(static_cast<std::size_t>(std::max(0, width - static_cast<int>(s.size()))), '0') + s;
+}
+}  // namespace
+
+void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
+                     const std::function<void(const SynthSample&)>& fn) {
+  if (options.per_class < 1) throw UsageError("--per-class must be at least 1");
+  if (options.subjects < 1) throw UsageError("--subjects must be at least 1");
+  if (!(options.noise >= 0)) throw UsageError("--noise must be >= 0 pixels");
+  std::vector<Intensity> intensities;
+  if (options.intensity && *options.intensity != Intensity::kUnknown) {
+    if (!model.HasIntensity(*options.intensity)) {
+      throw InputError(model_name, "the model has no " + std::string(Name(*options.intensity)) + " cells to sample from");
+    }
+    intensities.push_back(*options.intensity);
+  } else {
+    for (Intensity i : kCellIntensities) {
+      if (model.HasIntensity(i)) intensities.push_back(i);
+    }
+  }
+  if (options.gender && *options.gender != Gender::kUnknown && !model.HasGender(ToCellGender(*options.gender))) {
+    throw InputError(model_name, "the model has no " + std::string(Name(*options.gender)) + " cells to sample from");
+  }
+  const bool alternate = !options.gender && model.HasGender(CellGender::kFemale) && model.HasGender(CellGender::kMale);
+  const int width = std::max(3, static_cast<int>(std::to_string(options.subjects).size()));
+  std::vector<LandmarkSet> neutrals;
+  std::vector<Gender> genders;
+  for (int s = 0; s < options.subjects; ++s) {
+    Random rng(Mix(options.seed * 1000003ULL + static_cast<std::uint64_t>(s)));
+    FaceOptions fo;
+    fo.face_size = options.face_size;
+    fo.centre = Eigen::Vector2d(1.6 * options.face_size, 1.6 * options.face_size);
+    neutrals.push_back(SynthesizeNeutral(face, fo, rng));
+    genders.push_back(options.gender ? *options.gender : alternate ? (s % 2 ? Gender::kMale : Gender::kFemale) : Gender::kUnknown);
+  }
+  std::uint64_t index = 0;
+  for (Emotion e : model.Emotions()) {
+    for (int k = 0; k < options.per_class; ++k, ++index) {
+      const int s = k % options.subjects;
+      SynthSample sample;
+      sample.subject = "synth" + Padded(s + 1, width);
+      sample.emotion = e;
+      sample.intensity = intensities[static_cast<std::size_t>(k / options.subjects) % intensities.size()];
+      sample.gender = genders[static_cast<std::size_t>(s)];
+      sample.id = sample.subject + "_" + std::string(Name(e)) + "_" + Padded(k + 1, 4);
+      Random rng(Mix(~options.seed ^ Mix(index)));
+      const FapDistribution d = DistributionFor(model, e, sample.gender, sample.intensity, model_name);
+      sample.faps = SampleFaps(d, rng, options.within_range);
+      sample.neutral = neutrals[static_cast<std::size_t>(s)];
+      sample.expressive = ApplyFaps(sample.neutral, model.faps(), sample.faps);
+      if (options.pose) {
+        sample.neutral = RandomPose(sample.neutral, rng);
+        sample.expressive = RandomPose(sample.expressive, rng);
+      }
+      sample.neutral = AddNoise(sample.neutral, options.noise, rng);
+      sample.expressive = AddNoise(sample.expressive, options.noise, rng);
+      fn(sample);
+    }
+  }
+}
+
+std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
+                                  const std::string& model_name, const std::string& out_dir, bool replace) {
+  const fs::path target(out_dir);
+  std::error_code ec;
+  if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)) && !replace) {
+    throw InputError(out_dir, "the output folder exists and is not empty (use --force to replace it)");
+  }
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  const fs::path temp = parent / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  fs::remove_all(temp, ec);
+  if (!fs::create_directories(temp, ec)) throw InputError(out_dir, "cannot create the output folder: " + ec.message());
+  struct Cleanup {
+    fs::path path;
+    bool keep = false;
+    ~Cleanup() {
+      std::error_code ignored;
+      if (!keep) fs::remove_all(path, ignored);
+    }
+  } cleanup{temp};
+
+  std::size_t count = 0;
+  const auto write_file = [&](const fs::path& path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    if (!out) throw InputError(path.string(), "write error (disk full?)");
+  };
+  std::ofstream list;
+  std::unique_ptr<FapTableWriter> table;
+  if (options.format == SynthFormat::kFapCsv) {
+    list.open(temp / "faps.csv", std::ios::binary);
+    table = std::make_unique<FapTableWriter>(list, model.faps(), TableFormat::kCsv);
+  } else {
+    list.open(temp / kSyntheticManifest, std::ios::binary);
+    list << "subject,emotion,intensity,gender,neutral,expressive,id\n";
+  }
+  const std::string ext = options.format == SynthFormat::kCkplus ? ".txt" : options.format == SynthFormat::kPts ? ".pts" : ".fp";
+  const auto format = [&](const LandmarkSet& s) {
+    return options.format == SynthFormat::kCkplus ? FormatCkplus(s) : options.format == SynthFormat::kPts ? FormatPts(s) : FormatFpFile(s);
+  };
+  GenerateSamples(model, face, options, model_name, [&](const SynthSample& s) {
+    ++count;
+    if (table) {
+      table->Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.faps});
+      return;
+    }
+    const fs::path dir = fs::path("landmarks") / s.subject;
+    fs::create_directories(temp / dir);
+    const fs::path n = dir / (s.id + "_neutral" + ext), e = dir / (s.id + "_expressive" + ext);
+    write_file(temp / n, format(s.neutral));
+    write_file(temp / e, format(s.expressive));
+    list << s.subject << ',' << Name(s.emotion) << ',' << Name(s.intensity) << ',' << Name(s.gender) << ',' << CsvField(n.generic_string())
+         << ',' << CsvField(e.generic_string()) << ',' << s.id << '\n';
+  });
+  list.close();
+  if (!list) throw InputError(out_dir, "write error (disk full?); nothing was written");
+  std::string info = "Synthetic dataset made by `fapbayes synth` (not real faces).\n";
+  info += "model: " + model_name + " (source: " + model.provenance.source + ")\n";
+  info += "samples: " + std::to_string(count) + ", per class: " + std::to_string(options.per_class) + ", subjects: " +
+          std::to_string(options.subjects) + "\n";
+  info += "seed: " + std::to_string(options.seed) + ", noise: " + FormatNumber(options.noise) + " px, pose: " + (options.pose ? "yes" : "no") +
+          ", within range: " + (options.within_range ? "yes" : "no") + ", face size: " + FormatNumber(options.face_size) + " px\n";
+  write_file(temp / "synth-info.txt", info);
+  if (fs::exists(target, ec)) fs::remove_all(target, ec);
+  fs::rename(temp, target, ec);
+  if (ec) throw InputError(out_dir, "cannot move the finished dataset into place: " + ec.message());
+  cleanup.keep = true;
+  return count;
+}
+
+}  // namespace fapbayes

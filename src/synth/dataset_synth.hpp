@@ -1,0 +1,70 @@
+// Synthetic labelled datasets drawn from a model, in the formats `extract`
+// reads, so every stage can be tested by round trip.
+//
+// Layout: `subjects` synthetic people, each with a neutral face of their own
+// (identity variation of the neutral face model). For every emotion of the
+// model, `per_class` samples, spread over the subjects in turn (so every
+// subject shows every emotion when per_class >= subjects). Each sample is a
+// neutral frame and an expressive frame of its subject, FAPs drawn from the
+// model (SampleFaps), optionally with a random head pose per frame and
+// landmark noise. Gender: the given one, else subjects alternate female and
+// male when the model has gender cells, else unknown. Intensity: the given
+// one, else the intensities the model has, in turn.
+//
+// Every sample has its own random stream derived from (seed, sample index),
+// so the same seed gives the same dataset on any machine.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "landmarks/landmark_set.hpp"
+#include "model/model.hpp"
+#include "synth/neutral_face.hpp"
+
+namespace fapbayes {
+
+enum class SynthFormat { kCkplus, kPts, kFp, kFapCsv };
+SynthFormat ParseSynthFormat(const std::string& name);  // ckplus, pts, fp, fapcsv
+
+struct SynthOptions {
+  int per_class = 10;
+  int subjects = 5;
+  std::optional<Gender> gender;
+  std::optional<Intensity> intensity;
+  double noise = 0.0;  // pixels
+  bool pose = false;
+  bool within_range = false;
+  std::uint64_t seed = 1;
+  double face_size = 200.0;  // pixels
+  SynthFormat format = SynthFormat::kPts;
+};
+
+struct SynthSample {
+  std::string id, subject;
+  Emotion emotion;
+  Intensity intensity;
+  Gender gender;
+  Eigen::VectorXd faps;  // the drawn values, one per model FAP column
+  LandmarkSet neutral, expressive;
+};
+
+// Calls fn for every sample, in a fixed order. Throws InputError naming
+// `model_name` when the model lacks a requested cell.
+void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
+                     const std::function<void(const SynthSample&)>& fn);
+
+// Writes the dataset into `out_dir`: synthetic-manifest.csv (subject,
+// emotion, intensity, gender, neutral, expressive, id) and landmarks/, or
+// faps.csv for the fapcsv format, plus synth-info.txt saying how it was made.
+// The folder appears whole or not at all (built beside it, then renamed);
+// an existing non-empty folder is an error unless `replace`.
+// Returns the number of samples.
+std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
+                                  const std::string& model_name, const std::string& out_dir, bool replace);
+
+// The manifest's file name inside a synthetic dataset.
+inline constexpr const char* kSyntheticManifest = "synthetic-manifest.csv";
+
+}  // namespace fapbayes

@@ -1,0 +1,93 @@
+#include "synth/face_synth.hpp"
+
+#include <cmath>
+
+#include "mpeg4/ibug68.hpp"
+
+namespace fapbayes {
+
+namespace {
+Eigen::Vector2d Mean(const Eigen::Matrix2Xd& p, const std::vector<int>& idx) {
+  Eigen::Vector2d m = Eigen::Vector2d::Zero();
+  for (int i : idx) m += p.col(i);
+  return m / static_cast<double>(idx.size());
+}
+
+Eigen::Matrix2d Rotation(double angle) {
+  Eigen::Matrix2d r;
+  r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+  return r;
+}
+}  // namespace
+
+LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& options, Random& rng) {
+  Eigen::Matrix2Xd p = face.mean;
+  if (options.identity) {
+    for (Eigen::Index j = 0; j < p.cols(); ++j) {
+      p(0, j) += face.sd(0, j) * rng.Normal();
+      p(1, j) += face.sd(1, j) * rng.Normal();
+    }
+  }
+  const Eigen::Vector2d left = Mean(p, FindIbugFpSource({3, 5})->points), right = Mean(p, FindIbugFpSource({3, 6})->points);
+  const double es = (left - right).norm();
+  const double scale = options.face_size / 2.3 / es;
+  const Eigen::Vector2d c = (left + right) / 2.0;
+  LandmarkSet set;
+  set.points = ((p.colwise() - c) * scale).colwise() + options.centre;
+  set.source = "synthetic";
+  return set;
+}
+
+LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, const Eigen::VectorXd& values) {
+  const FeaturePoints n = ToFeaturePoints(neutral);
+  const Eigen::Vector2d v = n.At({3, 5}) - n.At({3, 6});
+  // Head frame -> image: the inverse of the measurement's de-roll.
+  const Eigen::Matrix2d to_image = Rotation(std::atan2(v.y(), v.x()));
+  FeaturePoints level = n;
+  const Eigen::Vector2d c = (n.At({3, 5}) + n.At({3, 6})) / 2.0;
+  for (int s = 0; s < FeaturePoints::kSlots; ++s) {
+    if (level.HasSlot(s)) level.AtSlot(s) = c + to_image.transpose() * (level.AtSlot(s) - c);
+  }
+  Eigen::Matrix2Xd p = neutral.points;
+  const auto radius = [&] {
+    const Eigen::Vector2d m = p.rowwise().mean();
+    return std::sqrt((p.colwise() - m).squaredNorm() / static_cast<double>(p.cols()));
+  }();
+  const Fapu fapu = FapuFromNeutral(level, radius, neutral.source);
+  for (std::size_t k = 0; k < faps.size(); ++k) {
+    if (faps[k] < 1 || faps[k] > kNumFaps) continue;
+    const FapInfo& fap = Fap(faps[k]);
+    const auto axis = ImageAxisOf(fap);
+    const FpSource* source = FindIbugFpSource(fap.fp);
+    if (!axis || !source) continue;
+    Eigen::Vector2d head = Eigen::Vector2d::Zero();
+    head[axis->axis] = axis->sign * values[static_cast<Eigen::Index>(k)] * fapu.Get(fap.unit);
+    const Eigen::Vector2d d = to_image * head;
+    for (int i : source->points) p.col(i) += d;
+  }
+  LandmarkSet out = neutral;
+  out.points = p;
+  return out;
+}
+
+LandmarkSet RandomPose(const LandmarkSet& set, Random& rng, double max_degrees, double max_scale, double max_shift) {
+  const double angle = rng.Uniform(-max_degrees, max_degrees) * M_PI / 180.0;
+  const double scale = std::exp(rng.Uniform(-std::log(max_scale), std::log(max_scale)));
+  const Eigen::Vector2d shift(rng.Uniform(-max_shift, max_shift), rng.Uniform(-max_shift, max_shift));
+  const Eigen::Vector2d c = set.points.rowwise().mean();
+  LandmarkSet out = set;
+  out.points = ((scale * Rotation(angle)) * (set.points.colwise() - c)).colwise() + (c + shift);
+  return out;
+}
+
+LandmarkSet AddNoise(const LandmarkSet& set, double sd, Random& rng) {
+  LandmarkSet out = set;
+  if (sd <= 0) return out;
+  for (Eigen::Index j = 0; j < out.points.cols(); ++j) {
+    out.points(0, j) += rng.Normal(0.0, sd);
+    out.points(1, j) += rng.Normal(0.0, sd);
+  }
+  return out;
+}
+
+}  // namespace fapbayes

@@ -1,0 +1,47 @@
+// Landmark synthesis, the inverse of the measurement: a neutral 68-point face
+// and the landmarks of an expression given by FAP values.
+//
+// Units: pixels, image coordinates (x right, y down); FAP values in FAPU.
+// A FAP moves every point that defines its FP (an FP that is a mean of
+// points moves all of them by the same displacement) along its direction in
+// the head frame of the neutral face (de-rolled about the eye midpoint, as
+// the measurement does), by value * unit with the unit measured on that
+// neutral face. So measuring the result gives the FAPs back (to rounding),
+// and with a head pose or noise the measurement's rigid removal is tested.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "landmarks/landmark_set.hpp"
+#include "measure/measure.hpp"
+#include "synth/neutral_face.hpp"
+#include "synth/random.hpp"
+
+namespace fapbayes {
+
+struct FaceOptions {
+  double face_size = 200.0;  // pixels between the eye centres (ES0) is face_size / 2.3
+  bool identity = true;      // draw per-subject variation from the face's sd
+  Eigen::Vector2d centre = Eigen::Vector2d(320, 240);  // where the eye midpoint goes
+};
+
+// A neutral face in pixels: the mean face (plus identity variation) scaled
+// so that ES0 = face_size / 2.3 and placed at `centre`.
+LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& options, Random& rng);
+
+// The expressive landmarks: neutral moved by `values` (one per FAP in
+// `faps`, FAPU). FAPs that do not move an FP in the image plane, or whose FP
+// the 68 points do not give, are ignored. Throws InputError when the
+// neutral face is degenerate (see FapuFromNeutral).
+LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, const Eigen::VectorXd& values);
+
+// A random similarity transform: rotation up to max_degrees, scale in
+// [1 / max_scale, max_scale], translation up to max_shift pixels, about
+// the centre of the points.
+LandmarkSet RandomPose(const LandmarkSet& set, Random& rng, double max_degrees = 15.0, double max_scale = 1.2, double max_shift = 30.0);
+// Independent Gaussian noise of `sd` pixels on every coordinate.
+LandmarkSet AddNoise(const LandmarkSet& set, double sd, Random& rng);
+
+}  // namespace fapbayes

@@ -1,0 +1,29 @@
+// Drawing FAP vectors from a model: for an emotion, gender and intensity,
+// independent Gaussians per FAP, as the classifier assumes.
+//
+// The cell used for each FAP is the classifier's: (emotion, gender,
+// intensity) where the model has it, else (emotion, mixt, intensity); a FAP
+// absent from both is 0 (no movement). With `within_range`, each value is
+// drawn from the Gaussian truncated to the FAP's variation range (paper,
+// equations 1 and 2).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "model/model.hpp"
+#include "synth/random.hpp"
+
+namespace fapbayes {
+
+struct FapDistribution {
+  Eigen::VectorXd mean, sd;   // per model FAP column, FAPU; sd 0 = constant
+  Eigen::VectorXd low, high;  // variation range (eq. 1, 2)
+};
+
+// Throws InputError (naming `where`) when the model has no cell for the
+// emotion at that intensity, or the intensity is unknown.
+FapDistribution DistributionFor(const Model& model, Emotion emotion, Gender gender, Intensity intensity, const std::string& where);
+
+Eigen::VectorXd SampleFaps(const FapDistribution& d, Random& rng, bool within_range);
+
+}  // namespace fapbayes
