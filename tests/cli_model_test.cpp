@@ -5,6 +5,7 @@
 #include "landmarks/landmark_io.hpp"
 #include "measure/fap_table.hpp"
 #include "model/model_io.hpp"
+#include "synth/face_synth.hpp"
 #include "test_util.hpp"
 
 namespace fapbayes {
@@ -99,11 +100,13 @@ TEST(CliClassify, ClassifiesAFapTableAndReportsAccuracy) {
 
 TEST(CliClassify, ClassifiesALandmarkPair) {
   TempDir dir;
+  // The CK+ mean surprise, put on the mean face.
   const LandmarkSet n = test::MeanNeutralFace(2.0, 300, 260);
-  LandmarkSet e = n;
-  for (int p : {17, 18, 19, 20, 21, 22, 23, 24, 25, 26}) e.points(1, p) -= 15.0;  // brows up
-  e.points(1, 8) += 25;  // jaw drops
-  for (int p : {56, 57, 58, 65, 66, 67}) e.points(1, p) += 25;
+  const Model m = ReadModel(kRepo + "/models/ckplus-strong.json");
+  const auto& cell = *m.FindCell({Emotion::kSurprise, CellGender::kMixt, Intensity::kStrong});
+  Eigen::VectorXd means(m.num_faps());
+  for (int f = 0; f < m.num_faps(); ++f) means[f] = cell[static_cast<std::size_t>(f)]->mean;
+  const LandmarkSet e = ApplyFaps(n, m.faps(), means);
   WriteText(dir / "n.pts", FormatPts(n));
   WriteText(dir / "e.pts", FormatPts(e));
   const auto r = RunCli({"classify", "--neutral", dir / "n.pts", "--expressive", dir / "e.pts", "--emotion", "surprise"});
