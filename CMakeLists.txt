@@ -40,7 +40,7 @@ endif()
 
 file(GLOB FAPBAYES_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/mpeg4/*.cpp src/landmarks/*.cpp src/measure/*.cpp
-  src/model/*.cpp src/classify/*.cpp src/synth/*.cpp src/eval/*.cpp)
+  src/model/*.cpp src/classify/*.cpp src/synth/*.cpp src/eval/*.cpp src/plot/*.cpp)
 add_library(fapbayes_lib STATIC ${FAPBAYES_CORE_SOURCES})
 target_include_directories(fapbayes_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fapbayes_lib

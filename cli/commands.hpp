@@ -30,5 +30,6 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& err);
 int RunTrain(const Args& args, std::ostream& out, std::ostream& err);
 int RunClassify(const Args& args, std::ostream& out, std::ostream& err);
 int RunSynth(const Args& args, std::ostream& out, std::ostream& err);
+int RunAnimate(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

@@ -12,6 +12,7 @@ const std::vector<Command>& Commands() {
       {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
       {"train", RunTrain, "train a model from labelled data"},
       {"synth", RunSynth, "make labelled synthetic datasets from a model"},
+      {"animate", RunAnimate, "write MPEG-4 .fap animations between emotions"},
       {"model", RunModel, "import statistics, show or merge models"},
       {"face", RunFace, "import a mean neutral face for synthesis"},
   };

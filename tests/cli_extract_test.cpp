@@ -2,6 +2,8 @@
 
 #include "landmarks/landmark_io.hpp"
 #include "measure/fap_table.hpp"
+#include "model/model_io.hpp"
+#include "synth/dataset_synth.hpp"
 #include "test_util.hpp"
 
 namespace fapbayes {
@@ -99,6 +101,57 @@ TEST(CliExtract, TheExecutableRunsEndToEnd) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);  // header + the two good samples
   EXPECT_NE(r.err.find("cut.pts"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+using test::RunCli;
+using test::TempDir;
+using test::WriteText;
+
+// A CK+ tree of synthetic sequences whose FAPs are known: extract gives
+// them back, one row per labelled sequence.
+TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
+  TempDir dir;
+  const Model m = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/ckplus-strong.json");
+  SynthOptions o;
+  o.per_class = 1;
+  o.subjects = 1;
+  o.pose = true;
+  std::vector<SynthSample> samples;
+  GenerateSamples(m, ReadNeutralFace(std::string(FAPBAYES_SOURCE_DIR) + "/data/neutral-face.csv"), o, "ck",
+                  [&](const SynthSample& s) { samples.push_back(s); });
+  ASSERT_EQ(samples.size(), 6u);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const std::string subject = "S" + std::to_string(100 + k), seq = "001", stem = subject + "_" + seq + "_0000000";
+    const std::string base = "Landmarks/" + subject + "/" + seq + "/" + stem;
+    WriteText(dir / (base + "1_landmarks.txt"), FormatCkplus(samples[k].neutral));
+    WriteText(dir / (base + "2_landmarks.txt"), FormatCkplus(samples[k].neutral));
+    WriteText(dir / (base + "3_landmarks.txt"), FormatCkplus(samples[k].expressive));
+    const int code = Emotions()[static_cast<std::size_t>(samples[k].emotion)].ckplus_code;
+    WriteText(dir / ("Emotion/" + subject + "/" + seq + "/" + stem + "3_emotion.txt"), "   " + std::to_string(code) + ".0000000e+00\n");
+  }
+  WriteText(dir / "Landmarks/S200/002/S200_002_00000001_landmarks.txt", FormatCkplus(samples[0].neutral));  // no emotion file
+  WriteText(dir / "Landmarks/S200/002/S200_002_00000002_landmarks.txt", FormatCkplus(samples[0].neutral));
+  const auto r = RunCli({"extract", dir.path().string(), "-o", dir / "faps.csv"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("skipped 1 entries"), std::string::npos) << r.err;
+  FapTableReader table(dir / "faps.csv");
+  FapRow row;
+  std::size_t k = 0;
+  while (table.Next(row)) {
+    ASSERT_LT(k, samples.size());
+    EXPECT_EQ(row.id, "S" + std::to_string(100 + k) + "_001");
+    EXPECT_EQ(row.emotion, samples[k].emotion);
+    EXPECT_EQ(row.intensity, Intensity::kStrong);
+    EXPECT_LT((row.values - samples[k].faps).cwiseAbs().maxCoeff(), 1e-5);  // CK+ text keeps every digit
+    ++k;
+  }
+  EXPECT_EQ(k, 6u);
 }
 
 }  // namespace

@@ -1,0 +1,83 @@
+// fapbayes animate: key frames of emotions -> an MPEG-4 .fap animation.
+#include "common.hpp"
+#include "core/output.hpp"
+#include "core/text.hpp"
+#include "model/model_io.hpp"
+#include "mpeg4/faps.hpp"
+#include "plot/plot.hpp"
+#include "synth/animation.hpp"
+
+namespace fapbayes::cli {
+
+namespace {
+CurvePlot AnimationPlot(const Animation& a, const std::string& title) {
+  CurvePlot plot;
+  plot.title = title;
+  plot.x_label = "time (s)";
+  plot.y_label = "FAP value (FAPU)";
+  for (Eigen::Index f = 0; f < a.values.rows(); ++f) plot.x.push_back(static_cast<double>(f) / a.fps);
+  for (std::size_t k = 0; k < a.faps.size(); ++k) {
+    const Eigen::VectorXd column = a.values.col(static_cast<Eigen::Index>(k));
+    if (column.cwiseAbs().maxCoeff() < 0.5) continue;  // FAPs that never move are left out of the picture
+    plot.curves.push_back({FapColumnName(a.faps[k]), std::vector<double>(column.data(), column.data() + column.size())});
+  }
+  for (std::size_t k = 0; k < a.key_times.size(); ++k) plot.markers.push_back({a.key_times[k], a.key_labels[k]});
+  return plot;
+}
+}  // namespace
+
+int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("animate options", 110, 50);
+  options.add_options()("help,h", "show this help")
+      ("keys", po::value<std::vector<std::string>>()->multitoken(), "key frames emotion[:intensity]@seconds (or neutral@seconds)")
+      ("script", po::value<std::string>(), "a file of key frames (whitespace separated; # starts a comment)")
+      ("output,o", po::value<std::string>(), "the .fap file to write")
+      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model whose means (or cells) make the key frames")
+      ("gender", po::value<std::string>()->default_value(""), "female or male: that gender's cells where the model has them")
+      ("sample", "draw each key frame from the model's cells instead of taking their means")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "random seed for --sample")
+      ("fps", po::value<double>()->default_value(25.0), "frames per second")
+      ("slope", po::value<double>()->default_value(8.0), "sigmoid slope a of y = 1 / (1 + exp(-a (x + b))), x in [-1, 1] over a transition")
+      ("delay", po::value<double>()->default_value(0.0), "sigmoid delay b (shifts the steepest point; 0 = the middle)")
+      ("name", po::value<std::string>()->default_value("fapbayes"), "the animation's name in the .fap header (one token)")
+      ("plot", po::value<std::string>(), "also draw the FAP curves over time to this PNG file");
+  po::positional_options_description positional;
+  positional.add("keys", -1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes animate neutral@0 joy:strong@1 surprise:mild@2.5 neutral@4 -o out.fap [--plot out.png]\n"
+                "       fapbayes animate --script keys.txt -o out.fap\n\n"
+                "Writes an ASCII MPEG-4 .fap animation (as Xface and Greta read) whose key frames are the model's FAP means\n"
+                "for each emotion, joined by sigmoid transitions (the paper's equation 3), rescaled to start and end\n"
+                "exactly at the key values. Neutral is all zeros.")) {
+    return 0;
+  }
+  if (!vm.count("output")) throw UsageError("animate needs -o OUT.fap");
+  if (vm.count("keys") == vm.count("script")) throw UsageError("give the key frames either on the command line or with --script FILE");
+  std::vector<KeyFrame> keys;
+  if (vm.count("script")) {
+    const std::string path = vm["script"].as<std::string>();
+    keys = ParseScript(ReadTextFile(path, std::size_t{1} << 20), path);
+  } else {
+    std::string text;
+    for (const auto& k : vm["keys"].as<std::vector<std::string>>()) text += k + " ";
+    keys = ParseScript(text, "key frames");
+  }
+  AnimationOptions o;
+  o.fps = vm["fps"].as<double>();
+  o.sigmoid = {vm["slope"].as<double>(), vm["delay"].as<double>()};
+  const auto gender = ParseGender(vm["gender"].as<std::string>());
+  if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
+  o.gender = *gender;
+  o.sample = vm.count("sample") > 0;
+  o.seed = vm["seed"].as<std::uint64_t>();
+  const std::string model_path = vm["model"].as<std::string>();
+  const Animation animation = Animate(ReadModel(model_path), keys, o, model_path);
+  const std::string name = vm["name"].as<std::string>();
+  if (vm.count("plot")) DrawCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>());
+  WriteFileAtomically(vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name)));
+  err << "fapbayes animate: wrote " << animation.values.rows() << " frames at " << o.fps << " fps to " << vm["output"].as<std::string>() << "\n";
+  return 0;
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,171 @@
+#include "plot/plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+#include "core/output.hpp"
+
+namespace fapbayes {
+
+namespace {
+const cv::Scalar kBlack(0, 0, 0), kGrey(160, 160, 160), kLight(225, 225, 225), kWhite(255, 255, 255);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+void WritePng(const cv::Mat& image, const std::string& path) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) throw InputError(path, "cannot encode the PNG image");
+  WriteFileAtomically(path, std::string(png.begin(), png.end()));
+}
+
+cv::Scalar Colour(std::size_t k, std::size_t n) {
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>(180 * k / std::max<std::size_t>(n, 1)), 220, k % 2 ? 170 : 230));
+  cv::Mat bgr;
+  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+  const auto p = bgr.at<cv::Vec3b>(0, 0);
+  return cv::Scalar(p[0], p[1], p[2]);
+}
+
+void Text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5, cv::Scalar colour = kBlack, int thickness = 1) {
+  cv::putText(img, s, at, kFont, scale, colour, thickness, cv::LINE_AA);
+}
+
+int TextWidth(const std::string& s, double scale = 0.5) {
+  int baseline = 0;
+  return cv::getTextSize(s, kFont, scale, 1, &baseline).width;
+}
+
+std::string Tick(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, std::abs(v) >= 100 || v == std::floor(v) ? "%.0f" : "%.2g", v);
+  return buf;
+}
+
+// A "nice" step for about n ticks over span.
+double NiceStep(double span, int n) {
+  const double raw = span / n, mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (raw <= m * mag) return m * mag;
+  }
+  return 10 * mag;
+}
+}  // namespace
+
+void DrawCurves(const CurvePlot& plot, const std::string& png_path) {
+  const int legend_columns = plot.curves.size() > 24 ? 2 : 1;
+  const int legend_width = 230 * legend_columns;
+  cv::Mat img(plot.height, plot.width, CV_8UC3, kWhite);
+  const int left = 80, right = plot.width - legend_width - 20, top = 50, bottom = plot.height - 60;
+  double xmin = plot.x.empty() ? 0 : plot.x.front(), xmax = plot.x.empty() ? 1 : plot.x.back();
+  if (xmax <= xmin) xmax = xmin + 1;
+  double ymin = 0, ymax = 0;
+  for (const auto& c : plot.curves) {
+    for (double v : c.y) {
+      ymin = std::min(ymin, v);
+      ymax = std::max(ymax, v);
+    }
+  }
+  if (ymax - ymin < 1e-9) ymax = ymin + 1;
+  const double pad = 0.05 * (ymax - ymin);
+  ymin -= pad;
+  ymax += pad;
+  const auto px = [&](double x) { return static_cast<int>(std::lround(left + (x - xmin) / (xmax - xmin) * (right - left))); };
+  const auto py = [&](double y) { return static_cast<int>(std::lround(bottom - (y - ymin) / (ymax - ymin) * (bottom - top))); };
+  // Grid and ticks.
+  const double ystep = NiceStep(ymax - ymin, 8), xstep = NiceStep(xmax - xmin, 10);
+  for (double y = std::ceil(ymin / ystep) * ystep; y <= ymax; y += ystep) {
+    cv::line(img, {left, py(y)}, {right, py(y)}, std::abs(y) < 1e-9 ? kGrey : kLight, 1);
+    Text(img, Tick(y), {left - 8 - TextWidth(Tick(y), 0.45), py(y) + 5}, 0.45);
+  }
+  for (double x = std::ceil(xmin / xstep) * xstep; x <= xmax + 1e-9; x += xstep) {
+    cv::line(img, {px(x), bottom}, {px(x), bottom + 5}, kBlack, 1);
+    Text(img, Tick(x), {px(x) - TextWidth(Tick(x), 0.45) / 2, bottom + 22}, 0.45);
+  }
+  cv::rectangle(img, {left, top}, {right, bottom}, kBlack, 1);
+  // Key frames.
+  for (const Marker& m : plot.markers) {
+    const int x = px(m.x);
+    for (int y = top; y < bottom; y += 8) cv::line(img, {x, y}, {x, std::min(y + 4, bottom)}, kGrey, 1);
+    Text(img, m.label, {std::min(x + 4, right - TextWidth(m.label, 0.45) - 2), top + 16}, 0.45, kBlack);
+  }
+  // Curves and the legend.
+  for (std::size_t k = 0; k < plot.curves.size(); ++k) {
+    const cv::Scalar colour = Colour(k, plot.curves.size());
+    const auto& y = plot.curves[k].y;
+    for (std::size_t i = 1; i < y.size() && i < plot.x.size(); ++i) {
+      cv::line(img, {px(plot.x[i - 1]), py(y[i - 1])}, {px(plot.x[i]), py(y[i])}, colour, 2, cv::LINE_AA);
+    }
+    const int per_column = static_cast<int>((plot.curves.size() + static_cast<std::size_t>(legend_columns) - 1) / static_cast<std::size_t>(legend_columns));
+    const int col = static_cast<int>(k) / per_column, row = static_cast<int>(k) % per_column;
+    const int lx = right + 20 + col * 230, ly = top + 10 + row * std::min(22, (bottom - top) / std::max(per_column, 1));
+    cv::line(img, {lx, ly}, {lx + 24, ly}, colour, 3, cv::LINE_AA);
+    Text(img, plot.curves[k].name, {lx + 30, ly + 5}, 0.42);
+  }
+  Text(img, plot.title, {left, 30}, 0.7, kBlack, 2);
+  Text(img, plot.x_label, {(left + right) / 2 - TextWidth(plot.x_label) / 2, plot.height - 20}, 0.55);
+  cv::Mat label(30, TextWidth(plot.y_label, 0.55) + 10, CV_8UC3, kWhite);
+  Text(label, plot.y_label, {5, 20}, 0.55);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int ry = std::max(0, (top + bottom) / 2 - rotated.rows / 2);
+  if (ry + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(5, ry, rotated.cols, rotated.rows)));
+  WritePng(img, png_path);
+}
+
+void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
+  const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
+  const int cell = 90, left = 170, top = 110;
+  const int width = left + n_cols * cell + 140, height = top + n_rows * cell + 90;
+  cv::Mat img(height, width, CV_8UC3, kWhite);
+  const auto colour = [](double v) {
+    v = std::min(1.0, std::max(0.0, v));
+    cv::Mat grey(1, 1, CV_8UC1, cv::Scalar(static_cast<int>(std::lround(255 * v))));
+    cv::Mat c;
+    cv::applyColorMap(grey, c, cv::COLORMAP_VIRIDIS);
+    const auto p = c.at<cv::Vec3b>(0, 0);
+    return cv::Scalar(p[0], p[1], p[2]);
+  };
+  for (int r = 0; r < n_rows; ++r) {
+    for (int c = 0; c < n_cols; ++c) {
+      const double v = map.values(r, c);
+      const cv::Rect box(left + c * cell, top + r * cell, cell, cell);
+      cv::rectangle(img, box, colour(v), cv::FILLED);
+      cv::rectangle(img, box, kWhite, 1);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, map.integer_annotations ? "%.0f" : "%.2f", map.annotations(r, c));
+      const cv::Scalar ink = v > 0.6 ? kBlack : kWhite;
+      Text(img, buf, {box.x + cell / 2 - TextWidth(buf, 0.6) / 2, box.y + cell / 2 + 6}, 0.6, ink, 2);
+    }
+    Text(img, map.rows[static_cast<std::size_t>(r)], {left - 12 - TextWidth(map.rows[static_cast<std::size_t>(r)], 0.55), top + r * cell + cell / 2 + 6}, 0.55);
+  }
+  for (int c = 0; c < n_cols; ++c) {
+    const std::string& s = map.columns[static_cast<std::size_t>(c)];
+    Text(img, s, {left + c * cell + cell / 2 - TextWidth(s, 0.55) / 2, top - 12}, 0.55);
+  }
+  Text(img, map.title, {20, 32}, 0.7, kBlack, 2);
+  Text(img, map.column_label, {left + n_cols * cell / 2 - TextWidth(map.column_label, 0.6) / 2, top - 45}, 0.6);
+  cv::Mat label(30, TextWidth(map.row_label, 0.6) + 10, CV_8UC3, kWhite);
+  Text(label, map.row_label, {5, 20}, 0.6);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int ry = top + n_rows * cell / 2 - rotated.rows / 2;
+  if (ry >= 0 && ry + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(8, ry, rotated.cols, rotated.rows)));
+  // Colour scale.
+  const int sx = left + n_cols * cell + 40, sh = n_rows * cell;
+  for (int y = 0; y < sh; ++y) cv::line(img, {sx, top + y}, {sx + 24, top + y}, colour(1.0 - static_cast<double>(y) / (sh - 1)), 1);
+  cv::rectangle(img, {sx, top}, {sx + 24, top + sh}, kBlack, 1);
+  for (double v : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const int y = top + static_cast<int>(std::lround((1.0 - v) * (sh - 1)));
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+    Text(img, buf, {sx + 30, y + 5}, 0.45);
+  }
+  WritePng(img, png_path);
+}
+
+}  // namespace fapbayes

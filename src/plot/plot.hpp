@@ -1,0 +1,38 @@
+// Pictures drawn with OpenCV and written as PNG (atomically): curves over
+// time (FAP animations) and heat maps (confusion matrices).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace fapbayes {
+
+struct Curve {
+  std::string name;
+  std::vector<double> y;
+};
+struct Marker {
+  double x;
+  std::string label;
+};
+struct CurvePlot {
+  std::string title, x_label, y_label;
+  std::vector<double> x;
+  std::vector<Curve> curves;    // one colour each, named in the legend
+  std::vector<Marker> markers;  // vertical lines (key frames)
+  int width = 1400, height = 800;
+};
+void DrawCurves(const CurvePlot& plot, const std::string& png_path);
+
+struct HeatMap {
+  std::string title, row_label, column_label;
+  std::vector<std::string> rows, columns;
+  Eigen::MatrixXd values;       // shown in colour (0..1 of the colour scale)
+  Eigen::MatrixXd annotations;  // printed in each cell
+  bool integer_annotations = true;
+};
+void DrawHeatMap(const HeatMap& map, const std::string& png_path);
+
+}  // namespace fapbayes
