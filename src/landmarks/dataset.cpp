@@ -195,13 +195,11 @@ class PairReader : public DatasetReader {
 
 std::unique_ptr<DatasetReader> DatasetReader::FromPair(SampleRef ref) { return std::make_unique<PairReader>(std::move(ref)); }
 
-BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn) {
+BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step) {
   BatchSummary summary;
   while (true) {
     try {
-      SampleRef ref;
-      if (!reader.Next(ref)) break;
-      fn(LoadSample(ref));
+      if (!step()) break;
       ++summary.processed;
     } catch (const InputError& e) {
       if (options.strict) throw;
@@ -210,6 +208,16 @@ BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, c
     }
     if (options.on_progress) options.on_progress(summary.processed + summary.failed);
   }
+  return summary;
+}
+
+BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn) {
+  SampleRef ref;
+  BatchSummary summary = RunBatch(options, [&] {
+    if (!reader.Next(ref)) return false;
+    fn(LoadSample(ref));
+    return true;
+  });
   summary.skipped = static_cast<std::size_t>(reader.skipped());
   summary.skip_reasons = reader.skip_reasons();
   return summary;

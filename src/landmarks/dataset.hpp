@@ -87,6 +87,9 @@ struct BatchSummary {
   std::size_t skipped = 0;  // left out on purpose by the reader (see skip_reasons)
   std::vector<std::string> skip_reasons;
 };
+// Calls step until it returns false; an InputError from a step counts as a
+// failed item and the batch goes on (unless strict).
+BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step);
 // Calls fn for every sample that loads; an InputError thrown by the reader,
 // by loading or by fn counts as a failed sample.
 BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);

@@ -15,21 +15,12 @@ class TableSource : public FapSource {
   const std::vector<int>& faps() const override { return reader_.faps(); }
   std::string measurement() const override { return ""; }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
-    BatchSummary summary;
     FapRow row;
-    while (true) {
-      try {
-        if (!reader_.Next(row)) break;
-        fn(row);
-        ++summary.processed;
-      } catch (const InputError& e) {
-        if (options.strict) throw;
-        ++summary.failed;
-        if (options.on_error) options.on_error(e);
-      }
-      if (options.on_progress) options.on_progress(summary.processed + summary.failed);
-    }
-    return summary;
+    return RunBatch(options, [&] {
+      if (!reader_.Next(row)) return false;
+      fn(row);
+      return true;
+    });
   }
 
  private:
