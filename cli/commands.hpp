@@ -31,5 +31,6 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err);
 int RunClassify(const Args& args, std::ostream& out, std::ostream& err);
 int RunSynth(const Args& args, std::ostream& out, std::ostream& err);
 int RunAnimate(const Args& args, std::ostream& out, std::ostream& err);
+int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

@@ -58,6 +58,38 @@ int FinishBatch(const std::string& command, const BatchSummary& summary, std::os
   return 0;
 }
 
+ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
+  ClassifierOptions o;
+  const std::string priors = vm["priors"].as<std::string>();
+  if (priors != "uniform" && priors != "trained") throw UsageError("unknown --priors \"" + priors + "\": expected uniform or trained");
+  o.trained_priors = priors == "trained";
+  const std::string variance = vm["variance"].as<std::string>();
+  if (variance != "sample" && variance != "ml") throw UsageError("unknown --variance \"" + variance + "\": expected sample or ml");
+  o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
+  o.var_smoothing = vm["var-smoothing"].as<double>();
+  if (!(o.var_smoothing >= 0)) throw UsageError("--var-smoothing must be >= 0");
+  return o;
+}
+
+void AddClassifierOptions(po::options_description& options) {
+  options.add_options()
+      ("priors", po::value<std::string>()->default_value("uniform"), "class priors: uniform or trained (the model's training counts)")
+      ("variance", po::value<std::string>()->default_value("sample"), "sample (the model's sd^2) or ml (m2/n, as scikit-learn)")
+      ("var-smoothing", po::value<double>()->default_value(1e-9), "variance floor: this times the largest pooled FAP variance");
+}
+
+void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where) {
+  const auto gender = ParseGender(vm["gender"].as<std::string>());
+  if (gender && *gender != Gender::kUnknown && !model.HasGender(ToCellGender(*gender))) {
+    throw InputError(where, "the model has no " + std::string(Name(*gender)) + " cells (it has only mixt ones): leave out --gender to use them");
+  }
+  const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
+  if (intensity && *intensity != Intensity::kUnknown && !model.HasIntensity(*intensity)) {
+    throw InputError(where, "the model has no " + std::string(Name(*intensity)) + " cells: it cannot classify --intensity " +
+                                std::string(Name(*intensity)));
+  }
+}
+
 std::string Today() {
   const std::time_t now = std::time(nullptr);
   char buf[16];

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "classify/naive_bayes.hpp"
 #include "core/error.hpp"
 #include "landmarks/dataset.hpp"
 #include "measure/fap_source.hpp"
@@ -41,6 +42,12 @@ class Progress {
 BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std::ostream& err, Progress& progress);
 // Prints the closing summary of a batch (failed and skipped counts); returns the exit status.
 int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err);
+
+// --priors, --variance, --var-smoothing and the classifier options they give.
+void AddClassifierOptions(po::options_description& options);
+ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm);
+// A --gender or --intensity that the model has no cells for is an error naming the model.
+void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where);
 
 // Today's date (UTC), ISO 8601, for provenance.
 std::string Today();

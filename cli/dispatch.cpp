@@ -10,6 +10,7 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
       {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
+      {"evaluate", RunEvaluate, "cross-validate by subject: accuracy, confusion matrices, reports"},
       {"train", RunTrain, "train a model from labelled data"},
       {"synth", RunSynth, "make labelled synthetic datasets from a model"},
       {"animate", RunAnimate, "write MPEG-4 .fap animations between emotions"},

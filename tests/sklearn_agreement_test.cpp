@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,37 @@ TEST(SklearnAgreement, MeansVariancesPredictionsAndLogPosteriorsEqualGaussianNB)
     }
   }
   std::cout << "largest |log-posterior difference| against scikit-learn: " << worst << "\n";
+}
+
+TEST(SklearnAgreement, CrossValidationPredictionsEqualGaussianNBPerFold) {
+  if (!HaveSklearn()) GTEST_SKIP() << "python3-sklearn is not installed (apt-get install python3-sklearn): comparison skipped";
+  test::TempDir dir;
+  const std::string repo = FAPBAYES_SOURCE_DIR;
+  // Landmark noise makes the classes overlap, so that the comparison means something.
+  auto r = test::RunCli({"synth", "--out", dir / "d", "--noise", "2", "--pose", "--per-class", "60", "--subjects", "25", "--gender", "unknown",
+                         "--model", repo + "/models/ckplus-strong.json", "--seed", "4"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::RunCli({"extract", dir / "d/synthetic-manifest.csv", "-o", dir / "d/faps.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::RunCli({"evaluate", dir / "d/faps.csv", "--variance", "ml", "--priors", "trained", "--folds-out", dir / "folds.csv", "--json", dir / "ours.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string command = std::string(FAPBAYES_PYTHON) + " " + repo + "/tests/sklearn_gnb.py - " + (dir / "d/faps.csv") + " " + (dir / "sk.json") + " " +
+                              (dir / "folds.csv");
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const auto sk = nlohmann::json::parse(test::ReadAll(dir / "sk.json"));
+  const auto ours = nlohmann::json::parse(test::ReadAll(dir / "ours.json"));
+  std::map<std::string, std::string> predicted;
+  for (const auto& p : ours["predictions"]) predicted[p["id"].get<std::string>()] = p["predicted"].get<std::string>();
+  ASSERT_EQ(sk["ids"].size(), 360u);
+  int same = 0, errors = 0;
+  for (std::size_t i = 0; i < sk["ids"].size(); ++i) {
+    const std::string id = sk["ids"][i].get<std::string>();
+    EXPECT_EQ(predicted[id], sk["predicted"][i].get<std::string>()) << id;
+    same += predicted[id] == sk["predicted"][i].get<std::string>();
+  }
+  for (const auto& p : ours["predictions"]) errors += p["true"] != p["predicted"];
+  std::cout << same << " of 360 cross-validated predictions equal scikit-learn's; fapbayes makes " << errors << " errors\n";
+  EXPECT_GT(errors, 5);  // the comparison covers hard cases too
 }
 
 }  // namespace

@@ -36,7 +36,8 @@ void ApplyToAll(const Similarity& t, FeaturePoints& fps) {
   }
 }
 
-// X0 of each length unit (fap-measurement.md section 4); NaN where an FP is missing.
+}  // namespace
+
 std::array<double, kNumLengthUnits> NeutralDistances(const FeaturePoints& n) {
   auto y = [&](int g, int i) { return n.Has({g, i}) ? n.At({g, i}).y() : kNaN; };
   auto x = [&](int g, int i) { return n.Has({g, i}) ? n.At({g, i}).x() : kNaN; };
@@ -48,7 +49,6 @@ std::array<double, kNumLengthUnits> NeutralDistances(const FeaturePoints& n) {
   d[static_cast<int>(FapUnit::kMW)] = x(8, 3) - x(8, 4);
   return d;
 }
-}  // namespace
 
 Similarity FitSimilarity(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& to) {
   if (from.cols() != to.cols() || from.cols() < 2) {

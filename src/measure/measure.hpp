@@ -37,6 +37,10 @@ struct Fapu {
   double Get(FapUnit u) const { return unit[static_cast<std::size_t>(u)]; }
 };
 
+// X0 of each length unit (fap-measurement.md section 4) in pixels, indexed
+// by FapUnit; NaN where an FP is missing. Requires a de-rolled frame.
+std::array<double, kNumLengthUnits> NeutralDistances(const FeaturePoints& neutral);
+
 // Measures the FAPU on a neutral, de-rolled frame. Each X0 must be clearly
 // positive: at least 2% of the face's size (the RMS distance of the neutral
 // points from their centroid, `face_size`); otherwise InputError naming

@@ -120,7 +120,7 @@ void DrawCurves(const CurvePlot& plot, const std::string& png_path) {
 void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
   const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
   const int cell = 90, left = 170, top = 110;
-  const int width = left + n_cols * cell + 140, height = top + n_rows * cell + 90;
+  const int width = left + n_cols * cell + 140, height = top + n_rows * cell + 40;
   cv::Mat img(height, width, CV_8UC3, kWhite);
   const auto colour = [](double v) {
     v = std::min(1.0, std::max(0.0, v));

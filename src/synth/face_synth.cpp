@@ -21,12 +21,28 @@ Eigen::Matrix2d Rotation(double angle) {
 }  // namespace
 
 LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& options, Random& rng) {
+  // Identity variation: each coordinate drawn from the face's mean and sd,
+  // independently; a draw whose FAP units fall below half those of the mean
+  // face (lids or lips crossing, which no real neutral face shows) is drawn
+  // again.
+  const auto distances = [](const Eigen::Matrix2Xd& points) {
+    LandmarkSet s;
+    s.points = points;
+    return NeutralDistances(ToFeaturePoints(s));
+  };
+  const auto mean_distances = distances(face.mean);
   Eigen::Matrix2Xd p = face.mean;
-  if (options.identity) {
+  for (int attempt = 0; options.identity && attempt < 1000; ++attempt) {
+    p = face.mean;
     for (Eigen::Index j = 0; j < p.cols(); ++j) {
       p(0, j) += face.sd(0, j) * rng.Normal();
       p(1, j) += face.sd(1, j) * rng.Normal();
     }
+    const auto d = distances(p);
+    bool plausible = true;
+    for (std::size_t u = 0; u < d.size(); ++u) plausible = plausible && d[u] >= 0.5 * mean_distances[u];
+    if (plausible) break;
+    p = face.mean;
   }
   const Eigen::Vector2d left = Mean(p, FindIbugFpSource({3, 5})->points), right = Mean(p, FindIbugFpSource({3, 6})->points);
   const double es = (left - right).norm();

@@ -27,8 +27,10 @@ struct FaceOptions {
   Eigen::Vector2d centre = Eigen::Vector2d(320, 240);  // where the eye midpoint goes
 };
 
-// A neutral face in pixels: the mean face (plus identity variation) scaled
-// so that ES0 = face_size / 2.3 and placed at `centre`.
+// A neutral face in pixels: the mean face (plus identity variation: every
+// coordinate drawn from its mean and sd, redrawn when a FAP unit would fall
+// below half the mean face's) scaled so that ES0 = face_size / 2.3 and
+// placed at `centre`.
 LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& options, Random& rng);
 
 // The expressive landmarks: neutral moved by `values` (one per FAP in

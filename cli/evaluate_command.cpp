@@ -1,0 +1,150 @@
+// fapbayes evaluate: cross-validation by subject, confusion matrices, reports.
+#include "common.hpp"
+#include "core/output.hpp"
+#include "eval/report.hpp"
+#include "model/model_io.hpp"
+#include "plot/plot.hpp"
+#include "synth/dataset_synth.hpp"
+
+namespace fapbayes::cli {
+
+namespace {
+// The labelled rows to evaluate on, and how many inputs were skipped or failed.
+struct Rows {
+  std::vector<FapRow> rows;
+  std::vector<int> faps;
+  std::size_t skipped = 0, failed = 0;
+};
+
+Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, std::ostream& err) {
+  const std::string model_path = vm["synthetic"].as<std::string>();
+  const Model model = ReadModel(model_path);
+  SynthOptions o;
+  o.per_class = vm["per-class"].as<int>();
+  o.subjects = vm["subjects"].as<int>();
+  o.seed = vm["seed"].as<std::uint64_t>();
+  o.noise = vm["noise"].as<double>();
+  o.pose = vm.count("pose") > 0;
+  Rows r;
+  r.faps = measure.faps;
+  GenerateSamples(model, ReadNeutralFace(DefaultNeutralFacePath()), o, model_path, [&](const SynthSample& s) {
+    try {
+      r.rows.push_back({s.id, s.subject, s.emotion, s.intensity, s.gender, MeasureFaps(s.neutral, s.expressive, measure, s.id).values});
+    } catch (const InputError& e) {  // heavy noise can make a face degenerate
+      ++r.failed;
+      err << "fapbayes evaluate: " << e.what() << "\n";
+    }
+  });
+  return r;
+}
+}  // namespace
+
+int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("evaluate options", 110, 50);
+  options.add_options()("help,h", "show this help");
+  AddDatasetOptions(options);
+  options.add_options()
+      ("folds", po::value<int>()->default_value(10), "k of k-fold cross-validation (grouped by subject, stratified by emotion)")
+      ("loso", "leave one subject out instead of k folds")
+      ("repeats", po::value<int>()->default_value(1), "repeated cross-validation: this many different fold plans")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the fold plans (and of --synthetic data)")
+      ("folds-out", po::value<std::string>(), "write the fold of every sample (id,subject,fold) to this CSV")
+      ("folds-in", po::value<std::string>(), "use the folds of this CSV (id,subject,fold), e.g. from another tool")
+      ("model", po::value<std::string>(), "with --no-train: the fixed model to evaluate")
+      ("no-train", "evaluate --model on every labelled sample instead of cross-validating")
+      ("synthetic", po::value<std::string>(), "evaluate on synthetic data drawn from this model instead of a dataset")
+      ("per-class", po::value<int>()->default_value(50), "with --synthetic: samples per emotion")
+      ("subjects", po::value<int>()->default_value(20), "with --synthetic: synthetic subjects")
+      ("noise", po::value<double>()->default_value(0.0), "with --synthetic: landmark noise (pixels)")
+      ("pose", "with --synthetic: a random head pose per frame")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data")
+      ("json", po::value<std::string>(), "write the report and every prediction as JSON")
+      ("csv", po::value<std::string>(), "write the report's numbers and every prediction as CSV")
+      ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG)")
+      ("strict", "stop at the first bad sample");
+  AddClassifierOptions(options);
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes evaluate DATASET|FAPS.csv [--folds K | --loso] [--repeats R --seed S] [--json F] [--csv F] [--plot F.png]\n"
+                "       fapbayes evaluate DATASET --model M --no-train\n"
+                "       fapbayes evaluate --synthetic MODEL [--per-class N --subjects S]\n\n"
+                "How well are emotions recognised on people never seen? Cross-validation in folds grouped by subject\n"
+                "(no subject in both the training and the test part) and stratified by emotion: per fold, train as\n"
+                "`train` does and classify as `classify` does. Prints accuracy with a 95% Wilson interval, mean +- sd\n"
+                "over folds and repeats, confusion matrices, per-class precision/recall/F1 and macro-F1.")) {
+    return 0;
+  }
+  const ClassifierOptions classifier = ClassifierOptionsFrom(vm);
+  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
+  const bool fixed = vm.count("no-train") > 0;
+  if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
+  if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
+  if (vm.count("folds-in") && (vm.count("loso") || vm["repeats"].as<int>() != 1)) {
+    throw UsageError("--folds-in fixes the folds: it goes with neither --loso nor --repeats");
+  }
+  if (vm.count("synthetic") && (vm.count("dataset") || vm.count("neutral"))) throw UsageError("give a dataset or --synthetic, not both");
+
+  Rows data;
+  Progress progress(err, "evaluate");
+  if (vm.count("synthetic")) {
+    data = SyntheticRows(vm, measure, err);
+  } else {
+    auto source = OpenFapSource(vm, measure);
+    data.faps = source->faps();
+    const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+      if (row.emotion) {
+        data.rows.push_back(row);
+      } else {
+        ++data.skipped;
+      }
+    });
+    data.skipped += summary.skipped;
+    data.failed = summary.failed;
+    if (data.skipped > 0) err << "fapbayes evaluate: " << data.skipped << " inputs skipped (unlabelled, or left out by the dataset reader)\n";
+  }
+  if (data.rows.empty()) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to evaluate");
+
+  std::vector<std::string> ids, subjects;
+  for (const auto& r : data.rows) {
+    ids.push_back(r.id);
+    subjects.push_back(r.subject);
+  }
+  EvalResult result;
+  std::string method;
+  if (fixed) {
+    const std::string model_path = vm["model"].as<std::string>();
+    const Model model = ReadModel(model_path);
+    CheckRequestedLabels(vm, model, model_path);
+    result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), classifier);
+    method = "fixed model " + model_path + " on every labelled sample (no training)";
+  } else {
+    CvOptions cv;
+    cv.folds = vm["folds"].as<int>();
+    cv.leave_one_subject_out = vm.count("loso") > 0;
+    cv.repeats = vm["repeats"].as<int>();
+    cv.seed = vm["seed"].as<std::uint64_t>();
+    cv.classifier = classifier;
+    if (vm.count("folds-in")) {
+      const FoldPlan plan = ReadFoldFile(vm["folds-in"].as<std::string>(), ids, subjects);
+      cv.fixed_folds = plan.fold;
+      cv.fixed_fold_count = plan.folds;
+    }
+    result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
+    method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
+             : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
+                                        : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
+    if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
+    if (vm.count("folds-out")) WriteFileAtomically(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, result.folds));
+  }
+  if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
+  const EvalReport report = Summarize(result, data.rows, method, data.skipped, data.failed, vm["seed"].as<std::uint64_t>());
+  if (vm.count("json")) WriteFileAtomically(vm["json"].as<std::string>(), FormatJsonReport(report, result, data.rows));
+  if (vm.count("csv")) WriteFileAtomically(vm["csv"].as<std::string>(), FormatCsvReport(report, result, data.rows));
+  if (vm.count("plot")) DrawHeatMap(ConfusionHeatMap(report), vm["plot"].as<std::string>());
+  out << FormatTextReport(report);
+  return data.failed > 0 ? 1 : 0;
+}
+
+}  // namespace fapbayes::cli

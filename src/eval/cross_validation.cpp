@@ -1,0 +1,115 @@
+#include "eval/cross_validation.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "core/error.hpp"
+#include "model/train.hpp"
+
+namespace fapbayes {
+
+namespace {
+std::uint64_t RepeatSeed(std::uint64_t seed, int repeat) {
+  std::uint64_t x = seed + 0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(repeat + 1);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+void AddNote(std::vector<std::string>& notes, const std::string& note) {
+  if (std::find(notes.begin(), notes.end(), note) == notes.end()) notes.push_back(note);
+}
+
+// Classifies rows [indices] with nb and records them.
+void ClassifyInto(const GaussianNaiveBayes& nb, const std::vector<FapRow>& rows, const std::vector<std::size_t>& indices, int repeat, int fold,
+                  const ColumnSelection* columns, EvalResult& result, std::size_t& correct, std::size_t& total) {
+  for (std::size_t i : indices) {
+    const FapRow& row = rows[i];
+    Prediction p;
+    try {
+      p = nb.Classify(columns ? columns->Select(row.values) : row.values, row.gender, row.intensity);
+    } catch (const InputError& e) {
+      AddNote(result.notes, "some samples could not be classified (" + e.message() + "); they are left out");
+      continue;
+    }
+    result.predictions.push_back({repeat, fold, i, p});
+    result.confusion.Add(*row.emotion, p.emotion);
+    correct += p.emotion == *row.emotion;
+    ++total;
+  }
+}
+}  // namespace
+
+EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>& faps, const CvOptions& options,
+                         const std::function<void(int, int)>& progress) {
+  if (options.repeats < 1) throw UsageError("--repeats must be at least 1");
+  std::vector<std::string> subjects;
+  std::vector<Emotion> labels;
+  for (const FapRow& r : rows) {
+    if (!r.emotion) throw std::invalid_argument("CrossValidate: every row needs an emotion");
+    subjects.push_back(r.subject);
+    labels.push_back(*r.emotion);
+  }
+  EvalResult result;
+  result.repeats = options.repeats;
+  for (int rep = 0; rep < options.repeats; ++rep) {
+    FoldPlan plan;
+    if (!options.fixed_folds.empty()) {
+      plan.fold = options.fixed_folds;
+      plan.folds = options.fixed_fold_count;
+    } else if (options.leave_one_subject_out) {
+      plan = LeaveOneSubjectOut(subjects);
+    } else {
+      plan = StratifiedGroupFolds(subjects, labels, options.folds, RepeatSeed(options.seed, rep));
+    }
+    for (const auto& n : plan.notes) AddNote(result.notes, n);
+    result.folds_per_repeat = plan.folds;
+    result.folds.push_back(plan.fold);
+    const int k = plan.folds;
+    std::vector<Trainer> trainers(static_cast<std::size_t>(k), Trainer(faps));
+    std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(k));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto f = static_cast<std::size_t>(plan.fold[i]);
+      trainers[f].Add(rows[i].emotion, rows[i].gender, rows[i].intensity, rows[i].values);
+      members[f].push_back(i);
+    }
+    // prefix[f] = folds 0..f-1 merged, suffix[f] = folds f..k-1 merged.
+    std::vector<Model> parts, prefix(static_cast<std::size_t>(k) + 1, Model(faps)), suffix(static_cast<std::size_t>(k) + 1, Model(faps));
+    for (auto& t : trainers) parts.push_back(t.Finish({}));
+    for (int f = 0; f < k; ++f) prefix[static_cast<std::size_t>(f) + 1] = MergeModels(prefix[static_cast<std::size_t>(f)], parts[static_cast<std::size_t>(f)], "folds", "fold");
+    for (int f = k - 1; f >= 0; --f) suffix[static_cast<std::size_t>(f)] = MergeModels(parts[static_cast<std::size_t>(f)], suffix[static_cast<std::size_t>(f) + 1], "fold", "folds");
+    std::size_t rep_correct = 0, rep_total = 0;
+    for (int f = 0; f < k; ++f) {
+      if (members[static_cast<std::size_t>(f)].empty()) continue;
+      const Model train = MergeModels(prefix[static_cast<std::size_t>(f)], suffix[static_cast<std::size_t>(f) + 1], "folds", "folds");
+      if (train.Emotions().empty()) {
+        AddNote(result.notes, "a fold had no training data and was not tested");
+        continue;
+      }
+      const GaussianNaiveBayes nb(train, options.classifier, "fold " + std::to_string(f + 1) + " model");
+      std::size_t correct = 0, total = 0;
+      ClassifyInto(nb, rows, members[static_cast<std::size_t>(f)], rep, f, nullptr, result, correct, total);
+      if (total > 0) result.fold_accuracies.push_back(static_cast<double>(correct) / static_cast<double>(total));
+      rep_correct += correct;
+      rep_total += total;
+      if (progress) progress(rep * k + f + 1, options.repeats * k);
+    }
+    result.repeat_accuracies.push_back(rep_total ? static_cast<double>(rep_correct) / static_cast<double>(rep_total) : 0.0);
+  }
+  return result;
+}
+
+EvalResult EvaluateModel(const Model& model, const std::string& model_name, const std::vector<FapRow>& rows, const ColumnSelection& columns,
+                         const ClassifierOptions& classifier) {
+  EvalResult result;
+  const GaussianNaiveBayes nb(model, classifier, model_name);
+  std::vector<std::size_t> all(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) all[i] = i;
+  std::size_t correct = 0, total = 0;
+  ClassifyInto(nb, rows, all, 0, -1, &columns, result, correct, total);
+  result.folds.push_back(std::vector<int>(rows.size(), -1));
+  result.repeat_accuracies.push_back(total ? static_cast<double>(correct) / static_cast<double>(total) : 0.0);
+  return result;
+}
+
+}  // namespace fapbayes

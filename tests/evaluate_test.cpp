@@ -1,0 +1,236 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval/cross_validation.hpp"
+#include "eval/folds.hpp"
+#include "eval/report.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::ExpectInputError;
+using test::RunCli;
+using test::TempDir;
+
+const std::string kRepo = FAPBAYES_SOURCE_DIR;
+
+TEST(Folds, NeverShareASubjectAndKeepClassProportionsWithinOneSample) {
+  // 23 subjects, each showing every emotion once: 23 samples per class.
+  std::vector<std::string> subjects;
+  std::vector<Emotion> labels;
+  for (int s = 0; s < 23; ++s) {
+    for (int e = 0; e < 6; ++e) {
+      subjects.push_back("s" + std::to_string(s));
+      labels.push_back(static_cast<Emotion>(e));
+    }
+  }
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const FoldPlan plan = StratifiedGroupFolds(subjects, labels, 10, seed);
+    ASSERT_EQ(plan.folds, 10);
+    std::map<std::string, int> fold_of;
+    std::vector<std::array<int, 6>> per_fold(10);
+    for (std::size_t i = 0; i < subjects.size(); ++i) {
+      const auto [it, added] = fold_of.emplace(subjects[i], plan.fold[i]);
+      EXPECT_EQ(it->second, plan.fold[i]) << "subject " << subjects[i] << " in two folds";
+      ++per_fold[static_cast<std::size_t>(plan.fold[i])][static_cast<std::size_t>(labels[i])];
+    }
+    for (const auto& f : per_fold) {
+      for (int c : f) EXPECT_LE(std::abs(c - 23.0 / 10), 1.0);
+    }
+  }
+  // Uneven subjects (1 to 3 samples of random classes): still grouped, and every fold used.
+  std::mt19937_64 rng(4);
+  subjects.clear();
+  labels.clear();
+  for (int s = 0; s < 60; ++s) {
+    const int n = 1 + static_cast<int>(rng() % 3);
+    for (int k = 0; k < n; ++k) {
+      subjects.push_back("u" + std::to_string(s));
+      labels.push_back(static_cast<Emotion>(rng() % 6));
+    }
+  }
+  const FoldPlan plan = StratifiedGroupFolds(subjects, labels, 5, 9);
+  std::map<std::string, std::set<int>> folds_of;
+  for (std::size_t i = 0; i < subjects.size(); ++i) folds_of[subjects[i]].insert(plan.fold[i]);
+  for (const auto& [s, f] : folds_of) EXPECT_EQ(f.size(), 1u) << s;
+  EXPECT_EQ(std::set<int>(plan.fold.begin(), plan.fold.end()).size(), 5u);
+}
+
+TEST(Folds, SameSeedSameFoldsAndFallbacksAreNoted) {
+  std::vector<std::string> subjects;
+  std::vector<Emotion> labels;
+  for (int s = 0; s < 30; ++s) {
+    subjects.push_back("s" + std::to_string(s));
+    labels.push_back(static_cast<Emotion>(s % 6));
+  }
+  EXPECT_EQ(StratifiedGroupFolds(subjects, labels, 5, 7).fold, StratifiedGroupFolds(subjects, labels, 5, 7).fold);
+  EXPECT_NE(StratifiedGroupFolds(subjects, labels, 5, 7).fold, StratifiedGroupFolds(subjects, labels, 5, 8).fold);
+  const FoldPlan few = StratifiedGroupFolds({"a", "a", "b", "c"}, {Emotion::kJoy, Emotion::kFear, Emotion::kJoy, Emotion::kFear}, 10, 1);
+  EXPECT_EQ(few.folds, 3);
+  ASSERT_FALSE(few.notes.empty());
+  EXPECT_NE(few.notes[0].find("only 3 subjects for 10 folds"), std::string::npos);
+  const FoldPlan thin = StratifiedGroupFolds(subjects, labels, 10, 1);  // 5 subjects per class, 10 folds
+  ASSERT_FALSE(thin.notes.empty());
+  EXPECT_NE(thin.notes[0].find("shown by only 5 subjects"), std::string::npos) << thin.notes[0];
+}
+
+TEST(Metrics, AHandMadeTwoClassConfusionMatrix) {
+  // joy: 8 right, 2 taken for fear; fear: 5 right, 5 taken for joy.
+  ConfusionMatrix cm;
+  for (int k = 0; k < 8; ++k) cm.Add(Emotion::kJoy, Emotion::kJoy);
+  for (int k = 0; k < 2; ++k) cm.Add(Emotion::kJoy, Emotion::kFear);
+  for (int k = 0; k < 5; ++k) cm.Add(Emotion::kFear, Emotion::kFear);
+  for (int k = 0; k < 5; ++k) cm.Add(Emotion::kFear, Emotion::kJoy);
+  EXPECT_DOUBLE_EQ(cm.Accuracy(), 13.0 / 20);
+  EXPECT_DOUBLE_EQ(cm.Precision(Emotion::kJoy), 8.0 / 13);
+  EXPECT_DOUBLE_EQ(cm.Recall(Emotion::kJoy), 8.0 / 10);
+  EXPECT_DOUBLE_EQ(cm.Precision(Emotion::kFear), 5.0 / 7);
+  EXPECT_DOUBLE_EQ(cm.Recall(Emotion::kFear), 5.0 / 10);
+  const double f_joy = 2 * (8.0 / 13) * 0.8 / (8.0 / 13 + 0.8), f_fear = 2 * (5.0 / 7) * 0.5 / (5.0 / 7 + 0.5);
+  EXPECT_DOUBLE_EQ(cm.F1(Emotion::kJoy), f_joy);
+  EXPECT_NEAR(cm.MacroF1(), (f_joy + f_fear) / 2, 1e-15);
+  EXPECT_DOUBLE_EQ(cm.RowNormalised()(static_cast<int>(Emotion::kJoy), static_cast<int>(Emotion::kFear)), 0.2);
+  // Wilson for 13 of 20: centre (p + z^2/2n) / (1 + z^2/n).
+  const double z = 1.959963984540054, n = 20, p = 0.65;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n), half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+  const Interval w = WilsonInterval(13, 20);
+  EXPECT_NEAR(w.low, centre - half, 1e-15);
+  EXPECT_NEAR(w.high, centre + half, 1e-15);
+  EXPECT_NEAR(w.low, 0.4329, 1e-4);  // the textbook value
+}
+
+// Rows where class A (joy) sits at 0 and B (fear) at 10, and a few that sit
+// on the other side, so the confusion matrix is known in advance.
+std::vector<FapRow> TwoClassRows() {
+  std::vector<FapRow> rows;
+  const auto add = [&](Emotion e, double v, int subject) {
+    rows.push_back({"r" + std::to_string(rows.size()), "s" + std::to_string(subject), e, Intensity::kStrong, Gender::kUnknown, Eigen::VectorXd::Constant(1, v)});
+  };
+  for (int s = 0; s < 10; ++s) {
+    add(Emotion::kJoy, -0.5 + 0.1 * s, s);
+    add(Emotion::kFear, 9.5 + 0.1 * s, s);
+  }
+  add(Emotion::kJoy, 10.0, 11);  // a joy that looks like fear
+  add(Emotion::kFear, 0.0, 12);  // and the other way round
+  add(Emotion::kFear, 0.2, 13);
+  return rows;
+}
+
+TEST(Evaluate, FixedModelConfusionMatrixIsKnown) {
+  Model m(std::vector<int>{31});
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 0, 2));
+  m.SetStats({Emotion::kFear, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 10, 2));
+  const auto rows = TwoClassRows();
+  const EvalResult r = EvaluateModel(m, "m", rows, ColumnSelection({31}, {31}, "x"), {});
+  EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kJoy), static_cast<int>(Emotion::kJoy)), 10);
+  EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kJoy), static_cast<int>(Emotion::kFear)), 1);
+  EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kFear), static_cast<int>(Emotion::kJoy)), 2);
+  EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kFear), static_cast<int>(Emotion::kFear)), 10);
+  const EvalReport report = Summarize(r, rows, "fixed", 0, 0, 1);
+  EXPECT_DOUBLE_EQ(report.accuracy, 20.0 / 23);
+  EXPECT_EQ(report.subjects, 13u);
+  EXPECT_EQ(report.classes, (std::vector<Emotion>{Emotion::kFear, Emotion::kJoy}));
+}
+
+TEST(Evaluate, CrossValidationTrainsOnTheOtherFoldsOnly) {
+  const auto rows = TwoClassRows();
+  CvOptions o;
+  o.leave_one_subject_out = true;
+  const EvalResult r = CrossValidate(rows, {31}, o);
+  EXPECT_EQ(r.folds_per_repeat, 13);
+  EXPECT_EQ(r.predictions.size(), rows.size());
+  // The three odd rows are misclassified; the others are right.
+  EXPECT_EQ(r.confusion.correct(), 20);
+  for (const auto& p : r.predictions) EXPECT_EQ(p.fold, r.folds[0][p.row]);
+}
+
+TEST(CliEvaluate, ReportsParseAgreeAndRepeatWithTheSameSeed) {
+  TempDir dir;
+  const std::vector<std::string> base = {"evaluate", "--synthetic", kRepo + "/models/ckplus-strong.json", "--per-class", "30", "--subjects", "15",
+                                         "--noise", "3", "--repeats", "2", "--seed", "5", "--folds", "5"};
+  auto args = base;
+  for (const std::string& extra : std::vector<std::string>{"--json", dir / "r.json", "--csv", dir / "r.csv", "--plot", dir / "cm.png", "--folds-out", dir / "folds.csv"}) args.push_back(extra);
+  const auto r = RunCli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("5-fold cross-validation grouped by subject, stratified by emotion, repeated 2 times"), std::string::npos) << r.out;
+  const auto again = RunCli(base);
+  EXPECT_EQ(again.out, r.out);  // the same seed gives the same report
+  auto other = base;
+  other[other.size() - 3] = "6";
+  EXPECT_NE(RunCli(other).out, r.out);
+
+  const auto json = nlohmann::json::parse(test::ReadAll(dir / "r.json"));
+  const double accuracy = json["metrics"]["accuracy"].get<double>();
+  char text[32];
+  std::snprintf(text, sizeof text, "accuracy %.4f", accuracy);
+  EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  EXPECT_EQ(json["predictions"].size(), 2u * 180u);
+  int correct = 0;
+  for (const auto& p : json["predictions"]) correct += p["true"] == p["predicted"];
+  EXPECT_NEAR(correct / 360.0, accuracy, 1e-12);
+  // The CSV holds the same numbers.
+  const std::string csv = test::ReadAll(dir / "r.csv");
+  const auto at = csv.find("metric,accuracy,,");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NEAR(std::stod(csv.substr(at + 17)), accuracy, 1e-12);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + static_cast<long>(json["metrics"].size() - 1) + 6 * (3 + 6) + 360);
+  const double macro = json["metrics"]["macro_f1"].get<double>();
+  std::snprintf(text, sizeof text, "macro-F1 %.4f", macro);
+  EXPECT_NE(r.out.find(text), std::string::npos);
+  // The heat map.
+  const cv::Mat png = cv::imread(dir / "cm.png");
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 170 + 6 * 90 + 140);
+  EXPECT_EQ(png.rows, 110 + 6 * 90 + 40);
+  cv::Scalar mean, sd;
+  cv::meanStdDev(png, mean, sd);
+  EXPECT_GT(sd[1], 20.0);
+  // The folds file: every sample, grouped by subject.
+  const std::string folds = test::ReadAll(dir / "folds.csv");
+  EXPECT_EQ(folds.rfind("repeat,id,subject,fold\n", 0), 0u);
+  EXPECT_EQ(std::count(folds.begin(), folds.end(), '\n'), 1 + 360);
+}
+
+TEST(CliEvaluate, FoldsInReproducesFoldsOut) {
+  TempDir dir;
+  const std::vector<std::string> base = {"evaluate", "--synthetic", kRepo + "/models/ckplus-strong.json", "--per-class", "12", "--subjects", "12", "--noise", "4"};
+  auto out_args = base;
+  out_args.insert(out_args.end(), {"--folds-out", dir / "f.csv", "--json", dir / "a.json"});
+  ASSERT_EQ(RunCli(out_args).status, 0);
+  auto in_args = base;
+  in_args.insert(in_args.end(), {"--folds-in", dir / "f.csv", "--json", dir / "b.json"});
+  const auto r = RunCli(in_args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = nlohmann::json::parse(test::ReadAll(dir / "a.json")), b = nlohmann::json::parse(test::ReadAll(dir / "b.json"));
+  EXPECT_EQ(a["predictions"], b["predictions"]);
+  // A fold file that lacks samples is an error naming it.
+  std::string f = test::ReadAll(dir / "f.csv");
+  test::WriteText(dir / "g.csv", f.substr(0, f.find('\n', f.find('\n') + 1) + 1));
+  auto bad = base;
+  bad.insert(bad.end(), {"--folds-in", dir / "g.csv"});
+  const auto e = RunCli(bad);
+  EXPECT_EQ(e.status, 1);
+  EXPECT_NE(e.err.find(dir / "g.csv: expected a fold for every sample; missing for 71 ids"), std::string::npos) << e.err;
+}
+
+TEST(CliEvaluate, BadRequestsAreClear) {
+  TempDir dir;
+  EXPECT_EQ(RunCli({"evaluate", "--no-train"}).status, 2);
+  EXPECT_EQ(RunCli({"evaluate", "--synthetic", kRepo + "/models/ckplus-strong.json", "--folds", "1"}).status, 2);
+  const auto few = RunCli({"evaluate", "--synthetic", kRepo + "/models/ckplus-strong.json", "--per-class", "3", "--subjects", "3"});
+  EXPECT_EQ(few.status, 0) << few.err;
+  EXPECT_NE(few.out.find("note: only 3 subjects for 10 folds: fell back to leave-one-subject-out"), std::string::npos) << few.out;
+  const auto fixed = RunCli({"evaluate", kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus-strong.json", "--no-train"});
+  EXPECT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_NE(fixed.out.find("samples 48, subjects 8"), std::string::npos) << fixed.out;
+}
+
+}  // namespace
+}  // namespace fapbayes
