@@ -53,9 +53,16 @@ target_compile_definitions(fapbayes_lib PRIVATE
   FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 target_compile_options(fapbayes_lib PUBLIC $<$<BOOL:${FAPBAYES_NATIVE}>:-march=native -mno-avx512f>)
 
+# The detection stage: the only code that includes dlib.
+find_package(dlib REQUIRED)
+file(GLOB FAPBAYES_DETECT_SOURCES CONFIGURE_DEPENDS src/detect/*.cpp)
+add_library(fapbayes_detect STATIC ${FAPBAYES_DETECT_SOURCES})
+target_link_libraries(fapbayes_detect PUBLIC fapbayes_lib ${OpenCV_LIBS} PRIVATE fapbayes_warnings dlib::dlib Threads::Threads)
+target_include_directories(fapbayes_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
 file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fapbayes ${FAPBAYES_CLI_SOURCES})
-target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_warnings Boost::program_options)
+target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options)
 
 if(FAPBAYES_BUILD_TESTS)
   enable_testing()

@@ -32,5 +32,6 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err);
 int RunSynth(const Args& args, std::ostream& out, std::ostream& err);
 int RunAnimate(const Args& args, std::ostream& out, std::ostream& err);
 int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err);
+int RunDetect(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

@@ -5,7 +5,12 @@
 #include <ctime>
 #include <iostream>
 
+#include <memory>
+#include <mutex>
+
 #include "core/labels.hpp"
+#include "detect/detect.hpp"
+#include "landmarks/landmark_io.hpp"
 
 namespace fapbayes::cli {
 
@@ -102,6 +107,10 @@ void AddDatasetOptions(po::options_description& options) {
       ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract")
       ("neutral", po::value<std::string>(), "neutral landmark file of a single pair (path, or path#k for the k-th set of a file)")
       ("expressive", po::value<std::string>(), "expressive landmark file of the pair")
+      ("neutral-image", po::value<std::string>(), "a photograph of the neutral face (instead of --neutral; its largest face is used)")
+      ("image", po::value<std::string>(), "a photograph of the expression (instead of --expressive)")
+      ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "with photographs: dlib's 68-point shape predictor")
+      ("upsample", po::value<int>()->default_value(1), "with photographs: upsample this many times to find small faces")
       ("id", po::value<std::string>()->default_value("pair"), "with a pair: its id")
       ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
       ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
@@ -109,14 +118,41 @@ void AddDatasetOptions(po::options_description& options) {
       ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)");
 }
 
+namespace {
+// Photographs named in a pair or a manifest are read through dlib's detector
+// and predictor, loaded on first use.
+void EnableImages(const po::variables_map& vm) {
+  DetectOptions o;
+  o.predictor = vm["predictor"].as<std::string>();
+  o.upsample = vm["upsample"].as<int>();
+  auto landmarker = std::make_shared<std::unique_ptr<FaceLandmarker>>();
+  auto once = std::make_shared<std::once_flag>();
+  SetImageLandmarker([o, landmarker, once](const std::string& path) {
+    std::call_once(*once, [&] { *landmarker = std::make_unique<FaceLandmarker>(o); });
+    return (*landmarker)->LargestFace(path);
+  });
+}
+
+std::string PairPath(const po::variables_map& vm, const char* landmarks, const char* image) {
+  if (vm.count(landmarks) && vm.count(image)) throw UsageError(std::string("give --") + landmarks + " or --" + image + ", not both");
+  return vm.count(landmarks) ? vm[landmarks].as<std::string>() : vm[image].as<std::string>();
+}
+}  // namespace
+
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
-  const bool pair = vm.count("neutral") || vm.count("expressive");
+  EnableImages(vm);
+  if (vm.count("neutral-image") || vm.count("image")) {
+    if (!vm.count("neutral-image") || !vm.count("image")) throw UsageError("photographs of a pair need both --neutral-image and --image");
+  }
+  const bool pair = vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image");
   if (pair && vm.count("dataset")) throw UsageError("give either a dataset or --neutral and --expressive, not both");
   if (!pair) {
     if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest) or --neutral A --expressive B");
     return DatasetReader::Open(vm["dataset"].as<std::string>());
   }
-  if (!vm.count("neutral") || !vm.count("expressive")) throw UsageError("a pair needs both --neutral and --expressive");
+  if ((!vm.count("neutral") && !vm.count("neutral-image")) || (!vm.count("expressive") && !vm.count("image"))) {
+    throw UsageError("a pair needs both --neutral and --expressive");
+  }
   SampleRef ref;
   ref.id = vm["id"].as<std::string>();
   ref.subject = vm["subject"].as<std::string>();
@@ -131,14 +167,17 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
   const auto gender = ParseGender(vm["gender"].as<std::string>());
   if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
   ref.gender = *gender;
-  ref.neutral = vm["neutral"].as<std::string>();
-  ref.expressive = vm["expressive"].as<std::string>();
+  ref.neutral = PairPath(vm, "neutral", "neutral-image");
+  ref.expressive = PairPath(vm, "expressive", "image");
   ref.origin = "command line";
   return DatasetReader::FromPair(ref);
 }
 
 std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement) {
-  if (vm.count("neutral") || vm.count("expressive")) return FapSource::FromDataset(OpenDataset(vm), measurement);
+  if (vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image") || vm.count("image")) {
+    return FapSource::FromDataset(OpenDataset(vm), measurement);
+  }
+  EnableImages(vm);
   if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
   auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement);
   std::optional<Gender> gender;

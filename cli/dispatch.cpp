@@ -8,6 +8,7 @@ namespace fapbayes::cli {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
+      {"detect", RunDetect, "find faces and their 68 landmarks in photographs (dlib)"},
       {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
       {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
       {"evaluate", RunEvaluate, "cross-validate by subject: accuracy, confusion matrices, reports"},

@@ -190,6 +190,7 @@ std::string CsvField(std::string_view field) {
 }
 
 std::string FormatNumber(double value) {
+  if (value == 0.0) value = 0.0;  // no "-0"
   char buf[32];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
   return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");

@@ -232,7 +232,27 @@ LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
 
 LandmarkFile ReadLandmarkFile(const std::string& path) { return ParseLandmarks(ReadTextFile(path), path); }
 
+namespace {
+ImageLandmarker& RegisteredLandmarker() {
+  static ImageLandmarker landmarker;
+  return landmarker;
+}
+}  // namespace
+
+void SetImageLandmarker(ImageLandmarker landmarker) { RegisteredLandmarker() = std::move(landmarker); }
+
+bool IsImagePath(const std::string& path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos) return false;
+  const std::string ext = ToLower(std::string_view(path).substr(dot + 1));
+  return ext == "jpg" || ext == "jpeg" || ext == "png" || ext == "bmp";
+}
+
 LandmarkSet ReadOneLandmarkSet(const std::string& spec) {
+  if (IsImagePath(spec)) {
+    if (!RegisteredLandmarker()) throw InputError(spec, "a photograph: landmarks from images need the detection stage (fapbayes detect, classify)");
+    return RegisteredLandmarker()(spec);
+  }
   std::string path = spec;
   long long index = 0;
   const auto hash = spec.rfind('#');
@@ -275,6 +295,22 @@ std::string FormatCkplus(const LandmarkSet& set) {
   Require68(set, "CK+ landmark text");
   std::string out;
   for (int k = 0; k < kNumIbugPoints; ++k) out += "   " + FormatNumber(set.points(0, k)) + "   " + FormatNumber(set.points(1, k)) + "\n";
+  return out;
+}
+
+std::string FormatOpenFaceCsv(const std::vector<LandmarkSet>& sets) {
+  std::string out = "frame, face_id, timestamp, confidence, success";
+  for (int k = 0; k < kNumIbugPoints; ++k) out += ", x_" + std::to_string(k);
+  for (int k = 0; k < kNumIbugPoints; ++k) out += ", y_" + std::to_string(k);
+  out += "\n";
+  for (std::size_t r = 0; r < sets.size(); ++r) {
+    Require68(sets[r], "OpenFace CSV");
+    const double confidence = sets[r].box && sets[r].box->score ? *sets[r].box->score : 1.0;
+    out += "1, " + std::to_string(r) + ", 0, " + FormatNumber(confidence) + ", 1";
+    for (int k = 0; k < kNumIbugPoints; ++k) out += ", " + FormatNumber(sets[r].points(0, k));
+    for (int k = 0; k < kNumIbugPoints; ++k) out += ", " + FormatNumber(sets[r].points(1, k));
+    out += "\n";
+  }
   return out;
 }
 

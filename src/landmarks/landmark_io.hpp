@@ -14,6 +14,7 @@
 // truncation, binary data.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,14 @@ LandmarkSet ParseFpFile(std::string_view text, const std::string& where);
 LandmarkFile ParseLandmarks(std::string_view text, const std::string& where);
 LandmarkFile ReadLandmarkFile(const std::string& path);
 
+// Photographs instead of landmark files: paths ending in .jpg, .jpeg, .png
+// or .bmp are handed to the image landmarker that the detection stage
+// registers (the largest face of the photograph). Without one, reading an
+// image is an InputError that says so.
+using ImageLandmarker = std::function<LandmarkSet(const std::string& image_path)>;
+void SetImageLandmarker(ImageLandmarker landmarker);
+bool IsImagePath(const std::string& path);
+
 // Reads exactly one landmark set. `spec` is a path, or "path#k" for the
 // k-th set (1-based) of a file that holds several (OpenFace rows, imglab
 // boxes). A file with several sets and no "#k" is an error.
@@ -54,6 +63,9 @@ LandmarkSet ReadOneLandmarkSet(const std::string& spec);
 // Numbers are written in the shortest form that reads back exactly.
 std::string FormatPts(const LandmarkSet& set);     // requires a 68-point set
 std::string FormatCkplus(const LandmarkSet& set);  // requires a 68-point set
+// OpenFace 2.x style CSV, one row per set (frame, face_id, confidence,
+// success, x_0..x_67, y_0..y_67); confidence = the box's score when known.
+std::string FormatOpenFaceCsv(const std::vector<LandmarkSet>& sets);
 // The FPs of the set (for a 68-point set, the FPs its points give).
 std::string FormatFpFile(const LandmarkSet& set);
 

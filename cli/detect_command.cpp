@@ -1,0 +1,120 @@
+// fapbayes detect: photographs -> faces and their 68 landmarks (dlib).
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "common.hpp"
+#include "core/output.hpp"
+#include "detect/detect.hpp"
+#include "detect/image_io.hpp"
+#include "landmarks/landmark_io.hpp"
+
+namespace fapbayes::cli {
+
+namespace fs = std::filesystem;
+
+int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("detect options", 110, 50);
+  options.add_options()("help,h", "show this help")
+      ("images", po::value<std::vector<std::string>>()->multitoken(), "images (JPEG, PNG, BMP); - reads a list of paths from stdin")
+      ("output,o", po::value<std::string>(), "the folder for the landmark files and detections.csv")
+      ("format", po::value<std::string>()->default_value("pts"), "pts, ckplus or openface-csv")
+      ("largest", "keep only the largest face of each image")
+      ("upsample", po::value<int>()->default_value(1), "upsample the image this many times (x2 each) to find small faces")
+      ("threshold", po::value<double>()->default_value(0.0), "detector score threshold")
+      ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "the 68-point shape predictor model")
+      ("draw", "also write <image>_faces.png with the boxes, the 68 points and the MPEG-4 FPs")
+      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)");
+  po::positional_options_description positional;
+  positional.add("images", -1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes detect IMAGES... -o DIR [--format pts|ckplus|openface-csv] [--largest] [--upsample N] [--draw]\n"
+                "       find photos -name '*.jpg' | fapbayes detect - -o DIR\n\n"
+                "Finds faces with dlib's HOG detector and places the 68 landmarks with dlib's shape predictor; writes one\n"
+                "landmark file per face (<image>_face<k>, largest first; one CSV per image for openface-csv) and\n"
+                "detections.csv (image, face, box, detector score, file). Unreadable images and images without a face are\n"
+                "reported and counted; exit status 1 at the end if there were any.")) {
+    return 0;
+  }
+  if (!vm.count("output")) throw UsageError("detect needs -o DIR");
+  if (!vm.count("images")) throw UsageError("expected images (or - for a list on stdin)");
+  const std::string format = vm["format"].as<std::string>();
+  if (format != "pts" && format != "ckplus" && format != "openface-csv") throw UsageError("unknown --format \"" + format + "\": expected pts, ckplus or openface-csv");
+  std::vector<std::string> images;
+  for (const auto& a : vm["images"].as<std::vector<std::string>>()) {
+    if (a != "-") {
+      images.push_back(a);
+      continue;
+    }
+    std::string line;
+    while (std::getline(std::cin, line)) {
+      if (!Trim(line).empty()) images.emplace_back(Trim(line));
+    }
+  }
+  DetectOptions o;
+  o.predictor = vm["predictor"].as<std::string>();
+  o.upsample = vm["upsample"].as<int>();
+  o.threshold = vm["threshold"].as<double>();
+  const FaceLandmarker landmarker(o);
+  const fs::path dir(vm["output"].as<std::string>());
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the output folder");
+
+  const bool largest = vm.count("largest") > 0, draw = vm.count("draw") > 0;
+  const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
+  std::vector<std::string> summary(images.size()), errors(images.size());
+  std::vector<std::size_t> face_counts(images.size(), 0);
+  Progress progress(err, "detect");
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  ParallelFor(images.size(), vm["threads"].as<int>(), [&](std::size_t i) {
+    try {
+      const cv::Mat bgr = ReadImage(images[i]);
+      ImageFaces faces = landmarker.DetectImage(bgr, images[i]);
+      if (faces.faces.empty()) throw InputError(images[i], "no face found (try --upsample 2 for small faces)");
+      if (largest) faces.faces.resize(1);
+      const std::string stem = fs::path(images[i]).stem().string();
+      std::string rows;
+      for (std::size_t k = 0; k < faces.faces.size(); ++k) {
+        const LandmarkSet& f = faces.faces[k];
+        const std::string file = format == "openface-csv" ? stem + ext : stem + "_face" + std::to_string(k + 1) + ext;
+        if (format == "pts") WriteFileAtomically((dir / file).string(), FormatPts(f));
+        if (format == "ckplus") WriteFileAtomically((dir / file).string(), FormatCkplus(f));
+        rows += CsvField(images[i]) + "," + std::to_string(k + 1) + "," + FormatNumber(f.box->left) + "," + FormatNumber(f.box->top) + "," +
+                FormatNumber(f.box->width) + "," + FormatNumber(f.box->height) + "," + FormatNumber(f.box->score.value_or(0.0)) + "," +
+                CsvField(format == "openface-csv" ? file + "#" + std::to_string(k + 1) : file) + "\n";
+      }
+      if (format == "openface-csv") WriteFileAtomically((dir / (stem + ext)).string(), FormatOpenFaceCsv(faces.faces));
+      if (draw) {
+        std::vector<unsigned char> png;
+        cv::imencode(".png", DrawFaces(bgr, faces), png);
+        WriteFileAtomically((dir / (stem + "_faces.png")).string(), std::string(png.begin(), png.end()));
+      }
+      summary[i] = rows;
+      face_counts[i] = faces.faces.size();
+    } catch (const InputError& e) {
+      errors[i] = e.what();
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.Update(++done);
+  });
+  std::string table = "image,face,left,top,width,height,score,landmarks\n";
+  std::size_t failed = 0, faces = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    table += summary[i];
+    faces += face_counts[i];
+    if (!errors[i].empty()) {
+      ++failed;
+      err << "fapbayes detect: " << errors[i] << "\n";
+    }
+  }
+  WriteFileAtomically((dir / "detections.csv").string(), table);
+  err << "fapbayes detect: " << faces << " faces in " << images.size() - failed << " of " << images.size() << " images\n";
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,146 @@
+#include "detect/detect.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <dlib/image_processing.h>
+#include <dlib/image_processing/frontal_face_detector.h>
+#include <dlib/image_transforms.h>
+#include <dlib/opencv.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+#include "detect/image_io.hpp"
+#include "mpeg4/ibug68.hpp"
+
+namespace fapbayes {
+
+struct FaceLandmarker::Impl {
+  dlib::shape_predictor predictor;
+};
+
+FaceLandmarker::FaceLandmarker(DetectOptions options) : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
+  if (options_.upsample < 0 || options_.upsample > 3) throw UsageError("--upsample must be 0, 1, 2 or 3");
+  const std::string hint = options_.predictor == kDefaultPredictorPath ? " (installed by Debian's libdlib-data: apt-get install libdlib-data)"
+                                                                       : " (Debian's libdlib-data provides one at " + std::string(kDefaultPredictorPath) + ")";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options_.predictor, ec)) {
+    throw InputError(options_.predictor, "no shape predictor model file" + hint);
+  }
+  try {
+    dlib::deserialize(options_.predictor) >> impl_->predictor;
+  } catch (const std::exception& e) {
+    throw InputError(options_.predictor, std::string("cannot read the shape predictor model: ") + e.what() + hint);
+  }
+  if (impl_->predictor.num_parts() != 68) {
+    throw InputError(options_.predictor, "expected a 68-point shape predictor, found " + std::to_string(impl_->predictor.num_parts()) + " points");
+  }
+}
+
+FaceLandmarker::~FaceLandmarker() = default;
+
+ImageFaces FaceLandmarker::DetectImage(const cv::Mat& bgr, const std::string& name) const {
+  // dlib's detectors keep scratch state: one per thread.
+  thread_local dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+  const dlib::cv_image<dlib::bgr_pixel> image(bgr);
+  // Detection on dlib's grey conversion of the picture ((r + g + b) / 3, the
+  // intensity the shape predictor reads too).
+  dlib::array2d<unsigned char> scaled;
+  dlib::assign_image(scaled, image);
+  for (int k = 0; k < options_.upsample; ++k) dlib::pyramid_up(scaled);
+  std::vector<dlib::rect_detection> detections;
+  detector(scaled, detections, options_.threshold);
+  const dlib::pyramid_down<2> pyramid;
+  ImageFaces out;
+  out.image = name;
+  out.width = bgr.cols;
+  out.height = bgr.rows;
+  for (const auto& d : detections) {
+    const dlib::rectangle box = options_.upsample > 0 ? dlib::rectangle(pyramid.rect_down(d.rect, static_cast<unsigned>(options_.upsample))) : d.rect;
+    const dlib::full_object_detection shape = impl_->predictor(image, box);
+    LandmarkSet set;
+    set.points.resize(2, kNumIbugPoints);
+    for (int k = 0; k < kNumIbugPoints; ++k) {
+      set.points(0, k) = static_cast<double>(shape.part(static_cast<unsigned long>(k)).x());
+      set.points(1, k) = static_cast<double>(shape.part(static_cast<unsigned long>(k)).y());
+    }
+    set.box = FaceBox{static_cast<double>(box.left()), static_cast<double>(box.top()), static_cast<double>(box.width()),
+                      static_cast<double>(box.height()), d.detection_confidence};
+    set.image = name;
+    set.source = name;
+    out.faces.push_back(std::move(set));
+  }
+  std::stable_sort(out.faces.begin(), out.faces.end(),
+                   [](const LandmarkSet& a, const LandmarkSet& b) { return a.box->width * a.box->height > b.box->width * b.box->height; });
+  for (std::size_t k = 0; k < out.faces.size(); ++k) out.faces[k].source = name + "#" + std::to_string(k + 1);
+  return out;
+}
+
+ImageFaces FaceLandmarker::Detect(const std::string& image_path) const { return DetectImage(ReadImage(image_path), image_path); }
+
+LandmarkSet FaceLandmarker::LargestFace(const std::string& image_path) const {
+  ImageFaces faces = Detect(image_path);
+  if (faces.faces.empty()) throw InputError(image_path, "no face found in the photograph");
+  LandmarkSet face = std::move(faces.faces.front());
+  face.source = image_path;
+  return face;
+}
+
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
+  const std::size_t workers = std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency()));
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  for (std::size_t w = 0; w < workers; ++w) {
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < n; i = next++) {
+        try {
+          fn(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces) {
+  cv::Mat out = bgr.clone();
+  const double scale = std::max(1.0, std::min(out.cols, out.rows) / 500.0);
+  for (std::size_t k = 0; k < faces.faces.size(); ++k) {
+    const LandmarkSet& f = faces.faces[k];
+    const FaceBox& b = *f.box;
+    cv::rectangle(out, cv::Rect(static_cast<int>(b.left), static_cast<int>(b.top), static_cast<int>(b.width), static_cast<int>(b.height)),
+                  cv::Scalar(0, 200, 0), static_cast<int>(std::lround(scale)));
+    char label[64];
+    std::snprintf(label, sizeof label, "face %zu (%.2f)", k + 1, b.score.value_or(0.0));
+    cv::putText(out, label, cv::Point(static_cast<int>(b.left), static_cast<int>(b.top) - 4), cv::FONT_HERSHEY_SIMPLEX, 0.4 * scale,
+                cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+    for (int p = 0; p < kNumIbugPoints; ++p) {
+      cv::circle(out, cv::Point(static_cast<int>(std::lround(f.points(0, p))), static_cast<int>(std::lround(f.points(1, p)))),
+                 static_cast<int>(std::max(1.0, scale)), cv::Scalar(255, 160, 0), cv::FILLED, cv::LINE_AA);
+    }
+    const FeaturePoints fps = ToFeaturePoints(f);
+    const bool small = b.width < 120;
+    for (const auto& source : IbugFpSources()) {
+      const Eigen::Vector2d& p = fps.At(source.fp);
+      const cv::Point at(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+      cv::circle(out, at, static_cast<int>(std::max(1.0, 1.5 * scale)), cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
+      if (!small) cv::putText(out, ToString(source.fp), at + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.3 * scale, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+    }
+  }
+  return out;
+}
+
+}  // namespace fapbayes

@@ -1,0 +1,189 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "detect/detect.hpp"
+#include "detect/image_io.hpp"
+#include "landmarks/landmark_io.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::ExpectInputError;
+using test::TempDir;
+using test::WriteText;
+
+double IoU(const FaceBox& a, const FaceBox& b) {
+  const double x0 = std::max(a.left, b.left), y0 = std::max(a.top, b.top);
+  const double x1 = std::min(a.left + a.width, b.left + b.width), y1 = std::min(a.top + a.height, b.top + b.height);
+  const double inter = std::max(0.0, x1 - x0) * std::max(0.0, y1 - y0);
+  return inter / (a.width * a.height + b.width * b.height - inter);
+}
+
+bool HavePredictor() { return std::filesystem::exists(kDefaultPredictorPath); }
+
+// On dlib's example photographs: every annotated face is found, and the
+// landmarks agree with the annotations made with the same model.
+TEST(Detect, FindsEveryAnnotatedFaceWithLandmarksAsAnnotated) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const FaceLandmarker landmarker(DetectOptions{});
+  const std::string dir = shared + "/data/dlib-faces/";
+  std::vector<LandmarkSet> annotated;
+  for (const char* xml : {"training_with_face_landmarks.xml", "testing_with_face_landmarks.xml"}) {
+    for (auto& s : ReadLandmarkFile(dir + xml).sets) annotated.push_back(std::move(s));
+  }
+  ASSERT_EQ(annotated.size(), 43u);
+  std::map<std::string, ImageFaces> detected;
+  std::vector<double> nme;
+  for (const LandmarkSet& a : annotated) {
+    if (!detected.count(a.image)) detected[a.image] = landmarker.Detect(dir + a.image);
+    const auto& faces = detected[a.image].faces;
+    const LandmarkSet* best = nullptr;
+    double best_iou = 0;
+    for (const auto& f : faces) {
+      const double iou = IoU(*a.box, *f.box);
+      if (iou > best_iou) {
+        best_iou = iou;
+        best = &f;
+      }
+    }
+    ASSERT_NE(best, nullptr) << "no face found for the annotation in " << a.image << " at " << a.box->left << "," << a.box->top;
+    EXPECT_GT(best_iou, 0.5) << a.image;
+    const double iod = (a.points.col(36) - a.points.col(45)).norm();
+    nme.push_back((best->points - a.points).colwise().norm().mean() / iod);
+    if (nme.back() > 0.04) {
+      std::cout << a.image << " box " << a.box->left << "," << a.box->top << " " << a.box->width << "x" << a.box->height << " vs detected " << best->box->left << ","
+                << best->box->top << " " << best->box->width << "x" << best->box->height << " IoU " << best_iou << " NME " << nme.back() << "\n";
+    }
+  }
+  std::sort(nme.begin(), nme.end());
+  const double median = nme[nme.size() / 2], worst = nme.back();
+  std::cout << "43 of 43 annotated faces found; NME median " << median << ", worst " << worst << "\n";
+  EXPECT_LE(median, 0.03);
+  EXPECT_LE(worst, 0.08);
+}
+
+TEST(Detect, MissingPredictorNamesThePathAndThePackage) {
+  DetectOptions o;
+  o.predictor = "/nonexistent/sp.dat";
+  ExpectInputError([&] { FaceLandmarker l(o); }, {"/nonexistent/sp.dat", "libdlib-data"});
+  TempDir dir;
+  WriteText(dir / "bad.dat", "not a model");
+  o.predictor = dir / "bad.dat";
+  ExpectInputError([&] { FaceLandmarker l(o); }, {dir / "bad.dat", "cannot read the shape predictor"});
+}
+
+std::string Encode(const cv::Mat& m, const std::string& ext) {
+  std::vector<unsigned char> buf;
+  cv::imencode(ext, m, buf);
+  return std::string(buf.begin(), buf.end());
+}
+
+TEST(ImageIo, BadImagesAreClearErrors) {
+  TempDir dir;
+  const cv::Mat img(40, 60, CV_8UC3, cv::Scalar(10, 200, 30));
+  const std::string jpeg = Encode(img, ".jpg"), png = Encode(img, ".png"), bmp = Encode(img, ".bmp");
+  EXPECT_EQ(InspectImage(jpeg, "a.jpg").width, 60);
+  EXPECT_EQ(InspectImage(png, "a.png").height, 40);
+  EXPECT_EQ(InspectImage(bmp, "a.bmp").format, "bmp");
+  EXPECT_EQ(DecodeImage(bmp, "a.bmp").cols, 60);
+  ExpectInputError([&] { DecodeImage("", "e.jpg"); }, {"e.jpg", "empty file"});
+  ExpectInputError([&] { DecodeImage("hello, I am text", "t.jpg"); }, {"t.jpg", "not an image", "\"hello, I\""});
+  ExpectInputError([&] { DecodeImage(jpeg.substr(0, jpeg.size() / 2), "cut.jpg"); }, {"cut.jpg", "truncated JPEG"});
+  ExpectInputError([&] { DecodeImage(png.substr(0, png.size() - 20), "cut.png"); }, {"cut.png", "truncated PNG"});
+  // A PNG header that claims 100000 x 100000 pixels is refused before any allocation.
+  std::string huge = png;
+  for (int k : {16, 20}) {
+    const unsigned v = 100000;
+    huge[static_cast<std::size_t>(k)] = static_cast<char>(v >> 24);
+    huge[static_cast<std::size_t>(k) + 1] = static_cast<char>(v >> 16);
+    huge[static_cast<std::size_t>(k) + 2] = static_cast<char>(v >> 8);
+    huge[static_cast<std::size_t>(k) + 3] = static_cast<char>(v);
+  }
+  ExpectInputError([&] { DecodeImage(huge, "huge.png"); }, {"huge.png", "100000 x 100000"});
+  // Grey images are read too (as BGR).
+  const cv::Mat grey(30, 20, CV_8UC1, cv::Scalar(128));
+  EXPECT_EQ(DecodeImage(Encode(grey, ".png"), "g.png").channels(), 3);
+  ExpectInputError([&] { ReadImage(dir / "none.jpg"); }, {dir / "none.jpg", "cannot open"});
+}
+
+// A JPEG with an EXIF orientation of 6 (rotate 90 degrees clockwise) comes
+// out rotated: OpenCV's decoder respects the orientation.
+TEST(ImageIo, ExifOrientationIsRespected) {
+  const cv::Mat img(40, 60, CV_8UC3, cv::Scalar(10, 200, 30));
+  std::string jpeg = Encode(img, ".jpg");
+  // APP1 "Exif\0\0" + little-endian TIFF with one IFD entry: 0x0112 SHORT 1 = 6.
+  const std::string tiff = std::string("II*\0\x08\0\0\0", 8) + std::string("\x01\0", 2) + std::string("\x12\x01\x03\0\x01\0\0\0\x06\0\0\0", 12) +
+                           std::string("\0\0\0\0", 4);
+  const std::string payload = std::string("Exif\0\0", 6) + tiff;
+  const std::size_t length = payload.size() + 2;
+  const std::string app1 = std::string("\xFF\xE1", 2) + static_cast<char>(length >> 8) + static_cast<char>(length & 0xFF) + payload;
+  jpeg.insert(2, app1);
+  const cv::Mat rotated = DecodeImage(jpeg, "exif.jpg");
+  EXPECT_EQ(rotated.cols, 40);
+  EXPECT_EQ(rotated.rows, 60);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+TEST(CliDetect, WritesLandmarkFilesAndASummaryAndGoesOnPastBadImages) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  TempDir dir;
+  const std::string photos = shared + "/data/dlib-faces/";
+  WriteText(dir / "text.jpg", "not an image at all");
+  WriteText(dir / "empty.png", "");
+  const std::string tom = test::ReadAll(photos + "Tom_Cruise_avp_2014_4.jpg");
+  WriteText(dir / "cut.jpg", tom.substr(0, tom.size() / 2));
+  const auto r = test::RunCli({"detect", photos + "Tom_Cruise_avp_2014_4.jpg", photos + "2008_001322.jpg", dir / "text.jpg", dir / "empty.png",
+                               dir / "cut.jpg", photos + "dogs.jpg", "-o", dir / "out", "--draw", "--threads", "2"});
+  EXPECT_EQ(r.status, 1);
+  for (const std::string& bad : std::vector<std::string>{dir / "text.jpg: not an image", dir / "empty.png: empty file", dir / "cut.jpg: truncated JPEG", "dogs.jpg: no face found"}) {
+    EXPECT_NE(r.err.find(bad), std::string::npos) << bad << "\n" << r.err;
+  }
+  EXPECT_NE(r.err.find("in 2 of 6 images"), std::string::npos) << r.err;
+  const LandmarkSet face = ReadOneLandmarkSet(dir / "out/Tom_Cruise_avp_2014_4_face1.pts");
+  EXPECT_EQ(face.size(), 68);
+  const std::string csv = test::ReadAll(dir / "out/detections.csv");
+  EXPECT_EQ(csv.rfind("image,face,left,top,width,height,score,landmarks\n", 0), 0u);
+  EXPECT_NE(csv.find("Tom_Cruise_avp_2014_4.jpg,1,"), std::string::npos);
+  EXPECT_FALSE(cv::imread(dir / "out/Tom_Cruise_avp_2014_4_faces.png").empty());
+  // --largest keeps one face per image; openface-csv reads back.
+  const auto one = test::RunCli({"detect", photos + "2008_001322.jpg", "-o", dir / "one", "--largest", "--format", "openface-csv"});
+  EXPECT_EQ(one.status, 0) << one.err;
+  const LandmarkFile of = ReadLandmarkFile(dir / "one/2008_001322.csv");
+  ASSERT_EQ(of.sets.size(), 1u);
+  const std::string one_csv = test::ReadAll(dir / "one/detections.csv");
+  EXPECT_EQ(std::count(one_csv.begin(), one_csv.end(), '\n'), 2);
+}
+
+TEST(CliClassify, FromTwoPhotographs) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const std::string tom = shared + "/data/dlib-faces/Tom_Cruise_avp_2014_4.jpg";
+  const auto same = test::RunCli({"extract", "--neutral-image", tom, "--image", tom});
+  ASSERT_EQ(same.status, 0) << same.err;
+  // The same photograph twice: no movement at all.
+  const std::string row = same.out.substr(same.out.find('\n') + 1);
+  EXPECT_EQ(row.rfind("pair,unknown,,unknown,unknown,0,0,0,", 0), 0u) << row;
+  const auto r = test::RunCli({"classify", "--neutral-image", tom, "--image", tom, "--format", "csv"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2);
+  const auto dogs = test::RunCli({"classify", "--neutral-image", shared + "/data/dlib-faces/dogs.jpg", "--image", tom});
+  EXPECT_EQ(dogs.status, 1);
+  EXPECT_NE(dogs.err.find("dogs.jpg: no face found in the photograph"), std::string::npos) << dogs.err;
+}
+
+}  // namespace
+}  // namespace fapbayes
