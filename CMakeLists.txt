@@ -67,4 +67,5 @@ target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_detect fapbayes_war
 if(FAPBAYES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/bench)
 endif()
