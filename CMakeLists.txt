@@ -20,6 +20,8 @@ endif()
 option(FAPBAYES_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(FAPBAYES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FAPBAYES_BUILD_TESTS "Build the tests" ON)
+# libFuzzer targets for every parser (needs clang): only the library and the fuzzers are built.
+option(FAPBAYES_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -32,6 +34,10 @@ add_library(fapbayes_warnings INTERFACE)
 target_compile_options(fapbayes_warnings INTERFACE -Wall -Wextra)
 if(FAPBAYES_NATIVE)
   target_compile_options(fapbayes_warnings INTERFACE -march=native -mno-avx512f)
+endif()
+if(FAPBAYES_FUZZ)
+  target_compile_options(fapbayes_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_link_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 if(FAPBAYES_SANITIZE)
   target_compile_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -52,6 +58,11 @@ target_compile_definitions(fapbayes_lib PRIVATE
   FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 target_compile_options(fapbayes_lib PUBLIC $<$<BOOL:${FAPBAYES_NATIVE}>:-march=native -mno-avx512f>)
+
+if(FAPBAYES_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # The detection stage: the only code that includes dlib.
 find_package(dlib REQUIRED)

@@ -1,0 +1,1 @@
+<dataset><images><image file='b.jpg'><box top='1'><part name='99' x='a'/></box></image></images></dataset>
