@@ -118,25 +118,28 @@ std::vector<std::string_view> SplitLines(std::string_view text) {
   return lines;
 }
 
-LineReader::LineReader(std::istream& in, std::string where)
-    : in_(in), where_(std::move(where)), buffer_(kMaxLineBytes + 2) {}
+LineReader::LineReader(std::istream& in, std::string where) : in_(in), where_(std::move(where)) {}
 
 bool LineReader::Next(std::string_view& line) {
-  if (!in_.good()) return false;
-  in_.getline(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-  const auto got = static_cast<std::size_t>(in_.gcount());
-  if (got == 0 && in_.eof()) return false;
-  ++line_number_;
-  if (in_.fail() && !in_.eof()) {
-    // Skip the rest of the long line so that the next call goes on after it.
-    in_.clear();
-    in_.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-    throw InputError(where_, line_number_, "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB");
+  std::streambuf* sb = in_.rdbuf();
+  if (!sb) return false;
+  buffer_.clear();
+  bool any = false, too_long = false, nul = false;
+  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
+    any = true;
+    if (c == '\n') break;
+    if (c == 0) nul = true;
+    if (buffer_.size() < kMaxLineBytes) {
+      buffer_.push_back(static_cast<char>(c));
+    } else {
+      too_long = true;  // keep reading to the end of the line, storing nothing more
+    }
   }
-  // gcount counts the extracted newline, which getline does not store.
-  std::size_t len = std::strlen(buffer_.data());
-  const std::size_t stored = in_.eof() ? got : got - 1;
-  if (len != stored) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
+  if (!any) return false;
+  ++line_number_;
+  if (too_long) throw InputError(where_, line_number_, "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB");
+  if (nul) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
+  std::size_t len = buffer_.size();
   if (len > 0 && buffer_[len - 1] == '\r') --len;
   line = std::string_view(buffer_.data(), len);
   return true;

@@ -53,7 +53,7 @@ class LineReader {
  private:
   std::istream& in_;
   std::string where_;
-  std::vector<char> buffer_;
+  std::string buffer_;
   std::size_t line_number_ = 0;
 };
 
