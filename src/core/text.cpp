@@ -49,9 +49,13 @@ long long ParseInteger(std::string_view token, const Location& at, std::string_v
   return value;
 }
 
+namespace {
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+}  // namespace
+
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  while (!s.empty() && IsSpace(s.front())) s.remove_prefix(1);
+  while (!s.empty() && IsSpace(s.back())) s.remove_suffix(1);
   return s;
 }
 
@@ -59,12 +63,26 @@ std::vector<std::string_view> SplitWhitespace(std::string_view s) {
   std::vector<std::string_view> out;
   std::size_t i = 0;
   while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    while (i < s.size() && IsSpace(s[i])) ++i;
     const std::size_t start = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    while (i < s.size() && !IsSpace(s[i])) ++i;
     if (i > start) out.push_back(s.substr(start, i - start));
   }
   return out;
+}
+
+std::size_t SplitWhitespace(std::string_view s, std::string_view* tokens, std::size_t max_tokens) {
+  std::size_t n = 0, i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && IsSpace(s[i])) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !IsSpace(s[i])) ++i;
+    if (i > start) {
+      if (n < max_tokens) tokens[n] = s.substr(start, i - start);
+      ++n;
+    }
+  }
+  return n;
 }
 
 bool StartsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
@@ -81,17 +99,25 @@ std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
   const auto status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw InputError(path, "no such file");
   if (fs::is_directory(status)) throw InputError(path, "expected a file, found a directory");
+  const auto too_large = [&] {
+    return InputError(path, "file is larger than " + std::to_string(max_bytes >> 20) + " MiB; expected a small text file");
+  };
+  const bool regular = fs::is_regular_file(status);
+  const std::uintmax_t size = regular ? fs::file_size(path, ec) : 0;
+  if (regular && !ec && size > max_bytes) throw too_large();  // refused before reading a byte
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
   std::string text;
-  std::vector<char> chunk(1 << 16);
-  while (in) {
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (text.size() + got > max_bytes) {
-      throw InputError(path, "file is larger than " + std::to_string(max_bytes >> 20) + " MiB; expected a small text file");
-    }
-    text.append(chunk.data(), got);
+  if (regular && !ec) {
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    text.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  // Pipes and files that grew: read on, in bounded chunks.
+  char chunk[16384];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    if (text.size() + static_cast<std::size_t>(in.gcount()) > max_bytes) throw too_large();
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) throw InputError(path, "read error");
   if (Trim(text).empty()) throw InputError(path, "empty file");

@@ -27,6 +27,8 @@ long long ParseInteger(std::string_view token, const Location& at, std::string_v
 
 std::string_view Trim(std::string_view s);
 std::vector<std::string_view> SplitWhitespace(std::string_view s);
+// Without allocating: stores at most max_tokens tokens, returns how many there are.
+std::size_t SplitWhitespace(std::string_view s, std::string_view* tokens, std::size_t max_tokens);
 bool StartsWith(std::string_view s, std::string_view prefix);
 std::string ToLower(std::string_view s);
 

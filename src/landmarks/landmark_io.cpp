@@ -77,15 +77,22 @@ LandmarkSet ParseCkplus(std::string_view text, const std::string& where) {
   set.source = where;
   set.points.resize(2, kNumIbugPoints);
   int count = 0;
-  std::size_t line_no = 0, last_line = 0;
-  for (std::string_view line : SplitLines(text)) {
+  std::size_t line_no = 0, last_line = 0, start = 0;
+  while (start < text.size()) {  // the hot path of every CK+ tree: no allocation per line
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(start, end - start);
+    start = end + 1;
     ++line_no;
-    const auto tokens = SplitWhitespace(line);
-    if (tokens.empty()) continue;
+    std::string_view tokens[3];
+    const std::size_t n = SplitWhitespace(line, tokens, 3);
+    if (n == 0) continue;
     const Location at{where, line_no};
-    if (tokens.size() != 2) Fail(at, "expected 2 numbers (x y), found " + std::to_string(tokens.size()) + " fields: " + Quote(JoinTokens(tokens)));
+    if (n != 2) Fail(at, "expected 2 numbers (x y), found " + std::to_string(n) + " fields: " + Quote(JoinTokens(SplitWhitespace(line))));
     if (count == kNumIbugPoints) Fail(at, "expected 68 points, found more");
-    set.points.col(count++) = ParsePoint(tokens, at);
+    set.points(0, count) = ParseDouble(tokens[0], at, "an x coordinate");
+    set.points(1, count) = ParseDouble(tokens[1], at, "a y coordinate");
+    ++count;
     last_line = line_no;
   }
   if (count != kNumIbugPoints) {
