@@ -20,5 +20,8 @@ target_compile_definitions(fapbayes_tests PRIVATE
   FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>"
   FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+if(FAPBAYES_SANITIZE)
+  target_compile_definitions(fapbayes_tests PRIVATE FAPBAYES_SANITIZED)
+endif()
 add_dependencies(fapbayes_tests fapbayes)
 gtest_discover_tests(fapbayes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

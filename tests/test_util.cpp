@@ -22,9 +22,11 @@ CliResult RunCli(const std::vector<std::string>& argv) {
   return {status, out.str(), err.str()};
 }
 
-CliResult RunBinary(const std::string& arguments) {
+CliResult RunBinary(const std::string& arguments) { return RunShell(std::string(FAPBAYES_BINARY) + " " + arguments); }
+
+CliResult RunShell(const std::string& command_line) {
   TempDir dir;
-  const std::string command = std::string(FAPBAYES_BINARY) + " " + arguments + " >" + (dir / "out") + " 2>" + (dir / "err") + " </dev/null";
+  const std::string command = "(" + command_line + ") >" + (dir / "out") + " 2>" + (dir / "err") + " </dev/null";
   const int raw = std::system(command.c_str());
   const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   return {status, ReadAll(dir / "out"), ReadAll(dir / "err")};

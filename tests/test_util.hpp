@@ -80,6 +80,8 @@ CliResult RunCli(const std::vector<std::string>& argv);
 // Runs the built fapbayes executable through the shell; returns its exit
 // status, stdout and stderr.
 CliResult RunBinary(const std::string& arguments);
+// Runs a shell command line; returns its exit status, stdout and stderr.
+CliResult RunShell(const std::string& command);
 
 // The mean neutral face of ../shared/reference/ckplus-neutral-shape.csv, as
 // shipped in data/ (ES0 = 100, eye midpoint at the origin), shifted and scaled
