@@ -68,11 +68,43 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   PredictionWriter writer(output.stream(), format);
   ConfusionMatrix cm;
   Progress progress(err, "classify");
-  const BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
-    const Prediction p = classifier.Classify(columns.Select(row.values), row.gender, row.intensity);
-    writer.Write(row.id, row.emotion, p);
-    if (row.emotion) cm.Add(*row.emotion, p.emotion);
+  // Rows are classified in blocks (matrix products), written in their order.
+  std::vector<FapRow> block;
+  std::vector<Eigen::VectorXd> selected;
+  std::size_t block_failed = 0;
+  const auto flush = [&] {
+    std::vector<const Eigen::VectorXd*> x;
+    std::vector<Gender> genders;
+    std::vector<Intensity> intensities;
+    for (std::size_t k = 0; k < block.size(); ++k) {
+      x.push_back(&selected[k]);
+      genders.push_back(block[k].gender);
+      intensities.push_back(block[k].intensity);
+    }
+    std::vector<Prediction> predictions;
+    std::vector<std::string> failed;
+    ClassifyMany(classifier, x, genders, intensities, predictions, failed);
+    for (std::size_t k = 0; k < block.size(); ++k) {
+      if (!failed[k].empty() && vm.count("strict")) throw InputError("sample " + block[k].id, failed[k]);
+      if (!failed[k].empty()) {
+        err << "fapbayes classify: sample " << block[k].id << ": " << failed[k] << "\n";
+        ++block_failed;
+        continue;
+      }
+      writer.Write(block[k].id, block[k].emotion, predictions[k]);
+      if (block[k].emotion) cm.Add(*block[k].emotion, predictions[k].emotion);
+    }
+    block.clear();
+    selected.clear();
+  };
+  BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+    block.push_back(row);
+    selected.push_back(columns.Select(row.values));
+    if (block.size() == 4096) flush();
   });
+  flush();
+  summary.failed += block_failed;
+  summary.processed -= block_failed;
   if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
   output.Commit();
   return FinishBatch("classify", summary, err);

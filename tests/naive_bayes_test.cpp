@@ -191,5 +191,39 @@ TEST(NaiveBayes, SaveLoadGivesIdenticalPredictions) {
   EXPECT_GT(right, 300);  // the classes are separable enough to learn
 }
 
+TEST(NaiveBayes, BatchClassificationEqualsOneByOne) {
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> d(0, 150);
+  for (const std::string name : {"ckplus-strong", "paper-table2"}) {
+    const Model m = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/" + name + ".json");
+    const GaussianNaiveBayes nb(m, {});
+    Eigen::MatrixXd X(200, m.num_faps());
+    for (Eigen::Index r = 0; r < X.rows(); ++r) {
+      for (Eigen::Index c = 0; c < X.cols(); ++c) X(r, c) = d(rng);
+    }
+    X(7, 3) = NAN;  // a row with an unavailable value goes through Classify
+    for (Gender g : {Gender::kUnknown, Gender::kFemale}) {
+      for (Intensity i : {Intensity::kUnknown, Intensity::kStrong}) {
+        std::vector<Prediction> batch;
+        nb.ClassifyBatch(X, g, i, batch);
+        ASSERT_EQ(batch.size(), 200u);
+        for (Eigen::Index r = 0; r < X.rows(); ++r) {
+          const Prediction one = nb.Classify(X.row(r).transpose(), g, i);
+          EXPECT_EQ(batch[static_cast<std::size_t>(r)].emotion, one.emotion) << name << " row " << r;
+          EXPECT_EQ(batch[static_cast<std::size_t>(r)].intensity, one.intensity) << name << " row " << r;
+          for (int e = 0; e < kNumEmotions; ++e) {
+            const double a = batch[static_cast<std::size_t>(r)].log_posterior[static_cast<std::size_t>(e)], b = one.log_posterior[static_cast<std::size_t>(e)];
+            if (std::isinf(b)) {
+              EXPECT_EQ(a, b);
+            } else {
+              EXPECT_NEAR(a, b, 1e-6 * std::max(1.0, std::abs(b))) << name << " row " << r << " class " << e;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fapbayes

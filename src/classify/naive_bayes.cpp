@@ -126,6 +126,12 @@ GaussianNaiveBayes::Table GaussianNaiveBayes::BuildTable(CellGender g, Intensity
   t.inv_var = var.cwiseInverse();
   t.log_norm = (-0.5 * (var.array().log() + kLog2Pi)).matrix().cwiseProduct(t.used);
   t.log_norm_sum = t.log_norm.rowwise().sum();
+  t.quad = -0.5 * t.inv_var.cwiseProduct(t.used);
+  t.lin = t.mean.cwiseProduct(t.inv_var).cwiseProduct(t.used);
+  t.constant = (t.log_norm_sum - 0.5 * t.mean.cwiseProduct(t.mean).cwiseProduct(t.inv_var).cwiseProduct(t.used).rowwise().sum()).transpose();
+  for (int c = 0; c < C; ++c) {
+    if (!t.has_class[static_cast<std::size_t>(c)]) t.constant[c] = kNegInf;
+  }
   return t;
 }
 
@@ -205,6 +211,93 @@ Prediction GaussianNaiveBayes::Classify(const Eigen::VectorXd& x, Gender gender,
   const auto& bi = by_intensity[static_cast<std::size_t>(best)];
   p.intensity = intensity != Intensity::kUnknown ? intensity : (bi[0] > bi[1] ? Intensity::kMild : Intensity::kStrong);
   return p;
+}
+
+void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+  if (X.cols() != model_.num_faps()) {
+    throw std::invalid_argument("GaussianNaiveBayes::ClassifyBatch: expected " + std::to_string(model_.num_faps()) + " columns, got " +
+                                std::to_string(X.cols()));
+  }
+  const Eigen::Index N = X.rows(), C = static_cast<Eigen::Index>(classes_.size());
+  out.resize(static_cast<std::size_t>(N));
+  if (N == 0) return;
+  const CellGender g = ToCellGender(gender);
+  const Eigen::MatrixXd X2 = X.cwiseProduct(X);
+  Eigen::RowVectorXd log_prior(C);
+  for (Eigen::Index c = 0; c < C; ++c) log_prior[c] = log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])];
+  // Per intensity the joint log-likelihood with the class's intensity weight; combined by log-sum-exp.
+  std::array<Eigen::MatrixXd, 2> by_intensity;
+  Eigen::MatrixXd jll;
+  bool first = true;
+  for (Intensity i : kCellIntensities) {
+    if (intensity != Intensity::kUnknown ? i != intensity : !model_.HasIntensity(i)) continue;
+    const Table& t = TableFor(g, i);
+    Eigen::MatrixXd ll = X2 * t.quad.transpose() + X * t.lin.transpose();
+    ll.rowwise() += t.constant;
+    if (intensity == Intensity::kUnknown) {
+      for (Eigen::Index c = 0; c < C; ++c) ll.col(c).array() += log_intensity_weight_[static_cast<std::size_t>(c)][static_cast<std::size_t>(IntensityIndex(i))];
+    }
+    if (first) {
+      jll = ll;
+      first = false;
+    } else {
+      const Eigen::ArrayXXd m = jll.array().max(ll.array());
+      const Eigen::ArrayXXd safe = m.isFinite().select(m, 0.0);
+      jll = (safe + ((jll.array() - safe).exp() + (ll.array() - safe).exp()).log()).matrix();
+      jll = m.isFinite().select(jll.array(), m).matrix();
+    }
+    by_intensity[static_cast<std::size_t>(IntensityIndex(i))] = std::move(ll);
+  }
+  if (first) TableFor(g, intensity);  // throws: the model has no cells at that intensity
+  jll.rowwise() += log_prior;
+  const Eigen::VectorXd row_max = jll.rowwise().maxCoeff();
+  const Eigen::VectorXd norm = row_max.array() + (jll.colwise() - row_max).array().exp().rowwise().sum().log();
+  for (Eigen::Index n = 0; n < N; ++n) {
+    if (!X.row(n).allFinite()) {
+      out[static_cast<std::size_t>(n)] = Classify(X.row(n).transpose(), gender, intensity);
+      continue;
+    }
+    if (!std::isfinite(norm[n])) throw InputError(where_, "no class of the model can score this sample");
+    Prediction& p = out[static_cast<std::size_t>(n)];
+    p.log_posterior.fill(kNegInf);
+    p.posterior.fill(0.0);
+    Eigen::Index best = 0;
+    jll.row(n).maxCoeff(&best);
+    for (Eigen::Index c = 0; c < C; ++c) {
+      const auto e = static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)]);
+      p.log_posterior[e] = jll(n, c) - norm[n];
+      p.posterior[e] = std::exp(p.log_posterior[e]);
+    }
+    p.emotion = classes_[static_cast<std::size_t>(best)];
+    if (intensity != Intensity::kUnknown) {
+      p.intensity = intensity;
+    } else {
+      const double mild = by_intensity[0].size() ? by_intensity[0](n, best) : kNegInf;
+      const double strong = by_intensity[1].size() ? by_intensity[1](n, best) : kNegInf;
+      p.intensity = mild > strong ? Intensity::kMild : Intensity::kStrong;
+    }
+  }
+}
+
+void ClassifyMany(const GaussianNaiveBayes& nb, const std::vector<const Eigen::VectorXd*>& x, const std::vector<Gender>& genders,
+                  const std::vector<Intensity>& intensities, std::vector<Prediction>& out, std::vector<std::string>& failed) {
+  out.assign(x.size(), Prediction{});
+  failed.assign(x.size(), std::string());
+  std::map<std::pair<Gender, Intensity>, std::vector<std::size_t>> groups;
+  for (std::size_t k = 0; k < x.size(); ++k) groups[{genders[k], intensities[k]}].push_back(k);
+  const Eigen::Index F = nb.model().num_faps();
+  std::vector<Prediction> batch;
+  for (const auto& [labels, members] : groups) {
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(members.size()), F);
+    for (std::size_t r = 0; r < members.size(); ++r) X.row(static_cast<Eigen::Index>(r)) = x[members[r]]->transpose();
+    try {
+      nb.ClassifyBatch(X, labels.first, labels.second, batch);
+    } catch (const InputError& e) {
+      for (std::size_t k : members) failed[k] = e.what();
+      continue;
+    }
+    for (std::size_t r = 0; r < members.size(); ++r) out[members[r]] = batch[r];
+  }
 }
 
 GaussianNaiveBayes::Gaussians GaussianNaiveBayes::ClassGaussians(Emotion e, Gender gender, Intensity intensity) const {

@@ -75,6 +75,12 @@ class GaussianNaiveBayes {
   // when the model has no cells at the requested intensity.
   Prediction Classify(const Eigen::VectorXd& x, Gender gender, Intensity intensity) const;
 
+  // Many samples at once (rows of X, one column per model FAP), all of one
+  // gender and intensity: the same results as Classify row by row, computed
+  // with matrix products. Rows with unavailable values (NaN) go through
+  // Classify. `out` is resized to X.rows().
+  void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const;
+
   const std::vector<Emotion>& classes() const { return classes_; }
   const Model& model() const { return model_; }
 
@@ -93,6 +99,9 @@ class GaussianNaiveBayes {
     Eigen::VectorXd log_norm_sum;             // per class, over every FAP used
     Eigen::MatrixXd used;                     // 1 where the FAP counts, 0 where ignored
     std::vector<bool> has_class;              // class has a cell at this intensity
+    // For batches: log-likelihoods = X.^2 * quad^T + X * lin^T + constant^T.
+    Eigen::MatrixXd quad, lin;  // classes x FAPs
+    Eigen::RowVectorXd constant;
   };
   const Table& TableFor(CellGender g, Intensity i) const;
   Table BuildTable(CellGender g, Intensity i) const;
@@ -108,6 +117,13 @@ class GaussianNaiveBayes {
   // log weight of each intensity in the mixture, per class row: [class][mild, strong]
   std::vector<std::array<double, 2>> log_intensity_weight_;
 };
+
+// Classifies samples of any genders and intensities: groups them by
+// (gender, intensity) and classifies each group with ClassifyBatch. x[k] has
+// one value per model FAP column. An InputError for a sample (the model
+// lacks its intensity) leaves out[k] unset and is recorded in failed[k].
+void ClassifyMany(const GaussianNaiveBayes& nb, const std::vector<const Eigen::VectorXd*>& x, const std::vector<Gender>& genders,
+                  const std::vector<Intensity>& intensities, std::vector<Prediction>& out, std::vector<std::string>& failed);
 
 // log(sum(exp(v))) shifted by the maximum; -inf for an empty or all -inf v.
 double LogSumExp(const Eigen::VectorXd& v);

@@ -23,16 +23,30 @@ void AddNote(std::vector<std::string>& notes, const std::string& note) {
 // Classifies rows [indices] with nb and records them.
 void ClassifyInto(const GaussianNaiveBayes& nb, const std::vector<FapRow>& rows, const std::vector<std::size_t>& indices, int repeat, int fold,
                   const ColumnSelection* columns, EvalResult& result, std::size_t& correct, std::size_t& total) {
-  for (std::size_t i : indices) {
-    const FapRow& row = rows[i];
-    Prediction p;
-    try {
-      p = nb.Classify(columns ? columns->Select(row.values) : row.values, row.gender, row.intensity);
-    } catch (const InputError& e) {
-      AddNote(result.notes, "some samples could not be classified (" + e.message() + "); they are left out");
+  std::vector<Eigen::VectorXd> selected;
+  if (columns) {
+    for (std::size_t i : indices) selected.push_back(columns->Select(rows[i].values));
+  }
+  std::vector<const Eigen::VectorXd*> x;
+  std::vector<Gender> genders;
+  std::vector<Intensity> intensities;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const FapRow& row = rows[indices[k]];
+    x.push_back(columns ? &selected[k] : &row.values);
+    genders.push_back(row.gender);
+    intensities.push_back(row.intensity);
+  }
+  std::vector<Prediction> predictions;
+  std::vector<std::string> failed;
+  ClassifyMany(nb, x, genders, intensities, predictions, failed);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (!failed[k].empty()) {
+      AddNote(result.notes, "some samples could not be classified (" + failed[k] + "); they are left out");
       continue;
     }
-    result.predictions.push_back({repeat, fold, i, p});
+    const Prediction& p = predictions[k];
+    const FapRow& row = rows[indices[k]];
+    result.predictions.push_back({repeat, fold, indices[k], p});
     result.confusion.Add(*row.emotion, p.emotion);
     correct += p.emotion == *row.emotion;
     ++total;
