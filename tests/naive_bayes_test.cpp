@@ -207,9 +207,11 @@ TEST(NaiveBayes, BatchClassificationEqualsOneByOne) {
         std::vector<Prediction> batch;
         nb.ClassifyBatch(X, g, i, batch);
         ASSERT_EQ(batch.size(), 200u);
+        const std::vector<Emotion> labels = nb.PredictBatch(X, g, i);
         for (Eigen::Index r = 0; r < X.rows(); ++r) {
           const Prediction one = nb.Classify(X.row(r).transpose(), g, i);
           EXPECT_EQ(batch[static_cast<std::size_t>(r)].emotion, one.emotion) << name << " row " << r;
+          EXPECT_EQ(labels[static_cast<std::size_t>(r)], one.emotion) << name << " row " << r;
           EXPECT_EQ(batch[static_cast<std::size_t>(r)].intensity, one.intensity) << name << " row " << r;
           for (int e = 0; e < kNumEmotions; ++e) {
             const double a = batch[static_cast<std::size_t>(r)].log_posterior[static_cast<std::size_t>(e)], b = one.log_posterior[static_cast<std::size_t>(e)];

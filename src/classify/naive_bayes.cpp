@@ -213,20 +213,17 @@ Prediction GaussianNaiveBayes::Classify(const Eigen::VectorXd& x, Gender gender,
   return p;
 }
 
-void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+Eigen::MatrixXd GaussianNaiveBayes::JointLogLikelihoods(const Eigen::MatrixXd& X, Gender gender, Intensity intensity,
+                                                         std::array<Eigen::MatrixXd, 2>* by_intensity) const {
   if (X.cols() != model_.num_faps()) {
-    throw std::invalid_argument("GaussianNaiveBayes::ClassifyBatch: expected " + std::to_string(model_.num_faps()) + " columns, got " +
-                                std::to_string(X.cols()));
+    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
   }
-  const Eigen::Index N = X.rows(), C = static_cast<Eigen::Index>(classes_.size());
-  out.resize(static_cast<std::size_t>(N));
-  if (N == 0) return;
+  const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
   const CellGender g = ToCellGender(gender);
   const Eigen::MatrixXd X2 = X.cwiseProduct(X);
   Eigen::RowVectorXd log_prior(C);
   for (Eigen::Index c = 0; c < C; ++c) log_prior[c] = log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])];
   // Per intensity the joint log-likelihood with the class's intensity weight; combined by log-sum-exp.
-  std::array<Eigen::MatrixXd, 2> by_intensity;
   Eigen::MatrixXd jll;
   bool first = true;
   for (Intensity i : kCellIntensities) {
@@ -246,14 +243,42 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
       jll = (safe + ((jll.array() - safe).exp() + (ll.array() - safe).exp()).log()).matrix();
       jll = m.isFinite().select(jll.array(), m).matrix();
     }
-    by_intensity[static_cast<std::size_t>(IntensityIndex(i))] = std::move(ll);
+    if (by_intensity) (*by_intensity)[static_cast<std::size_t>(IntensityIndex(i))] = std::move(ll);
   }
   if (first) TableFor(g, intensity);  // throws: the model has no cells at that intensity
   jll.rowwise() += log_prior;
+  return jll;
+}
+
+std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
+  const Eigen::MatrixXd jll = JointLogLikelihoods(X, gender, intensity, nullptr);
+  const Eigen::Array<bool, Eigen::Dynamic, 1> finite = X.array().isFinite().rowwise().all();
+  std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
+  for (Eigen::Index n = 0; n < X.rows(); ++n) {
+    if (!finite[n]) {
+      out[static_cast<std::size_t>(n)] = Classify(X.row(n).transpose(), gender, intensity).emotion;
+      continue;
+    }
+    Eigen::Index best = 0;
+    jll.row(n).maxCoeff(&best);
+    out[static_cast<std::size_t>(n)] = classes_[static_cast<std::size_t>(best)];
+  }
+  return out;
+}
+
+void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+  const Eigen::Index N = X.rows(), C = static_cast<Eigen::Index>(classes_.size());
+  out.resize(static_cast<std::size_t>(N));
+  if (N == 0) return;
+  std::array<Eigen::MatrixXd, 2> by_intensity;
+  const Eigen::MatrixXd jll = JointLogLikelihoods(X, gender, intensity, &by_intensity);
   const Eigen::VectorXd row_max = jll.rowwise().maxCoeff();
   const Eigen::VectorXd norm = row_max.array() + (jll.colwise() - row_max).array().exp().rowwise().sum().log();
+  const Eigen::MatrixXd log_post = jll.colwise() - norm;
+  const Eigen::MatrixXd post = log_post.array().exp().matrix();
+  const Eigen::Array<bool, Eigen::Dynamic, 1> finite = X.array().isFinite().rowwise().all();
   for (Eigen::Index n = 0; n < N; ++n) {
-    if (!X.row(n).allFinite()) {
+    if (!finite[n]) {
       out[static_cast<std::size_t>(n)] = Classify(X.row(n).transpose(), gender, intensity);
       continue;
     }
@@ -265,8 +290,8 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
     jll.row(n).maxCoeff(&best);
     for (Eigen::Index c = 0; c < C; ++c) {
       const auto e = static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)]);
-      p.log_posterior[e] = jll(n, c) - norm[n];
-      p.posterior[e] = std::exp(p.log_posterior[e]);
+      p.log_posterior[e] = log_post(n, c);
+      p.posterior[e] = post(n, c);
     }
     p.emotion = classes_[static_cast<std::size_t>(best)];
     if (intensity != Intensity::kUnknown) {

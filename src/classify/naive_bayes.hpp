@@ -81,6 +81,11 @@ class GaussianNaiveBayes {
   // Classify. `out` is resized to X.rows().
   void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const;
 
+  // Only the most probable emotion of each row (what scikit-learn's predict
+  // gives): the joint log-likelihoods and their arg-max, no normalisation.
+  // Rows with unavailable values go through Classify.
+  std::vector<Emotion> PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const;
+
   const std::vector<Emotion>& classes() const { return classes_; }
   const Model& model() const { return model_; }
 
@@ -107,6 +112,10 @@ class GaussianNaiveBayes {
   Table BuildTable(CellGender g, Intensity i) const;
   // Log-likelihood of x for every class; -inf for classes without cells.
   Eigen::VectorXd LogLikelihoods(const Table& t, const Eigen::VectorXd& x) const;
+  // Rows x classes joint log-likelihoods (with the priors) of a batch; per
+  // intensity, the weighted log-likelihoods in by_intensity (mild, strong).
+  Eigen::MatrixXd JointLogLikelihoods(const Eigen::MatrixXd& X, Gender gender, Intensity intensity,
+                                      std::array<Eigen::MatrixXd, 2>* by_intensity) const;
 
   Model model_;
   ClassifierOptions options_;

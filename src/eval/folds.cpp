@@ -61,7 +61,9 @@ FoldPlan StratifiedGroupFolds(const std::vector<std::string>& subjects, const st
   std::iota(order.begin(), order.end(), 0);
   Random rng(seed);
   for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.Below(i)]);  // Fisher-Yates
-  const auto size = [&](int s) { return std::accumulate(counts[static_cast<std::size_t>(s)].begin(), counts[static_cast<std::size_t>(s)].end(), 0); };
+  std::vector<int> sizes(static_cast<std::size_t>(n_subjects));
+  for (int s = 0; s < n_subjects; ++s) sizes[static_cast<std::size_t>(s)] = std::accumulate(counts[static_cast<std::size_t>(s)].begin(), counts[static_cast<std::size_t>(s)].end(), 0);
+  const auto size = [&](int s) { return sizes[static_cast<std::size_t>(s)]; };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size(a) > size(b); });
   std::vector<std::array<int, kNumEmotions>> in_fold(static_cast<std::size_t>(k));
   std::vector<int> fold_size(static_cast<std::size_t>(k), 0), fold_of_subject(static_cast<std::size_t>(n_subjects), 0);

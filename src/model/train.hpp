@@ -11,6 +11,8 @@
 // the fallback).
 #pragma once
 
+#include <map>
+
 #include <Eigen/Core>
 
 #include "model/model.hpp"
@@ -19,7 +21,7 @@ namespace fapbayes {
 
 class Trainer {
  public:
-  explicit Trainer(std::vector<int> faps) : model_(std::move(faps)) {}
+  explicit Trainer(std::vector<int> faps) : faps_(std::move(faps)) {}
   // values: one per FAP column (NaN = unavailable). Returns false (and adds
   // nothing) when the sample has no emotion or no intensity.
   bool Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values);
@@ -27,7 +29,16 @@ class Trainer {
   Model Finish(Provenance provenance) const;
 
  private:
-  Model model_;
+  // Per cell and FAP: count, and the sums of (x - shift) and (x - shift)^2
+  // about a shift (the first value seen), which keeps the sums exact enough
+  // (no cancellation) and needs no division per sample.
+  struct Sums {
+    Eigen::ArrayXd n, shift, s1, s2;
+  };
+  Sums& SumsFor(const CellKey& key);
+  std::vector<int> faps_;
+  std::map<CellKey, Sums> sums_;
+  std::map<std::pair<Emotion, Intensity>, double> counts_;
   std::size_t added_ = 0;
 };
 

@@ -2,3 +2,11 @@
 add_executable(detect_bench detect_bench.cpp)
 target_link_libraries(detect_bench PRIVATE fapbayes_detect fapbayes_warnings dlib::dlib)
 target_compile_definitions(detect_bench PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+find_package(benchmark REQUIRED)
+add_executable(pipeline_bench pipeline_bench.cpp)
+target_link_libraries(pipeline_bench PRIVATE fapbayes_lib fapbayes_warnings benchmark::benchmark)
+target_compile_definitions(pipeline_bench PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(fapcsv_bench fapcsv_bench.cpp)
+target_link_libraries(fapcsv_bench PRIVATE fapbayes_lib fapbayes_warnings)

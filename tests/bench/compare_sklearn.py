@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""fapbayes against scikit-learn's GaussianNB, in one run, on the same data.
+
+usage: tests/bench/compare_sklearn.py [BUILD_DIR]   (default: build)
+
+1. `fapbayes synth --format fapcsv` writes 100,000 labelled FAP rows (33 FAPs,
+   6 classes) drawn from the shipped CK+ model.
+2. In-process: fapbayes (tests/bench/fapcsv_bench) and GaussianNB fit and
+   predict on that matrix, best of 5; 10-fold CV of the first 10,000 rows.
+3. Whole-process: `fapbayes train` + `fapbayes classify` on the CSV, against
+   a python3 process that reads the CSV, fits and predicts.
+4. Files to emotions: 20,000 CK+ text pairs from `fapbayes synth`, read,
+   measured, classified and written as CSV by `fapbayes classify` (second
+   run, warm page cache); and its peak memory for 2,000 and 20,000 pairs.
+Every figure is printed with the ratio that matters (machines are noisy;
+only ratios within one run mean anything).
+"""
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from sklearn.model_selection import GroupKFold, cross_val_predict
+from sklearn.naive_bayes import GaussianNB
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BUILD = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build"))
+FAPBAYES = os.path.join(BUILD, "fapbayes")
+MODEL = os.path.join(ROOT, "models", "ckplus-strong.json")
+
+
+def run(args, **kw):
+    t0 = time.perf_counter()
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, **kw)
+    return time.perf_counter() - t0
+
+
+def peak_rss_mb(args):
+    """Peak resident memory of a child process (MiB)."""
+    pid = os.fork()
+    if pid == 0:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
+        os.execv(args[0], args)
+    _, status, usage = os.wait4(pid, 0)
+    assert os.WEXITSTATUS(status) == 0, args
+    return usage.ru_maxrss / 1024.0
+
+
+def best(n, f):
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def read_table(path):
+    import csv
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        cols = [i for i, c in enumerate(header) if c.startswith("f")]
+        ys, groups, xs = [], [], []
+        for r in reader:
+            ys.append(r[2])
+            groups.append(r[1])
+            xs.append([float(r[i]) for i in cols])
+    return np.array(xs), np.array(ys), np.array(groups)
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="fapbayes_compare_")
+    data = os.path.join(tmp, "d100k")
+    run([FAPBAYES, "synth", "--model", MODEL, "--format", "fapcsv", "--per-class", "16667", "--subjects", "500", "--out", data, "--seed", "3"])
+    csv_path = os.path.join(data, "faps.csv")
+
+    # In-process.
+    ours = json.loads(subprocess.run([os.path.join(BUILD, "tests", "bench", "fapcsv_bench"), csv_path], check=True, capture_output=True, text=True).stdout)
+    x, y, groups = read_table(csv_path)
+    model = GaussianNB()
+    fit = best(5, lambda: model.fit(x, y))
+    predict = best(5, lambda: model.predict(x))
+    proba = best(5, lambda: model.predict_log_proba(x))
+    x10, y10, g10 = x[:10000], y[:10000], groups[:10000]
+    cv = best(5, lambda: cross_val_predict(GaussianNB(), x10, y10, groups=g10, cv=GroupKFold(10)))
+    n = ours["samples"]
+    print(f"data: {n} samples x {ours['faps']} FAPs, 6 classes (fapbayes synth from the CK+ model)")
+    print("\nin-process (best of 5)              fapbayes      scikit-learn   ratio (sklearn / fapbayes)")
+    print(f"  train / fit                      {ours['train_s']*1e3:9.2f} ms  {fit*1e3:12.2f} ms   {fit/ours['train_s']:8.1f}x")
+    print(f"  predict (labels)                 {ours['predict_s']*1e3:9.2f} ms  {predict*1e3:12.2f} ms   {predict/ours['predict_s']:8.1f}x")
+    print(f"    samples per second             {n/ours['predict_s']/1e6:9.2f} M   {n/predict/1e6:12.2f} M")
+    print(f"  posteriors / predict_log_proba   {ours['classify_s']*1e3:9.2f} ms  {proba*1e3:12.2f} ms   {proba/ours['classify_s']:8.1f}x")
+    print(f"  10-fold CV of 10,000 samples     {ours['cv10_s']*1e3:9.2f} ms  {cv*1e3:12.2f} ms   {cv/ours['cv10_s']:8.1f}x")
+
+    # Whole-process.
+    model_path = os.path.join(tmp, "m.json")
+    ours_whole = run([FAPBAYES, "train", csv_path, "-o", model_path]) + run(
+        [FAPBAYES, "classify", csv_path, "--model", model_path, "--variance", "ml", "--priors", "trained", "-o", os.path.join(tmp, "p.csv")])
+    script = ("import sys,csv,numpy as np\nfrom sklearn.naive_bayes import GaussianNB\n"
+              "r=list(csv.reader(open(sys.argv[1])));h=r[0];c=[i for i,n in enumerate(h) if n.startswith('f')]\n"
+              "x=np.array([[float(v[i]) for i in c] for v in r[1:]]);y=np.array([v[2] for v in r[1:]])\n"
+              "p=GaussianNB().fit(x,y).predict_proba(x);np.savetxt(sys.argv[2],p,delimiter=',')\n")
+    theirs_whole = run([sys.executable, "-c", script, csv_path, os.path.join(tmp, "sk.csv")])
+    print("\nwhole process (train + classify the CSV, write predictions)")
+    print(f"  fapbayes {ours_whole:.2f} s, python3 + scikit-learn {theirs_whole:.2f} s, ratio {theirs_whole/ours_whole:.1f}x")
+
+    # Files to emotions, and memory against the number of samples.
+    pairs = os.path.join(tmp, "pairs")
+    run([FAPBAYES, "synth", "--model", MODEL, "--format", "ckplus", "--per-class", "3334", "--subjects", "200", "--pose", "--noise", "1", "--out", pairs])
+    manifest = os.path.join(pairs, "synthetic-manifest.csv")
+    with open(manifest) as f:
+        lines = f.readlines()
+    small = os.path.join(pairs, "small-manifest.csv")
+    with open(small, "w") as f:
+        f.writelines(lines[:2001])
+    out = os.path.join(tmp, "pred.csv")
+    classify = [FAPBAYES, "classify", manifest, "-o", out]
+    run(classify)  # warm the page cache
+    t = run(classify)
+    count = len(lines) - 1
+    print(f"\nfiles to emotions: {count} CK+ text pairs read, measured, classified, written: {t:.2f} s, {count/t:.0f} pairs/s (target 20,000)")
+    rss_small = peak_rss_mb([FAPBAYES, "classify", small, "-o", out])
+    rss_large = peak_rss_mb(classify)
+    rss_extract_small = peak_rss_mb([FAPBAYES, "extract", small, "-o", out])
+    rss_extract_large = peak_rss_mb([FAPBAYES, "extract", manifest, "-o", out])
+    print(f"peak memory, 2,000 -> {count} pairs: classify {rss_small:.1f} -> {rss_large:.1f} MiB (x{rss_large/rss_small:.2f}), "
+          f"extract {rss_extract_small:.1f} -> {rss_extract_large:.1f} MiB (x{rss_extract_large/rss_extract_small:.2f}) for x{count/2000:.0f} the samples")
+
+
+if __name__ == "__main__":
+    main()
