@@ -36,14 +36,10 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   options.add_options()
       ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model (default: the shipped CK+ model)")
       ("format", po::value<std::string>(), "table (default on a terminal), csv (default otherwise) or jsonl")
-      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
-      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data")
-      ("strict", "stop at the first bad sample");
+      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout");
   AddClassifierOptions(options);
-  po::positional_options_description positional;
-  positional.add("dataset", 1);
   po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
+  if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
                 "       fapbayes classify --neutral A --expressive B [--model M]\n\n"
                 "Classifies each sample as one of the six emotions with the Gaussian naive-Bayes classifier and writes\n"

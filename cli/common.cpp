@@ -25,6 +25,12 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
   return false;
 }
 
+bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage) {
+  po::positional_options_description positional;
+  positional.add("dataset", 1);
+  return ParseArgs(args, options, positional, vm, out, usage);
+}
+
 Progress::Progress(std::ostream& err, std::string label)
     : err_(err), label_(std::move(label)), enabled_(&err == &std::cerr && ::isatty(2) == 1), last_(std::chrono::steady_clock::now()) {}
 
@@ -115,7 +121,9 @@ void AddDatasetOptions(po::options_description& options) {
       ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
       ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
       ("intensity", po::value<std::string>()->default_value(""), "mild or strong: of the pair, or of every sample (replaces the dataset's labels)")
-      ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)");
+      ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")
+      ("strict", "stop at the first bad sample");
 }
 
 namespace {

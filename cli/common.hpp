@@ -52,7 +52,11 @@ void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const
 // Today's date (UTC), ISO 8601, for provenance.
 std::string Today();
 
+// ParseArgs with the dataset as the positional argument.
+bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage);
+
 // Dataset (positional) or a pair (--neutral/--expressive with optional labels).
+// Also --measurement (for landmark data) and --strict.
 void AddDatasetOptions(po::options_description& options);
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // The rows to work on: the pair, the dataset or the FAP table named in vm,

@@ -57,16 +57,12 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       ("subjects", po::value<int>()->default_value(20), "with --synthetic: synthetic subjects")
       ("noise", po::value<double>()->default_value(0.0), "with --synthetic: landmark noise (pixels)")
       ("pose", "with --synthetic: a random head pose per frame")
-      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data")
       ("json", po::value<std::string>(), "write the report and every prediction as JSON")
       ("csv", po::value<std::string>(), "write the report's numbers and every prediction as CSV")
-      ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG)")
-      ("strict", "stop at the first bad sample");
+      ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG)");
   AddClassifierOptions(options);
-  po::positional_options_description positional;
-  positional.add("dataset", 1);
   po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
+  if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes evaluate DATASET|FAPS.csv [--folds K | --loso] [--repeats R --seed S] [--json F] [--csv F] [--plot F.png]\n"
                 "       fapbayes evaluate DATASET --model M --no-train\n"
                 "       fapbayes evaluate --synthetic MODEL [--per-class N --subjects S]\n\n"

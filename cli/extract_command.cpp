@@ -11,13 +11,9 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   AddDatasetOptions(options);
   options.add_options()
       ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
-      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
-      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "ckplus-reference (default), no-rigid or raw")
-      ("strict", "stop at the first bad sample");
-  po::positional_options_description positional;
-  positional.add("dataset", 1);
+      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl");
   po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
+  if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes extract DATASET [-o FILE] [--format csv|jsonl]\n"
                 "       fapbayes extract --neutral A --expressive B [labels]\n\n"
                 "Reads neutral/expressive landmark pairs (CK+ tree, manifest, or one pair; landmark files in CK+ txt, .pts,\n"

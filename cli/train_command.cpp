@@ -13,14 +13,10 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   AddDatasetOptions(options);
   options.add_options()
       ("output,o", po::value<std::string>(), "the model file to write (JSON)")
-      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement for landmark data (recorded in the model)")
       ("source", po::value<std::string>(), "provenance: what the data is (default: the input's name)")
-      ("notes", po::value<std::string>()->default_value(""), "provenance notes")
-      ("strict", "stop at the first bad sample");
-  po::positional_options_description positional;
-  positional.add("dataset", 1);
+      ("notes", po::value<std::string>()->default_value(""), "provenance notes");
   po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
+  if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes train DATASET|FAPS.csv -o MODEL.json\n\n"
                 "Measures (or reads) the FAPs of labelled samples and writes a model with one cell per emotion x gender x\n"
                 "intensity present, plus mixt cells pooling every gender. Samples without an emotion or an intensity\n"
