@@ -250,7 +250,21 @@ Eigen::MatrixXd GaussianNaiveBayes::JointLogLikelihoods(const Eigen::MatrixXd& X
   return jll;
 }
 
+namespace {
+// Batches are processed in blocks of rows that stay in the cache.
+constexpr Eigen::Index kBlockRows = 4096;
+}  // namespace
+
 std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
+  if (X.rows() > kBlockRows) {
+    std::vector<Emotion> out;
+    out.reserve(static_cast<std::size_t>(X.rows()));
+    for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
+      const auto part = PredictBatch(X.middleRows(r0, std::min(kBlockRows, X.rows() - r0)), gender, intensity);
+      out.insert(out.end(), part.begin(), part.end());
+    }
+    return out;
+  }
   const Eigen::MatrixXd jll = JointLogLikelihoods(X, gender, intensity, nullptr);
   const Eigen::Array<bool, Eigen::Dynamic, 1> finite = X.array().isFinite().rowwise().all();
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
@@ -267,6 +281,15 @@ std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, 
 }
 
 void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+  if (X.rows() > kBlockRows) {
+    out.resize(static_cast<std::size_t>(X.rows()));
+    std::vector<Prediction> part;
+    for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
+      ClassifyBatch(X.middleRows(r0, std::min(kBlockRows, X.rows() - r0)), gender, intensity, part);
+      std::copy(part.begin(), part.end(), out.begin() + r0);
+    }
+    return;
+  }
   const Eigen::Index N = X.rows(), C = static_cast<Eigen::Index>(classes_.size());
   out.resize(static_cast<std::size_t>(N));
   if (N == 0) return;

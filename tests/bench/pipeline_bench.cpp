@@ -89,6 +89,7 @@ void BM_ClassifyBatch(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations() * X.rows());
+  state.SetComplexityN(X.rows());
 }
 BENCHMARK(BM_ClassifyBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
