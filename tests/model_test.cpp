@@ -251,3 +251,21 @@ TEST(Model, VariationRangesFollowEquations1And2) {
 
 }  // namespace
 }  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// Found by fuzz_model: a number too large for a double ("15e463") made
+// nlohmann-json throw out_of_range, which escaped as a crash.
+TEST(Model, FuzzRegressionNumberOverflowIsAnInputError) {
+  const std::string path = std::string(FAPBAYES_SOURCE_DIR) + "/tests/fuzz/regressions/model-number-overflow.json";
+  test::ExpectInputError([&] { ReadModel(path); }, {path, "finite numbers", "number overflow"});
+  test::ExpectInputError([] { ParseModel("{\"version\": 1e999}", "m.json"); }, {"m.json", "number overflow"});
+  // A provenance with invalid UTF-8 is written (replaced), not thrown on.
+  Model m(std::vector<int>{3});
+  m.provenance.source = "bad \xff utf-8";
+  EXPECT_NE(FormatModel(m).find("bad"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fapbayes

@@ -140,7 +140,7 @@ std::string FormatJsonReport(const EvalReport& r, const EvalResult& result, cons
                            {"intensity", Name(p.prediction.intensity)}, {"posterior", posterior}});
   }
   j["predictions"] = predictions;
-  return j.dump(1) + "\n";
+  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 std::string FormatCsvReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {

@@ -27,7 +27,7 @@ std::string FormatModel(const Model& model) {
                            {"created", model.provenance.created},
                            {"measurement", model.provenance.measurement},
                            {"notes", model.provenance.notes}};
-  out += "  \"provenance\": " + provenance.dump() + ",\n";
+  out += "  \"provenance\": " + provenance.dump(-1, ' ', false, json::error_handler_t::replace) + ",\n";
   json faps = json::array();
   for (int f : model.faps()) faps.push_back(FapColumnName(f));
   out += "  \"faps\": " + faps.dump() + ",\n";
@@ -106,6 +106,10 @@ Model ParseModel(const std::string& text, const std::string& where) {
     std::string what = e.what();
     const auto pos = what.find("parse error");
     throw InputError(where, LineOfByte(text, e.byte), "expected a JSON model file (truncated or malformed?): " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number too large for a double ("15e463")
+    const std::string what = e.what();
+    const auto pos = what.find("] ");
+    throw InputError(where, "expected a JSON model file with finite numbers: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   const Checker check(where);
   if (!doc.is_object()) check.Fail("(top level)", "expected a JSON object");
