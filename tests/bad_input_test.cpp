@@ -65,7 +65,7 @@ TEST(BadInputCorpus, Manifests) {
   const std::vector<Case> cases = {
       {"missing columns", {"extract", m + "missing-columns.csv", "-o", "OUT"}, 1, {"missing-columns.csv:1: expected manifest columns", "missing: intensity, gender, expressive"}},
       {"unknown label", {"extract", m + "unknown-label.csv", "--strict", "-o", "OUT"}, 1, {"unknown-label.csv:2: expected an emotion", "\"rage\""}},
-      {"missing file", {"extract", m + "missing-file.csv", "--strict", "-o", "OUT"}, 1, {"missing-file.csv:2: expected an existing expressive file", "no-such-file.txt"}},
+      {"missing file", {"extract", m + "missing-file.csv", "--strict", "-o", "OUT"}, 1, {"no-such-file.txt: no such file (sample no-such-file, listed at", "missing-file.csv:2)"}},
       {"degenerate", {"extract", m + "degenerate.csv", "--strict", "-o", "OUT"}, 1, {"closed-eyes.txt: sample", "degenerate neutral face"}},
       {"no such manifest", {"classify", m + "none.csv", "-o", "OUT"}, 1, {"none.csv: no such file or directory"}},
   };

@@ -108,17 +108,24 @@ TEST(Dataset, ManifestErrorsNameTheLineAndTheReaderGoesOn) {
   auto reader = DatasetReader::Open(dir / "m.csv");
   std::vector<std::string> errors;
   const auto refs = ReadAllRefs(*reader, &errors);
-  ASSERT_EQ(refs.size(), 1u);
-  EXPECT_EQ(refs[0].subject, "s6");
-  ASSERT_EQ(errors.size(), 5u);
+  ASSERT_EQ(refs.size(), 2u);  // s2 lists a missing file: found when it is loaded
+  EXPECT_EQ(refs[0].subject, "s2");
+  EXPECT_EQ(refs[1].subject, "s6");
+  ASSERT_EQ(errors.size(), 4u);
   const std::string m = dir / "m.csv";
   EXPECT_NE(errors[0].find(m + ":2: expected an emotion"), std::string::npos) << errors[0];
   EXPECT_NE(errors[0].find("\"rage\""), std::string::npos);
-  EXPECT_NE(errors[1].find(m + ":3: expected an existing expressive file"), std::string::npos) << errors[1];
-  EXPECT_NE(errors[1].find("missing.txt"), std::string::npos);
-  EXPECT_NE(errors[2].find(m + ":4: expected an intensity"), std::string::npos) << errors[2];
-  EXPECT_NE(errors[3].find(m + ":5: expected a gender"), std::string::npos) << errors[3];
-  EXPECT_NE(errors[4].find(m + ":6: expected 6 fields"), std::string::npos) << errors[4];
+  EXPECT_NE(errors[1].find(m + ":4: expected an intensity"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find(m + ":5: expected a gender"), std::string::npos) << errors[2];
+  EXPECT_NE(errors[3].find(m + ":6: expected 6 fields"), std::string::npos) << errors[3];
+  // The missing file is named with the manifest line that lists it.
+  std::vector<std::string> load_errors;
+  BatchOptions o;
+  o.on_error = [&](const InputError& e) { load_errors.push_back(e.what()); };
+  auto again = DatasetReader::Open(m);
+  ForEachSample(*again, o, [](const Sample&) {});
+  ASSERT_EQ(load_errors.size(), 5u);
+  EXPECT_NE(load_errors[1].find(dir / "missing.txt: no such file (sample missing, listed at " + m + ":3)"), std::string::npos) << load_errors[1];
 }
 
 TEST(Dataset, ManifestWithMissingColumnsIsRejected) {

@@ -1,5 +1,9 @@
 #include "core/text.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -94,32 +98,43 @@ std::string ToLower(std::string_view s) {
 }
 
 std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path, "no such file");
-  if (fs::is_directory(status)) throw InputError(path, "expected a file, found a directory");
+  // open + fstat + read + close: the fewest system calls, since CK+ trees
+  // are many small files.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT || errno == ENOTDIR) throw InputError(path, "no such file");
+    throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(path, std::string("cannot read: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "expected a file, found a directory");
   const auto too_large = [&] {
     return InputError(path, "file is larger than " + std::to_string(max_bytes >> 20) + " MiB; expected a small text file");
   };
-  const bool regular = fs::is_regular_file(status);
-  const std::uintmax_t size = regular ? fs::file_size(path, ec) : 0;
-  if (regular && !ec && size > max_bytes) throw too_large();  // refused before reading a byte
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  if (S_ISREG(st.st_mode) && static_cast<std::uintmax_t>(st.st_size) > max_bytes) throw too_large();  // refused before reading a byte
   std::string text;
-  if (regular && !ec) {
-    text.resize(static_cast<std::size_t>(size));
-    in.read(text.data(), static_cast<std::streamsize>(size));
-    text.resize(static_cast<std::size_t>(in.gcount()));
+  text.resize(S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) + 1 : 16384);
+  std::size_t used = 0;
+  const bool sized = S_ISREG(st.st_mode);
+  while (!(sized && used == static_cast<std::size_t>(st.st_size))) {  // a regular file: exactly its size, no extra read for EOF
+    if (used == text.size()) {
+      if (text.size() > max_bytes) throw too_large();
+      text.resize(std::min(text.size() * 2, max_bytes + 1));
+    }
+    const ssize_t got = ::read(fd, text.data() + used, text.size() - used);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, std::string("read error: ") + std::strerror(errno));
+    }
+    if (got == 0) break;
+    used += static_cast<std::size_t>(got);
+    if (used > max_bytes) throw too_large();
   }
-  // Pipes and files that grew: read on, in bounded chunks.
-  char chunk[16384];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    if (text.size() + static_cast<std::size_t>(in.gcount()) > max_bytes) throw too_large();
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  }
-  if (in.bad()) throw InputError(path, "read error");
+  text.resize(used);
   if (Trim(text).empty()) throw InputError(path, "empty file");
   const auto nul = text.find('\0');
   if (nul != std::string::npos) {

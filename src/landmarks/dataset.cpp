@@ -159,13 +159,9 @@ class ManifestReader : public DatasetReader {
   std::string Resolve(const std::string& relative, const char* column, const Location& at) const {
     if (relative.empty()) Fail(at, std::string("expected a landmark file in column ") + column + ", found an empty field");
     const fs::path p = fs::path(relative).is_absolute() ? fs::path(relative) : base_ / relative;
-    std::string file = p.string();
-    const auto hash = file.rfind('#');
-    const std::string on_disk = hash != std::string::npos && hash + 1 < file.size() && file.find_first_not_of("0123456789", hash + 1) == std::string::npos
-                                    ? file.substr(0, hash) : file;
-    std::error_code ec;
-    if (!fs::is_regular_file(on_disk, ec)) Fail(at, std::string("expected an existing ") + column + " file, found no file " + Quote(on_disk, 200));
-    return file;
+    // Existence is checked when the sample is loaded (one system call less
+    // per file); the error then names the file and this manifest line.
+    return p.string();
   }
 
   std::string path_;
@@ -215,7 +211,14 @@ BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, c
   SampleRef ref;
   BatchSummary summary = RunBatch(options, [&] {
     if (!reader.Next(ref)) return false;
-    fn(LoadSample(ref));
+    std::optional<Sample> sample;
+    try {
+      sample = LoadSample(ref);
+    } catch (const InputError& e) {
+      if (ref.origin.empty() || ref.origin == "command line") throw;
+      throw InputError(e.where(), e.line(), e.message() + " (sample " + ref.id + ", listed at " + ref.origin + ")");
+    }
+    fn(*sample);
     return true;
   });
   summary.skipped = static_cast<std::size_t>(reader.skipped());

@@ -91,7 +91,8 @@ struct BatchSummary {
 // failed item and the batch goes on (unless strict).
 BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step);
 // Calls fn for every sample that loads; an InputError thrown by the reader,
-// by loading or by fn counts as a failed sample.
+// by loading or by fn counts as a failed sample. A file that cannot be read
+// is named with the place that listed it ("... (sample S1, listed at m.csv:3)").
 BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);
 
 // True when `path` names a manifest (a file) rather than a directory.
