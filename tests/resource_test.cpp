@@ -12,16 +12,10 @@
 namespace fapbayes {
 namespace {
 
-using test::RunBinary;
 using test::TempDir;
 
 const std::string kGood = std::string(FAPBAYES_SOURCE_DIR) + "/tests/bad-inputs/landmarks/";
-const std::string kLimit = "ulimit -v 1500000; ";  // KiB of address space
 
-std::string Bin() { return std::string(FAPBAYES_BINARY); }
-
-// Runs the binary with the address-space limit through the shell.
-test::CliResult Limited(const std::string& args) { return test::RunShell(kLimit + Bin() + " " + args); }
 
 void WriteDigits(const std::string& path, std::size_t bytes) {
   std::ofstream out(path, std::ios::binary);
@@ -48,6 +42,9 @@ TEST(ResourceBounds, ATenMegabyteLineIsAnErrorNamingItsLine) {
 }
 
 #ifndef FAPBAYES_SANITIZED
+// Runs the binary under a 1.5 GB address-space limit (KiB) through the shell.
+test::CliResult Limited(const std::string& args) { return test::RunShell("ulimit -v 1500000; " + std::string(FAPBAYES_BINARY) + " " + args); }
+
 TEST(ResourceBounds, AGigabyteOfDigitsIsRefusedWithBoundedMemory) {
   TempDir dir;
   WriteDigits(dir / "digits", std::size_t{1} << 30);
