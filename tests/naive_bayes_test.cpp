@@ -191,22 +191,50 @@ TEST(NaiveBayes, SaveLoadGivesIdenticalPredictions) {
   EXPECT_GT(right, 300);  // the classes are separable enough to learn
 }
 
+// A model of four emotions only, with mild cells for two of them and a FAP
+// that only one class has: the batch kernel's unused class slots, the
+// background density and the intensity mixture.
+Model PartialModel() {
+  Model m(std::vector<int>(Table1Faps().begin(), Table1Faps().begin() + 7));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-200, 200), sd(20, 90);
+  const Emotion emotions[] = {Emotion::kDisgust, Emotion::kJoy, Emotion::kSadness, Emotion::kSurprise};
+  for (Emotion e : emotions) {
+    for (Intensity i : {Intensity::kMild, Intensity::kStrong}) {
+      if (i == Intensity::kMild && (e == Emotion::kJoy || e == Emotion::kSadness)) continue;
+      for (int f = 0; f < 7; ++f) {
+        if (f == 6 && e != Emotion::kJoy) continue;
+        m.SetStats({e, CellGender::kMixt, i}, f, FapStats::FromMeanSd(0, u(rng), sd(rng)));
+      }
+    }
+  }
+  return m;
+}
+
 TEST(NaiveBayes, BatchClassificationEqualsOneByOne) {
   std::mt19937_64 rng(12);
   std::normal_distribution<double> d(0, 150);
-  for (const std::string name : {"ckplus-strong", "paper-table2"}) {
-    const Model m = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/" + name + ".json");
+  for (const std::string name : {"ckplus-strong", "paper-table2", "partial"}) {
+    const Model m = name == "partial" ? PartialModel() : ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/" + name + ".json");
     const GaussianNaiveBayes nb(m, {});
-    Eigen::MatrixXd X(200, m.num_faps());
+    // More rows than a tile of the batch kernel holds, and not a multiple of its lanes.
+    Eigen::MatrixXd X(2203, m.num_faps());
     for (Eigen::Index r = 0; r < X.rows(); ++r) {
       for (Eigen::Index c = 0; c < X.cols(); ++c) X(r, c) = d(rng);
     }
-    X(7, 3) = NAN;  // a row with an unavailable value goes through Classify
+    // Rows with unavailable values go through Classify: at the start, the
+    // middle and among the last rows (the padded tail of the kernel).
+    X(7, 3) = NAN;
+    X(1500, 0) = NAN;
+    X(2201, 2) = NAN;
+    X(2202, 1) = NAN;
+    X(900, 4) = 1e150;  // squares near the largest double: differences of huge log-likelihoods
     for (Gender g : {Gender::kUnknown, Gender::kFemale}) {
-      for (Intensity i : {Intensity::kUnknown, Intensity::kStrong}) {
+      for (Intensity i : {Intensity::kUnknown, Intensity::kStrong, Intensity::kMild}) {
+        if (i == Intensity::kMild && !m.HasIntensity(i)) continue;
         std::vector<Prediction> batch;
         nb.ClassifyBatch(X, g, i, batch);
-        ASSERT_EQ(batch.size(), 200u);
+        ASSERT_EQ(batch.size(), static_cast<std::size_t>(X.rows()));
         const std::vector<Emotion> labels = nb.PredictBatch(X, g, i);
         for (Eigen::Index r = 0; r < X.rows(); ++r) {
           const Prediction one = nb.Classify(X.row(r).transpose(), g, i);

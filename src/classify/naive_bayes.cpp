@@ -16,7 +16,58 @@ const double kLog2Pi = std::log(2.0 * M_PI);
 int IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
 
 bool Usable(const std::optional<FapStats>& s) { return s && (s->n >= 2 || s->n == 0); }
+
+// Batch scoring: class slots of the kernel (a model has at most six classes).
+constexpr Eigen::Index kMaxClasses = kNumEmotions;
+// Rows scored together: eight doubles, two AVX registers, per class slot.
+constexpr Eigen::Index kLanes = 8;
+// Rows per tile: the tile's share of X (rows x FAPs doubles) stays near 128 KiB.
+Eigen::Index TileRows(Eigen::Index faps) { return std::max<Eigen::Index>(kLanes, 16384 / std::max<Eigen::Index>(faps, 1) / kLanes * kLanes); }
+
+inline double MulAdd(double a, double b, double c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);  // one instruction where the CPU has FMA
+#else
+  return a * b + c;  // std::fma would be a slow library call
+#endif
+}
+
+// acc[c][n] += sum_f x_nf * (lin_cf + x_nf * quad_cf) for kLanes rows of a
+// column-major block x (leading dimension ld, F columns); bad[n] turns NaN
+// when a value of row n is NaN or infinite (x * 0 is NaN exactly then).
+void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* coef, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
+  for (Eigen::Index f = 0; f < F; ++f, x += ld, coef += 2 * kMaxClasses) {
+    double xv[kLanes];
+    for (Eigen::Index n = 0; n < kLanes; ++n) xv[n] = x[n];
+    for (Eigen::Index n = 0; n < kLanes; ++n) bad[n] += xv[n] * 0.0;
+    for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+      const double q = coef[c], l = coef[kMaxClasses + c];
+      for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] = MulAdd(xv[n], MulAdd(xv[n], q, l), acc[c][n]);
+    }
+  }
+}
+
+double LogAddExp(double a, double b) {
+  const double m = std::max(a, b);
+  return std::isfinite(m) ? m + std::log(std::exp(a - m) + std::exp(b - m)) : m;
+}
 }  // namespace
+
+// Scores of one tile of rows: per class slot c and row n, at [c * capacity + n].
+struct GaussianNaiveBayes::Tile {
+  explicit Tile(Eigen::Index faps) : capacity(TileRows(faps)), pad(static_cast<std::size_t>(faps * kLanes)) {
+    jll.resize(static_cast<std::size_t>(kMaxClasses * capacity));
+    for (auto& b : by_intensity) b.resize(jll.size());
+    bad.resize(static_cast<std::size_t>(capacity));
+  }
+  double& at(std::vector<double>& v, Eigen::Index c, Eigen::Index n) const { return v[static_cast<std::size_t>(c * capacity + n)]; }
+  Eigen::Index capacity, rows = 0;
+  std::vector<double> jll;                         // with the priors
+  std::array<std::vector<double>, 2> by_intensity; // (mild, strong), weighted, without the priors
+  std::array<bool, 2> scored{};                    // which intensities by_intensity holds
+  std::vector<double> bad;                         // NaN for rows with a non-finite value
+  std::vector<double> pad;                         // the last rows, copied and padded to kLanes
+};
 
 double LogSumExp(const Eigen::VectorXd& v) {
   if (v.size() == 0) return kNegInf;
@@ -126,11 +177,19 @@ GaussianNaiveBayes::Table GaussianNaiveBayes::BuildTable(CellGender g, Intensity
   t.inv_var = var.cwiseInverse();
   t.log_norm = (-0.5 * (var.array().log() + kLog2Pi)).matrix().cwiseProduct(t.used);
   t.log_norm_sum = t.log_norm.rowwise().sum();
-  t.quad = -0.5 * t.inv_var.cwiseProduct(t.used);
-  t.lin = t.mean.cwiseProduct(t.inv_var).cwiseProduct(t.used);
-  t.constant = (t.log_norm_sum - 0.5 * t.mean.cwiseProduct(t.mean).cwiseProduct(t.inv_var).cwiseProduct(t.used).rowwise().sum()).transpose();
+  t.coef.assign(static_cast<std::size_t>(F) * 2 * kMaxClasses, 0.0);
+  t.constant.fill(kNegInf);
   for (int c = 0; c < C; ++c) {
-    if (!t.has_class[static_cast<std::size_t>(c)]) t.constant[c] = kNegInf;
+    if (!t.has_class[static_cast<std::size_t>(c)]) continue;
+    double constant = t.log_norm_sum[c];
+    for (int f = 0; f < F; ++f) {
+      if (t.used(c, f) == 0.0) continue;
+      const std::size_t at = static_cast<std::size_t>(f) * 2 * kMaxClasses + static_cast<std::size_t>(c);
+      t.coef[at] = -0.5 * t.inv_var(c, f);
+      t.coef[at + kMaxClasses] = t.mean(c, f) * t.inv_var(c, f);
+      constant -= 0.5 * t.mean(c, f) * t.mean(c, f) * t.inv_var(c, f);
+    }
+    t.constant[static_cast<std::size_t>(c)] = constant;
   }
   return t;
 }
@@ -213,116 +272,121 @@ Prediction GaussianNaiveBayes::Classify(const Eigen::VectorXd& x, Gender gender,
   return p;
 }
 
-Eigen::MatrixXd GaussianNaiveBayes::JointLogLikelihoods(const Eigen::MatrixXd& X, Gender gender, Intensity intensity,
-                                                         std::array<Eigen::MatrixXd, 2>* by_intensity) const {
-  if (X.cols() != model_.num_faps()) {
-    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
-  }
-  const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
+void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const {
+  const Eigen::Index C = static_cast<Eigen::Index>(classes_.size()), F = X.cols();
   const CellGender g = ToCellGender(gender);
-  const Eigen::MatrixXd X2 = X.cwiseProduct(X);
-  Eigen::RowVectorXd log_prior(C);
-  for (Eigen::Index c = 0; c < C; ++c) log_prior[c] = log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])];
-  // Per intensity the joint log-likelihood with the class's intensity weight; combined by log-sum-exp.
-  Eigen::MatrixXd jll;
+  tile.rows = std::min(tile.capacity, X.rows() - r0);
+  tile.scored = {false, false};
   bool first = true;
   for (Intensity i : kCellIntensities) {
     if (intensity != Intensity::kUnknown ? i != intensity : !model_.HasIntensity(i)) continue;
     const Table& t = TableFor(g, i);
-    Eigen::MatrixXd ll = X2 * t.quad.transpose() + X * t.lin.transpose();
-    ll.rowwise() += t.constant;
+    const auto k = static_cast<std::size_t>(IntensityIndex(i));
+    std::vector<double>& ll = tile.by_intensity[k];
+    tile.scored[k] = true;
+    std::array<double, kMaxClasses> start = t.constant;
     if (intensity == Intensity::kUnknown) {
-      for (Eigen::Index c = 0; c < C; ++c) ll.col(c).array() += log_intensity_weight_[static_cast<std::size_t>(c)][static_cast<std::size_t>(IntensityIndex(i))];
+      for (Eigen::Index c = 0; c < C; ++c) start[static_cast<std::size_t>(c)] += log_intensity_weight_[static_cast<std::size_t>(c)][k];
+    }
+    for (Eigen::Index n0 = 0; n0 < tile.rows; n0 += kLanes) {
+      const Eigen::Index lanes = std::min(kLanes, tile.rows - n0);
+      const double* x = X.data() + r0 + n0;
+      Eigen::Index ld = X.outerStride();
+      if (lanes < kLanes) {  // the last rows, padded with zeros
+        std::fill(tile.pad.begin(), tile.pad.end(), 0.0);
+        for (Eigen::Index f = 0; f < F; ++f) std::copy(x + f * ld, x + f * ld + lanes, tile.pad.begin() + f * kLanes);
+        x = tile.pad.data();
+        ld = kLanes;
+      }
+      double acc[kMaxClasses][kLanes], bad[kLanes] = {};
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, start[static_cast<std::size_t>(c)]);
+      ScoreLanes(x, ld, F, t.coef.data(), acc, bad);
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::copy(acc[c], acc[c] + lanes, &tile.at(ll, c, n0));
+      if (first) std::copy(bad, bad + lanes, tile.bad.begin() + n0);
     }
     if (first) {
-      jll = ll;
-      first = false;
+      std::copy(ll.begin(), ll.end(), tile.jll.begin());
     } else {
-      const Eigen::ArrayXXd m = jll.array().max(ll.array());
-      const Eigen::ArrayXXd safe = m.isFinite().select(m, 0.0);
-      jll = (safe + ((jll.array() - safe).exp() + (ll.array() - safe).exp()).log()).matrix();
-      jll = m.isFinite().select(jll.array(), m).matrix();
+      for (std::size_t j = 0; j < ll.size(); ++j) tile.jll[j] = LogAddExp(tile.jll[j], ll[j]);
     }
-    if (by_intensity) (*by_intensity)[static_cast<std::size_t>(IntensityIndex(i))] = std::move(ll);
+    first = false;
   }
   if (first) TableFor(g, intensity);  // throws: the model has no cells at that intensity
-  jll.rowwise() += log_prior;
-  return jll;
+  for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+    const double prior = c < C ? log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])] : kNegInf;
+    for (Eigen::Index n = 0; n < tile.rows; ++n) tile.at(tile.jll, c, n) += prior;
+  }
 }
 
-namespace {
-// Batches are processed in blocks of rows that stay in the cache.
-constexpr Eigen::Index kBlockRows = 4096;
-}  // namespace
-
 std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
-  if (X.rows() > kBlockRows) {
-    std::vector<Emotion> out;
-    out.reserve(static_cast<std::size_t>(X.rows()));
-    for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
-      const auto part = PredictBatch(X.middleRows(r0, std::min(kBlockRows, X.rows() - r0)), gender, intensity);
-      out.insert(out.end(), part.begin(), part.end());
-    }
-    return out;
+  if (X.cols() != model_.num_faps()) {
+    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
   }
-  const Eigen::MatrixXd jll = JointLogLikelihoods(X, gender, intensity, nullptr);
-  const Eigen::Array<bool, Eigen::Dynamic, 1> finite = X.array().isFinite().rowwise().all();
+  const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
-  for (Eigen::Index n = 0; n < X.rows(); ++n) {
-    if (!finite[n]) {
-      out[static_cast<std::size_t>(n)] = Classify(X.row(n).transpose(), gender, intensity).emotion;
-      continue;
+  Tile tile(X.cols());
+  for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += tile.capacity) {
+    ScoreTile(X, r0, gender, intensity, tile);
+    for (Eigen::Index n = 0; n < tile.rows; ++n) {
+      Eigen::Index best = 0;
+      double top = tile.at(tile.jll, 0, n);
+      for (Eigen::Index c = 1; c < C; ++c) {
+        const double v = tile.at(tile.jll, c, n);
+        if (v > top) top = v, best = c;
+      }
+      const auto r = static_cast<std::size_t>(r0 + n);
+      out[r] = std::isnan(tile.bad[static_cast<std::size_t>(n)] + top) ? Classify(X.row(r0 + n).transpose(), gender, intensity).emotion
+                                                                       : classes_[static_cast<std::size_t>(best)];
     }
-    Eigen::Index best = 0;
-    jll.row(n).maxCoeff(&best);
-    out[static_cast<std::size_t>(n)] = classes_[static_cast<std::size_t>(best)];
   }
   return out;
 }
 
 void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
-  if (X.rows() > kBlockRows) {
-    out.resize(static_cast<std::size_t>(X.rows()));
-    std::vector<Prediction> part;
-    for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
-      ClassifyBatch(X.middleRows(r0, std::min(kBlockRows, X.rows() - r0)), gender, intensity, part);
-      std::copy(part.begin(), part.end(), out.begin() + r0);
-    }
-    return;
+  if (X.cols() != model_.num_faps()) {
+    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
   }
-  const Eigen::Index N = X.rows(), C = static_cast<Eigen::Index>(classes_.size());
-  out.resize(static_cast<std::size_t>(N));
-  if (N == 0) return;
-  std::array<Eigen::MatrixXd, 2> by_intensity;
-  const Eigen::MatrixXd jll = JointLogLikelihoods(X, gender, intensity, &by_intensity);
-  const Eigen::VectorXd row_max = jll.rowwise().maxCoeff();
-  const Eigen::VectorXd norm = row_max.array() + (jll.colwise() - row_max).array().exp().rowwise().sum().log();
-  const Eigen::MatrixXd log_post = jll.colwise() - norm;
-  const Eigen::MatrixXd post = log_post.array().exp().matrix();
-  const Eigen::Array<bool, Eigen::Dynamic, 1> finite = X.array().isFinite().rowwise().all();
-  for (Eigen::Index n = 0; n < N; ++n) {
-    if (!finite[n]) {
-      out[static_cast<std::size_t>(n)] = Classify(X.row(n).transpose(), gender, intensity);
-      continue;
-    }
-    if (!std::isfinite(norm[n])) throw InputError(where_, "no class of the model can score this sample");
-    Prediction& p = out[static_cast<std::size_t>(n)];
-    p.log_posterior.fill(kNegInf);
-    p.posterior.fill(0.0);
-    Eigen::Index best = 0;
-    jll.row(n).maxCoeff(&best);
-    for (Eigen::Index c = 0; c < C; ++c) {
-      const auto e = static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)]);
-      p.log_posterior[e] = log_post(n, c);
-      p.posterior[e] = post(n, c);
-    }
-    p.emotion = classes_[static_cast<std::size_t>(best)];
-    if (intensity != Intensity::kUnknown) {
-      p.intensity = intensity;
-    } else {
-      const double mild = by_intensity[0].size() ? by_intensity[0](n, best) : kNegInf;
-      const double strong = by_intensity[1].size() ? by_intensity[1](n, best) : kNegInf;
-      p.intensity = mild > strong ? Intensity::kMild : Intensity::kStrong;
+  const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
+  out.resize(static_cast<std::size_t>(X.rows()));
+  Tile tile(X.cols());
+  for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += tile.capacity) {
+    ScoreTile(X, r0, gender, intensity, tile);
+    for (Eigen::Index n = 0; n < tile.rows; ++n) {
+      Prediction& p = out[static_cast<std::size_t>(r0 + n)];
+      Eigen::Index best = 0;
+      double top = tile.at(tile.jll, 0, n);
+      for (Eigen::Index c = 1; c < C; ++c) {
+        const double v = tile.at(tile.jll, c, n);
+        if (v > top) top = v, best = c;
+      }
+      if (std::isnan(tile.bad[static_cast<std::size_t>(n)] + top)) {
+        p = Classify(X.row(r0 + n).transpose(), gender, intensity);
+        continue;
+      }
+      if (!std::isfinite(top)) throw InputError(where_, "no class of the model can score this sample");
+      // Log-sum-exp shifted by the maximum; each exp serves the sum and the posterior.
+      p.log_posterior.fill(kNegInf);
+      p.posterior.fill(0.0);
+      double sum = 0.0;
+      for (Eigen::Index c = 0; c < C; ++c) {
+        const auto e = static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)]);
+        p.posterior[e] = std::exp(tile.at(tile.jll, c, n) - top);
+        sum += p.posterior[e];
+      }
+      const double log_sum = std::log(sum), inv_sum = 1.0 / sum;
+      for (Eigen::Index c = 0; c < C; ++c) {
+        const auto e = static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)]);
+        p.log_posterior[e] = tile.at(tile.jll, c, n) - top - log_sum;
+        p.posterior[e] *= inv_sum;
+      }
+      p.emotion = classes_[static_cast<std::size_t>(best)];
+      if (intensity != Intensity::kUnknown) {
+        p.intensity = intensity;
+      } else {
+        const double mild = tile.scored[0] ? tile.at(tile.by_intensity[0], best, n) : kNegInf;
+        const double strong = tile.scored[1] ? tile.at(tile.by_intensity[1], best, n) : kNegInf;
+        p.intensity = mild > strong ? Intensity::kMild : Intensity::kStrong;
+      }
     }
   }
 }

@@ -104,18 +104,23 @@ class GaussianNaiveBayes {
     Eigen::VectorXd log_norm_sum;             // per class, over every FAP used
     Eigen::MatrixXd used;                     // 1 where the FAP counts, 0 where ignored
     std::vector<bool> has_class;              // class has a cell at this intensity
-    // For batches: log-likelihoods = X.^2 * quad^T + X * lin^T + constant^T.
-    Eigen::MatrixXd quad, lin;  // classes x FAPs
-    Eigen::RowVectorXd constant;
+    // For batches: the log-likelihood of class c is
+    // constant[c] + sum_f x_f * (lin(c, f) + x_f * quad(c, f)), with
+    // quad = -0.5 inv_var and lin = mean * inv_var where used (0 elsewhere).
+    // coef holds them per FAP for kMaxClasses class slots: coef[f][0][c] =
+    // quad, coef[f][1][c] = lin; slots past the model's classes are 0 with
+    // constant -inf, as are classes without cells.
+    std::vector<double> coef;
+    std::array<double, kNumEmotions> constant{};
   };
+  struct Tile;
   const Table& TableFor(CellGender g, Intensity i) const;
   Table BuildTable(CellGender g, Intensity i) const;
   // Log-likelihood of x for every class; -inf for classes without cells.
   Eigen::VectorXd LogLikelihoods(const Table& t, const Eigen::VectorXd& x) const;
-  // Rows x classes joint log-likelihoods (with the priors) of a batch; per
-  // intensity, the weighted log-likelihoods in by_intensity (mild, strong).
-  Eigen::MatrixXd JointLogLikelihoods(const Eigen::MatrixXd& X, Gender gender, Intensity intensity,
-                                      std::array<Eigen::MatrixXd, 2>* by_intensity) const;
+  // Joint log-likelihoods (with the priors) of rows [r0, r0 + tile size)
+  // of X into `tile`; per intensity, the weighted log-likelihoods too.
+  void ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const;
 
   Model model_;
   ClassifierOptions options_;

@@ -93,6 +93,16 @@ void BM_ClassifyBatch(benchmark::State& state) {
 }
 BENCHMARK(BM_ClassifyBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
+// Labels only (scikit-learn's predict).
+void BM_PredictBatch(benchmark::State& state) {
+  const GaussianNaiveBayes nb(CkModel(), {});
+  const Eigen::MatrixXd X = Matrix(Rows(static_cast<std::size_t>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(nb.PredictBatch(X, Gender::kUnknown, Intensity::kStrong).data());
+  state.SetItemsProcessed(state.iterations() * X.rows());
+  state.SetComplexityN(X.rows());
+}
+BENCHMARK(BM_PredictBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
 // Scaling with the number of FAPs: a model of F features, 100,000 samples.
 void BM_ClassifyBatchFaps(benchmark::State& state) {
   const int F = static_cast<int>(state.range(0));
