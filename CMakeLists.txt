@@ -44,19 +44,28 @@ if(FAPBAYES_SANITIZE)
   target_link_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# OpenCV's imgcodecs lives in a module loaded on first use (src/codec/codec.hpp
+# says why): the library and the CLI link only core and imgproc.
+add_library(fapbayes_codecs MODULE src/codec/module/codec_module.cpp)
+target_include_directories(fapbayes_codecs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(fapbayes_codecs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(fapbayes_codecs PRIVATE fapbayes_warnings opencv_core opencv_imgcodecs)
+
 file(GLOB FAPBAYES_CORE_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/mpeg4/*.cpp src/landmarks/*.cpp src/measure/*.cpp
+  src/core/*.cpp src/codec/*.cpp src/mpeg4/*.cpp src/landmarks/*.cpp src/measure/*.cpp
   src/model/*.cpp src/classify/*.cpp src/synth/*.cpp src/eval/*.cpp src/plot/*.cpp)
 add_library(fapbayes_lib STATIC ${FAPBAYES_CORE_SOURCES})
 target_include_directories(fapbayes_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fapbayes_lib
   PUBLIC Eigen3::Eigen
-  PRIVATE fapbayes_warnings nlohmann_json::nlohmann_json pugixml::pugixml ${OpenCV_LIBS} Threads::Threads)
-target_include_directories(fapbayes_lib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  PRIVATE fapbayes_warnings nlohmann_json::nlohmann_json pugixml::pugixml opencv_core opencv_imgproc Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(fapbayes_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+add_dependencies(fapbayes_lib fapbayes_codecs)
 # Where the shipped data (data/neutral-face.csv) and models are found by default.
 target_compile_definitions(fapbayes_lib PRIVATE
   FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+  FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
+  FAPBAYES_CODECS_MODULE="$<TARGET_FILE:fapbayes_codecs>")
 target_compile_options(fapbayes_lib PUBLIC $<$<BOOL:${FAPBAYES_NATIVE}>:-march=native -mno-avx512f>)
 
 if(FAPBAYES_FUZZ)
@@ -68,7 +77,7 @@ endif()
 find_package(dlib REQUIRED)
 file(GLOB FAPBAYES_DETECT_SOURCES CONFIGURE_DEPENDS src/detect/*.cpp)
 add_library(fapbayes_detect STATIC ${FAPBAYES_DETECT_SOURCES})
-target_link_libraries(fapbayes_detect PUBLIC fapbayes_lib ${OpenCV_LIBS} PRIVATE fapbayes_warnings dlib::dlib Threads::Threads)
+target_link_libraries(fapbayes_detect PUBLIC fapbayes_lib opencv_core opencv_imgproc PRIVATE fapbayes_warnings dlib::dlib Threads::Threads)
 target_include_directories(fapbayes_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)

@@ -3,8 +3,8 @@
 #include <iostream>
 #include <mutex>
 
-#include <opencv2/imgcodecs.hpp>
 
+#include "codec/codec.hpp"
 #include "common.hpp"
 #include "core/output.hpp"
 #include "detect/detect.hpp"
@@ -90,9 +90,9 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       }
       if (format == "openface-csv") WriteFileAtomically((dir / (stem + ext)).string(), FormatOpenFaceCsv(faces.faces));
       if (draw) {
-        std::vector<unsigned char> png;
-        cv::imencode(".png", DrawFaces(bgr, faces), png);
-        WriteFileAtomically((dir / (stem + "_faces.png")).string(), std::string(png.begin(), png.end()));
+        const std::string path = (dir / (stem + "_faces.png")).string();
+        const std::vector<unsigned char> png = EncodePng(DrawFaces(bgr, faces), path);
+        WriteFileAtomically(path, std::string(png.begin(), png.end()));
       }
       summary[i] = rows;
       face_counts[i] = faces.faces.size();

@@ -14,7 +14,7 @@ file(GLOB FAPBAYES_CLI_COMMANDS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cp
 list(FILTER FAPBAYES_CLI_COMMANDS EXCLUDE REGEX "/main\\.cpp$")
 add_executable(fapbayes_tests ${FAPBAYES_TEST_SOURCES} ${FAPBAYES_CLI_COMMANDS})
 target_include_directories(fapbayes_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options nlohmann_json::nlohmann_json ${OpenCV_LIBS} GTest::gtest_main)
+target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs GTest::gtest_main)
 target_include_directories(fapbayes_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(fapbayes_tests PRIVATE
   FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

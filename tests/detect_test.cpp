@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "codec/codec.hpp"
 #include "detect/detect.hpp"
 #include "detect/image_io.hpp"
 #include "landmarks/landmark_io.hpp"
@@ -116,6 +117,25 @@ TEST(ImageIo, BadImagesAreClearErrors) {
 
 // A JPEG with an EXIF orientation of 6 (rotate 90 degrees clockwise) comes
 // out rotated: OpenCV's decoder respects the orientation.
+TEST(ImageIo, CodecsModuleRoundTripsAndTheCliStartsWithoutImgcodecs) {
+  // Encoding and decoding through libfapbayes_codecs.so give the pixels back.
+  cv::Mat image(17, 23, CV_8UC3);
+  cv::randu(image, 0, 255);
+  const std::vector<unsigned char> png = EncodePng(image, "x.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(std::string(png.begin() + 1, png.begin() + 4), "PNG");
+  const cv::Mat back = DecodeColourImage(png, "png", "x.png");
+  ASSERT_EQ(back.size(), image.size());
+  EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0);
+  ExpectInputError([&] { DecodeColourImage({0x89, 'P', 'N', 'G', 1, 2, 3}, "png", "bad.png"); }, {"bad.png", "cannot decode the png image"});
+  // The executable itself does not link OpenCV's imgcodecs (and the hundred
+  // libraries behind it): commands without images start fast.
+  const test::CliResult ldd = test::RunShell("ldd " + std::string(FAPBAYES_BINARY));
+  ASSERT_EQ(ldd.status, 0) << ldd.err;
+  EXPECT_NE(ldd.out.find("libopencv_core"), std::string::npos) << ldd.out;
+  EXPECT_EQ(ldd.out.find("imgcodecs"), std::string::npos) << ldd.out;
+}
+
 TEST(ImageIo, ExifOrientationIsRespected) {
   const cv::Mat img(40, 60, CV_8UC3, cv::Scalar(10, 200, 30));
   std::string jpeg = Encode(img, ".jpg");

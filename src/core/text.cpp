@@ -186,12 +186,13 @@ bool LineReader::Next(std::string_view& line) {
   return true;
 }
 
-std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at) {
-  std::vector<std::string> fields;
-  std::size_t i = 0;
+void SplitCsvLine(std::string_view line, const Location& at, std::vector<std::string>& fields) {
+  std::size_t i = 0, n = 0;
   while (true) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    std::string field;
+    if (n == fields.size()) fields.emplace_back();
+    std::string& field = fields[n++];  // reused: no allocation once the strings have grown
+    field.clear();
     if (i < line.size() && line[i] == '"') {
       ++i;
       bool closed = false;
@@ -214,12 +215,17 @@ std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at)
     } else {
       const std::size_t start = i;
       while (i < line.size() && line[i] != ',') ++i;
-      field = std::string(Trim(line.substr(start, i - start)));
+      field.assign(Trim(line.substr(start, i - start)));
     }
-    fields.push_back(std::move(field));
     if (i >= line.size()) break;
     ++i;  // the comma
   }
+  fields.resize(n);
+}
+
+std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at) {
+  std::vector<std::string> fields;
+  SplitCsvLine(line, at, fields);
   return fields;
 }
 

@@ -63,6 +63,8 @@ class LineReader {
 // for a quote); white space around unquoted fields is trimmed, as in
 // OpenFace's "frame, face_id, ..." headers.
 std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at);
+// The same into `fields`, reusing its strings (for reading many rows).
+void SplitCsvLine(std::string_view line, const Location& at, std::vector<std::string>& fields);
 // Quotes a field for CSV output when it needs it.
 std::string CsvField(std::string_view field);
 // Shortest decimal text that parses back to the same double.

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 
+#include "codec/codec.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 
@@ -76,15 +76,7 @@ ImageHeader InspectImage(const std::string& b, const std::string& where) {
 
 cv::Mat DecodeImage(const std::string& bytes, const std::string& where) {
   const ImageHeader h = InspectImage(bytes, where);
-  const std::vector<unsigned char> buffer(bytes.begin(), bytes.end());
-  cv::Mat image;
-  try {
-    image = cv::imdecode(buffer, cv::IMREAD_COLOR);  // applies the EXIF orientation
-  } catch (const cv::Exception& e) {
-    throw InputError(where, "cannot decode the " + h.format + " image: " + e.msg);
-  }
-  if (image.empty()) throw InputError(where, "cannot decode the " + h.format + " image (corrupt?)");
-  return image;
+  return DecodeColourImage(std::vector<unsigned char>(bytes.begin(), bytes.end()), h.format, where);
 }
 
 cv::Mat ReadImage(const std::string& path) {

@@ -70,6 +70,7 @@ FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(pat
       if (seen == *fap) Fail({path_, 1}, "FAP column " + names[c] + " given twice");
     }
     faps_.push_back(*fap);
+    value_names_.push_back("a value of " + FapColumnName(*fap));
   }
   if (faps_.empty()) Fail({path_, 1}, "expected at least one FAP column after gender, found none");
 }
@@ -79,7 +80,8 @@ bool FapTableReader::Next(FapRow& row) {
   while (lines_->Next(line)) {
     if (Trim(line).empty()) continue;
     const Location at{path_, lines_->line_number()};
-    const auto f = SplitCsvLine(line, at);
+    SplitCsvLine(line, at, fields_);
+    const std::vector<std::string>& f = fields_;
     const std::size_t expected = kIdentityColumns.size() + faps_.size();
     if (f.size() != expected) Fail(at, "expected " + std::to_string(expected) + " fields as in the header, found " + std::to_string(f.size()));
     row.id = f[0];
@@ -99,7 +101,7 @@ bool FapTableReader::Next(FapRow& row) {
     for (std::size_t k = 0; k < faps_.size(); ++k) {
       const std::string& cell = f[kIdentityColumns.size() + k];
       row.values[static_cast<Eigen::Index>(k)] =
-          cell.empty() ? std::nan("") : ParseDouble(cell, at, "a value of " + FapColumnName(faps_[k]));
+          cell.empty() ? std::nan("") : ParseDouble(cell, at, value_names_[k]);
     }
     return true;
   }

@@ -58,6 +58,8 @@ class FapTableReader {
   std::ifstream file_;
   std::unique_ptr<LineReader> lines_;
   std::vector<int> faps_;
+  std::vector<std::string> value_names_;  // "a value of f3_open_jaw", ... for messages
+  std::vector<std::string> fields_;       // the current row's fields, reused
 };
 
 // True when the file starts like a FAP table (its first line names the

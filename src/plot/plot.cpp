@@ -5,9 +5,9 @@
 #include <cstdio>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "codec/codec.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
 
@@ -18,8 +18,7 @@ const cv::Scalar kBlack(0, 0, 0), kGrey(160, 160, 160), kLight(225, 225, 225), k
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 void WritePng(const cv::Mat& image, const std::string& path) {
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw InputError(path, "cannot encode the PNG image");
+  const std::vector<unsigned char> png = EncodePng(image, path);
   WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

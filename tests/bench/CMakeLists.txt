@@ -10,3 +10,5 @@ target_compile_definitions(pipeline_bench PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT
 
 add_executable(fapcsv_bench fapcsv_bench.cpp)
 target_link_libraries(fapcsv_bench PRIVATE fapbayes_lib fapbayes_warnings)
+
+add_executable(peak_rss peak_rss.cpp)

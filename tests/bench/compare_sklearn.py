@@ -17,7 +17,6 @@ only ratios within one run mean anything).
 """
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -40,16 +39,10 @@ def run(args, **kw):
 
 
 def peak_rss_mb(args):
-    """Peak resident memory of a child process (MiB)."""
-    pid = os.fork()
-    if pid == 0:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, 1)
-        os.dup2(devnull, 2)
-        os.execv(args[0], args)
-    _, status, usage = os.wait4(pid, 0)
-    assert os.WEXITSTATUS(status) == 0, args
-    return usage.ru_maxrss / 1024.0
+    """Peak resident memory of a command (MiB), measured by tests/bench/peak_rss:
+    a child forked from this Python process would report Python's own peak."""
+    out = subprocess.run([os.path.join(BUILD, "tests", "bench", "peak_rss")] + args, check=True, capture_output=True, text=True).stdout
+    return int(out) / 1024.0
 
 
 def best(n, f):

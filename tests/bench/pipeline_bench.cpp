@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 
 #include "classify/naive_bayes.hpp"
@@ -84,6 +85,7 @@ void BM_ClassifyBatch(benchmark::State& state) {
   const GaussianNaiveBayes nb(CkModel(), {});
   const Eigen::MatrixXd X = Matrix(Rows(static_cast<std::size_t>(state.range(0))));
   std::vector<Prediction> out;
+  nb.ClassifyBatch(X, Gender::kUnknown, Intensity::kStrong, out);  // the output's pages are touched before timing
   for (auto _ : state) {
     nb.ClassifyBatch(X, Gender::kUnknown, Intensity::kStrong, out);
     benchmark::DoNotOptimize(out.data());
@@ -104,29 +106,49 @@ void BM_PredictBatch(benchmark::State& state) {
 BENCHMARK(BM_PredictBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
 // Scaling with the number of FAPs: a model of F features, 100,000 samples.
-void BM_ClassifyBatchFaps(benchmark::State& state) {
-  const int F = static_cast<int>(state.range(0));
+struct WideProblem {
+  Model model;
+  Eigen::MatrixXd X;
+};
+const WideProblem& Wide(int F) {
+  static std::map<int, WideProblem> cache;
+  auto it = cache.find(F);
+  if (it != cache.end()) return it->second;
   std::vector<int> ids(static_cast<std::size_t>(F));
   std::iota(ids.begin(), ids.end(), 1000);
-  Model m(ids);
+  WideProblem p{Model(ids), Eigen::MatrixXd(100000, F)};
   Random rng(2);
   for (Emotion e : CkModel().Emotions()) {
-    for (int f = 0; f < F; ++f) m.SetStats({e, CellGender::kMixt, Intensity::kStrong}, f, FapStats::FromMeanSd(0, rng.Normal(0, 100), 50 + rng.Uniform(0, 50)));
+    for (int f = 0; f < F; ++f) p.model.SetStats({e, CellGender::kMixt, Intensity::kStrong}, f, FapStats::FromMeanSd(0, rng.Normal(0, 100), 50 + rng.Uniform(0, 50)));
   }
-  const GaussianNaiveBayes nb(m, {});
-  Eigen::MatrixXd X(100000, F);
-  for (Eigen::Index r = 0; r < X.rows(); ++r) {
-    for (int f = 0; f < F; ++f) X(r, f) = rng.Normal(0, 120);
+  for (Eigen::Index r = 0; r < p.X.rows(); ++r) {
+    for (int f = 0; f < F; ++f) p.X(r, f) = rng.Normal(0, 120);
   }
+  return cache.emplace(F, std::move(p)).first->second;
+}
+
+void BM_ClassifyBatchFaps(benchmark::State& state) {
+  const WideProblem& p = Wide(static_cast<int>(state.range(0)));
+  const GaussianNaiveBayes nb(p.model, {});
   std::vector<Prediction> out;
+  nb.ClassifyBatch(p.X, Gender::kUnknown, Intensity::kStrong, out);  // the output's pages are touched before timing
   for (auto _ : state) {
-    nb.ClassifyBatch(X, Gender::kUnknown, Intensity::kStrong, out);
+    nb.ClassifyBatch(p.X, Gender::kUnknown, Intensity::kStrong, out);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(state.iterations() * X.rows());
-  state.SetComplexityN(F);
+  state.SetItemsProcessed(state.iterations() * p.X.rows());
+  state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_ClassifyBatchFaps)->Arg(33)->Arg(66)->Arg(132)->Arg(264)->Arg(500)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+void BM_PredictBatchFaps(benchmark::State& state) {
+  const WideProblem& p = Wide(static_cast<int>(state.range(0)));
+  const GaussianNaiveBayes nb(p.model, {});
+  for (auto _ : state) benchmark::DoNotOptimize(nb.PredictBatch(p.X, Gender::kUnknown, Intensity::kStrong).data());
+  state.SetItemsProcessed(state.iterations() * p.X.rows());
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_PredictBatchFaps)->Arg(33)->Arg(66)->Arg(132)->Arg(264)->Arg(500)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
 void BM_Train1000(benchmark::State& state) {
   const auto rows = Rows(1000);

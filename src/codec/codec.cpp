@@ -1,0 +1,86 @@
+#include "codec/codec.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+#include "codec/module/codec_module.hpp"
+#include "core/error.hpp"
+
+namespace fapbayes {
+
+namespace {
+constexpr const char* kModuleName = "libfapbayes_codecs.so";
+
+struct Codecs {
+  void* handle = nullptr;  // never closed: the module stays for the life of the process
+  decltype(&fapbayes_codecs_encode_png) encode_png = nullptr;
+  decltype(&fapbayes_codecs_decode_colour) decode_colour = nullptr;
+};
+
+std::string ExecutableDirectory() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+Codecs Load() {
+  std::vector<std::string> candidates;
+  const std::string exe_dir = ExecutableDirectory();
+  if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + kModuleName);
+#ifdef FAPBAYES_CODECS_MODULE
+  if (candidates.empty() || candidates.front() != FAPBAYES_CODECS_MODULE) candidates.push_back(FAPBAYES_CODECS_MODULE);
+#endif
+  std::string tried;
+  for (const std::string& path : candidates) {
+    if (!std::filesystem::exists(path)) {
+      tried += (tried.empty() ? "" : ", ") + path + " (no such file)";
+      continue;
+    }
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      tried += (tried.empty() ? "" : ", ") + path + " (" + (why ? why : "dlopen failed") + ")";
+      continue;
+    }
+    const auto abi = reinterpret_cast<decltype(&fapbayes_codecs_abi)>(::dlsym(handle, "fapbayes_codecs_abi"));
+    Codecs c;
+    c.handle = handle;
+    c.encode_png = reinterpret_cast<decltype(c.encode_png)>(::dlsym(handle, "fapbayes_codecs_encode_png"));
+    c.decode_colour = reinterpret_cast<decltype(c.decode_colour)>(::dlsym(handle, "fapbayes_codecs_decode_colour"));
+    if (!abi || abi() != FAPBAYES_CODECS_ABI || !c.encode_png || !c.decode_colour) {
+      tried += (tried.empty() ? "" : ", ") + path + " (from another version of fapbayes)";
+      ::dlclose(handle);
+      continue;
+    }
+    return c;
+  }
+  throw std::runtime_error(std::string("cannot load the image codecs module ") + kModuleName + ": tried " + tried);
+}
+
+const Codecs& Get() {
+  static std::once_flag once;
+  static Codecs codecs;
+  std::call_once(once, [] { codecs = Load(); });  // a failed load throws and is retried next time
+  return codecs;
+}
+}  // namespace
+
+std::vector<unsigned char> EncodePng(const cv::Mat& image, const std::string& where) {
+  std::vector<unsigned char> png;
+  std::string error;
+  if (!Get().encode_png(&image, &png, &error)) throw InputError(where, "cannot encode the PNG image: " + error);
+  return png;
+}
+
+cv::Mat DecodeColourImage(const std::vector<unsigned char>& bytes, const std::string& format, const std::string& where) {
+  cv::Mat image;
+  std::string error;
+  if (!Get().decode_colour(&bytes, &image, &error)) throw InputError(where, "cannot decode the " + format + " image: " + error);
+  return image;
+}
+
+}  // namespace fapbayes

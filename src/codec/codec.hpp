@@ -1,0 +1,35 @@
+// Image files: PNG encoding and JPEG/PNG/BMP decoding with OpenCV's
+// imgcodecs, kept in a module of its own (libfapbayes_codecs.so) that is
+// loaded on first use.
+//
+// Why a module: imgcodecs brings in about 120 shared libraries (GDAL, GDCM,
+// libheif, poppler, ...) whose loading and initialisation take about 0.1 s
+// per process, ten times what the rest of fapbayes needs to start. Commands
+// that touch no image (classify, extract, train, ...) run without them; a
+// script that runs fapbayes once per file does not pay for images it never
+// reads.
+//
+// Where the module is looked for: next to the executable, then where the
+// build put it (FAPBAYES_CODECS_MODULE at compile time). Not finding it is a
+// std::runtime_error naming both places.
+//
+// Images are OpenCV matrices, 8-bit BGR (or grey), rows top to bottom.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace fapbayes {
+
+// The PNG file of an 8-bit image; InputError naming `where` when OpenCV
+// cannot encode it.
+std::vector<unsigned char> EncodePng(const cv::Mat& image, const std::string& where);
+
+// cv::imdecode(bytes, IMREAD_COLOR): the EXIF orientation is applied. An
+// empty result (not decodable) or an OpenCV error is an InputError naming
+// `where` with `format` ("JPEG", ...) in the message.
+cv::Mat DecodeColourImage(const std::vector<unsigned char>& bytes, const std::string& format, const std::string& where);
+
+}  // namespace fapbayes
