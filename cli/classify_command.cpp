@@ -93,7 +93,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
     block.clear();
     selected.clear();
   };
-  BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+  BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm, err, progress), [&](const FapRow& row) {
     block.push_back(row);
     selected.push_back(columns.Select(row.values));
     if (block.size() == 4096) flush();

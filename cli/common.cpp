@@ -28,7 +28,9 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage) {
   po::positional_options_description positional;
   positional.add("dataset", 1);
-  return ParseArgs(args, options, positional, vm, out, usage);
+  if (ParseArgs(args, options, positional, vm, out, usage)) return true;
+  if (vm["threads"].as<int>() < 0) throw UsageError("--threads: expected 0 (every core) or a positive number, found " + std::to_string(vm["threads"].as<int>()));
+  return false;
 }
 
 Progress::Progress(std::ostream& err, std::string label)
@@ -47,9 +49,10 @@ void Progress::Update(std::size_t done) {
   err_ << "\r" << label_ << ": " << done << " samples" << std::flush;
 }
 
-BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std::ostream& err, Progress& progress) {
+BatchOptions ReportingBatchOptions(const std::string& command, const po::variables_map& vm, std::ostream& err, Progress& progress) {
   BatchOptions options;
-  options.strict = strict;
+  options.strict = vm.count("strict") > 0;
+  options.threads = vm["threads"].as<int>();
   options.on_error = [&err, command](const InputError& e) { err << "fapbayes " << command << ": " << e.what() << "\n"; };
   options.on_progress = [&progress](std::size_t done) { progress.Update(done); };
   return options;
@@ -123,7 +126,8 @@ void AddDatasetOptions(po::options_description& options) {
       ("intensity", po::value<std::string>()->default_value(""), "mild or strong: of the pair, or of every sample (replaces the dataset's labels)")
       ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")
-      ("strict", "stop at the first bad sample");
+      ("strict", "stop at the first bad sample")
+      ("threads", po::value<int>()->default_value(0), "threads reading landmark files (0 = every core); results keep the dataset's order");
 }
 
 namespace {

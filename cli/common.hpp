@@ -38,8 +38,9 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
-// Batch options that print each bad sample to err as "fapbayes <command>: <error>".
-BatchOptions ReportingBatchOptions(const std::string& command, bool strict, std::ostream& err, Progress& progress);
+// Batch options that print each bad sample to err as "fapbayes <command>: <error>",
+// with --strict and --threads of the dataset options.
+BatchOptions ReportingBatchOptions(const std::string& command, const po::variables_map& vm, std::ostream& err, Progress& progress);
 // Prints the closing summary of a batch (failed and skipped counts); returns the exit status.
 int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err);
 

@@ -7,6 +7,7 @@
 #include "codec/codec.hpp"
 #include "common.hpp"
 #include "core/output.hpp"
+#include "core/parallel.hpp"
 #include "detect/detect.hpp"
 #include "detect/image_io.hpp"
 #include "landmarks/landmark_io.hpp"

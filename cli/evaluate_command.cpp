@@ -89,7 +89,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   } else {
     auto source = OpenFapSource(vm, measure);
     data.faps = source->faps();
-    const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+    const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm, err, progress), [&](const FapRow& row) {
       if (row.emotion) {
         data.rows.push_back(row);
       } else {

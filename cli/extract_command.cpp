@@ -28,7 +28,7 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   AtomicOutput output(vm["output"].as<std::string>(), &out);
   FapTableWriter writer(output.stream(), measure.faps, format);
   Progress progress(err, "extract");
-  const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm.count("strict") > 0, err, progress),
+  const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm, err, progress),
                                                [&](const FapRow& row) { writer.Write(row); });
   output.Commit();
   return FinishBatch("extract", summary, err);

@@ -29,7 +29,7 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   Trainer trainer(source->faps());
   std::size_t unusable = 0;
   Progress progress(err, "train");
-  const BatchSummary summary = source->ForEach(ReportingBatchOptions("train", vm.count("strict") > 0, err, progress), [&](const FapRow& row) {
+  const BatchSummary summary = source->ForEach(ReportingBatchOptions("train", vm, err, progress), [&](const FapRow& row) {
     if (!trainer.Add(row.emotion, row.gender, row.intensity, row.values)) ++unusable;
   });
   if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";

@@ -83,6 +83,15 @@ TEST(CliExtract, UsageErrorsExitWith2) {
   EXPECT_EQ(RunCli({"extract", "--neutral", f.dir / "n.pts"}).status, 2);
   EXPECT_EQ(RunCli({"extract", f.dir / "m.csv", "--bogus"}).status, 2);
   EXPECT_EQ(RunCli({"nosuchcommand"}).status, 2);
+  const auto threads = RunCli({"extract", f.dir / "m.csv", "--threads", "-2"});
+  EXPECT_EQ(threads.status, 2);
+  EXPECT_NE(threads.err.find("--threads: expected 0 (every core) or a positive number, found -2"), std::string::npos) << threads.err;
+  EXPECT_EQ(threads.out, "");  // refused before any output
+  // The same rows whatever the number of threads.
+  const auto one = RunCli({"extract", f.dir / "m.csv", "--threads", "1"}), two = RunCli({"extract", f.dir / "m.csv", "--threads", "2"});
+  EXPECT_EQ(one.status, two.status);
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_FALSE(one.out.empty());
   const auto help = RunCli({"extract", "--help"});
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("Reads neutral/expressive landmark pairs"), std::string::npos);

@@ -156,5 +156,64 @@ TEST(Dataset, ForEachSampleGoesOnPastBadSamplesOrStopsWhenStrict) {
   EXPECT_THROW(ForEachSample(*again, options, [](const Sample&) {}), InputError);
 }
 
+TEST(Dataset, ParallelLoadingKeepsTheOrderOfSamplesAndErrors) {
+  // More entries than two load-ahead buffers, with bad manifest lines, missing
+  // and malformed files around the buffer boundaries and at the very end.
+  TempDir dir;
+  WriteText(dir / "bad.txt", "1 2\n");
+  std::string rows;
+  const std::size_t n = 2 * kLoadAhead + 37;
+  std::size_t bad = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string file = "f" + std::to_string(k) + ".txt";
+    WriteText(dir / file, Frame(static_cast<double>(k)));
+    const std::string subject = "s" + std::to_string(k);
+    if (k % 97 == 5 || k == kLoadAhead - 1) {
+      rows += subject + ",rage,strong,male,f0.txt," + file + "\n";  // a bad entry of the reader
+      ++bad;
+    } else if (k == kLoadAhead || k == n - 1) {
+      rows += subject + ",joy,strong,male,f0.txt,missing.txt\n";
+      ++bad;
+    } else if (k % 50 == 3) {
+      rows += subject + ",joy,strong,male,bad.txt," + file + "\n";
+      ++bad;
+    } else {
+      rows += subject + ",joy,strong,male,f0.txt," + file + "\n";
+    }
+  }
+  WriteText(dir / "m.csv", Manifest(rows));
+  const auto run = [&](int threads, std::vector<std::string>& events) {
+    BatchOptions o;
+    o.threads = threads;
+    o.on_error = [&](const InputError& e) { events.push_back(std::string("error ") + e.what()); };
+    auto reader = DatasetReader::Open(dir / "m.csv");
+    return ForEachSample(*reader, o, [&](const Sample& s) {
+      events.push_back(s.ref.subject + " " + FormatNumber(s.expressive.points(0, 0)));
+    });
+  };
+  std::vector<std::string> one, two, four;
+  const BatchSummary a = run(1, one), b = run(2, two), c = run(4, four);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, four);
+  EXPECT_EQ(a.processed, b.processed);
+  EXPECT_EQ(a.failed, b.failed);
+  EXPECT_EQ(a.failed, c.failed);
+  EXPECT_EQ(a.processed + a.failed, n);
+  EXPECT_EQ(a.failed, bad);
+  ASSERT_EQ(one.size(), n);
+  // Each sample comes with its own files, in the manifest's order.
+  EXPECT_EQ(one[1].substr(0, 3), "s1 ");
+  EXPECT_EQ(one.back().substr(0, 6), "error ");
+  EXPECT_NE(one.back().find("listed at " + (dir / "m.csv") + ":" + std::to_string(n + 1)), std::string::npos) << one.back();
+  // Strict: the first bad sample stops the batch, whatever is loading ahead.
+  BatchOptions strict;
+  strict.strict = true;
+  strict.threads = 2;
+  auto reader = DatasetReader::Open(dir / "m.csv");
+  std::size_t delivered = 0;
+  EXPECT_THROW(ForEachSample(*reader, strict, [&](const Sample&) { ++delivered; }), InputError);
+  EXPECT_EQ(delivered, 3u);  // s0, s1, s2; s3 lists bad.txt
+}
+
 }  // namespace
 }  // namespace fapbayes

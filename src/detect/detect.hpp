@@ -53,9 +53,6 @@ class FaceLandmarker {
   std::unique_ptr<Impl> impl_;
 };
 
-// Runs fn(i, path) for paths[i] on `threads` threads (0 = all cores).
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
-
 // The image with the face boxes, the 68 points and the MPEG-4 FPs labelled.
 cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces);
 

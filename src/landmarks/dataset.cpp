@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
+#include <future>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "landmarks/landmark_io.hpp"
 
 namespace fapbayes {
@@ -207,18 +210,91 @@ BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& 
   return summary;
 }
 
-BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn) {
+namespace {
+// Loads a sample; a file that cannot be read is named with the place that
+// listed it ("... (sample S1, listed at m.csv:3)").
+Sample LoadListedSample(const SampleRef& ref) {
+  try {
+    return LoadSample(ref);
+  } catch (const InputError& e) {
+    if (ref.origin.empty() || ref.origin == "command line") throw;
+    throw InputError(e.where(), e.line(), e.message() + " (sample " + ref.id + ", listed at " + ref.origin + ")");
+  }
+}
+
+// One entry of the dataset on its way to fn: a sample, or what went wrong
+// (a bad entry of the reader, a file that did not load).
+struct Slot {
   SampleRef ref;
-  BatchSummary summary = RunBatch(options, [&] {
-    if (!reader.Next(ref)) return false;
-    std::optional<Sample> sample;
-    try {
-      sample = LoadSample(ref);
-    } catch (const InputError& e) {
-      if (ref.origin.empty() || ref.origin == "command line") throw;
-      throw InputError(e.where(), e.line(), e.message() + " (sample " + ref.id + ", listed at " + ref.origin + ")");
+  std::optional<Sample> sample;
+  std::exception_ptr error;
+  bool deferred = false;  // photographs: loaded when delivered
+};
+}  // namespace
+
+BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn) {
+  // Two buffers of up to kLoadAhead entries: with more than one thread, the
+  // files of the next buffer load in the background while the samples of
+  // the current one go to fn.
+  std::vector<Slot> current, ahead;
+  std::future<void> loading;
+  std::size_t next = 0;
+  bool end = false;
+  const bool parallel = ThreadCount(options.threads) > 1;
+  const auto load = [threads = options.threads](std::vector<Slot>& slots) {
+    ParallelFor(slots.size(), threads, [&slots](std::size_t k) {
+      Slot& slot = slots[k];
+      if (slot.error || slot.deferred) return;
+      try {
+        slot.sample = LoadListedSample(slot.ref);
+      } catch (...) {
+        slot.error = std::current_exception();
+      }
+    });
+  };
+  // Reads the next entries of the reader (on this thread) and starts loading their files.
+  const auto read_ahead = [&] {
+    ahead.clear();
+    while (!end && ahead.size() < kLoadAhead) {
+      Slot slot;
+      try {
+        if (!reader.Next(slot.ref)) {
+          end = true;
+          break;
+        }
+      } catch (const InputError&) {
+        slot.error = std::current_exception();
+      }
+      slot.deferred = !slot.error && (IsImagePath(slot.ref.neutral) || IsImagePath(slot.ref.expressive));
+      ahead.push_back(std::move(slot));
     }
-    fn(*sample);
+    if (parallel) {
+      loading = std::async(std::launch::async, load, std::ref(ahead));
+    } else {
+      load(ahead);
+    }
+  };
+  read_ahead();
+  // Waits for the loads still running (also when fn or a strict batch throws).
+  struct Join {
+    std::future<void>& f;
+    ~Join() {
+      if (f.valid()) f.wait();
+    }
+  } join{loading};
+  BatchSummary summary = RunBatch(options, [&] {
+    if (next == current.size()) {
+      if (loading.valid()) loading.get();
+      if (ahead.empty()) return false;
+      std::swap(current, ahead);
+      next = 0;
+      read_ahead();
+    }
+    Slot& slot = current[next++];
+    if (slot.error) std::rethrow_exception(slot.error);
+    if (slot.deferred) slot.sample = LoadListedSample(slot.ref);
+    fn(*slot.sample);
+    slot.sample.reset();
     return true;
   });
   summary.skipped = static_cast<std::size_t>(reader.skipped());

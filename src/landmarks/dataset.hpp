@@ -78,6 +78,10 @@ class DatasetReader {
 // with `strict`, the first bad sample's InputError is rethrown instead.
 struct BatchOptions {
   bool strict = false;
+  // ForEachSample reads the landmark files of up to kLoadAhead samples at
+  // once on this many threads (0 = every core); samples still reach fn one
+  // at a time, in the dataset's order, on the calling thread.
+  int threads = 1;
   std::function<void(const InputError&)> on_error;     // a bad sample
   std::function<void(std::size_t done)> on_progress;   // after each sample
 };
@@ -93,7 +97,10 @@ BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& 
 // Calls fn for every sample that loads; an InputError thrown by the reader,
 // by loading or by fn counts as a failed sample. A file that cannot be read
 // is named with the place that listed it ("... (sample S1, listed at m.csv:3)").
+// Samples whose files are photographs are read on the calling thread (the
+// detector is loaded on first use).
 BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);
+inline constexpr std::size_t kLoadAhead = 256;
 
 // True when `path` names a manifest (a file) rather than a directory.
 bool IsDirectory(const std::string& path);

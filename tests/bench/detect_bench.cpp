@@ -10,6 +10,7 @@
 #include <dlib/image_processing.h>
 #include <dlib/opencv.h>
 
+#include "core/parallel.hpp"
 #include "detect/detect.hpp"
 #include "detect/image_io.hpp"
 
