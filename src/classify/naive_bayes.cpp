@@ -391,17 +391,52 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
   }
 }
 
+namespace {
+// The rows x[members[r]] (or x[r]) as a column-major matrix, filled in
+// blocks of rows so that reads and writes both stay in the cache (a plain
+// row by row fill touches a cache line per value once X outgrows L2).
+Eigen::MatrixXd GatherRows(const std::vector<const Eigen::VectorXd*>& x, const std::vector<std::size_t>* members, Eigen::Index F) {
+  const std::size_t N = members ? members->size() : x.size();
+  for (std::size_t r = 0; r < N; ++r) {
+    const Eigen::Index size = x[members ? (*members)[r] : r]->size();
+    if (size != F) throw std::invalid_argument("ClassifyMany: expected " + std::to_string(F) + " FAP values, got " + std::to_string(size));
+  }
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(N), F);
+  constexpr std::size_t kBlock = 64;
+  for (std::size_t r0 = 0; r0 < N; r0 += kBlock) {
+    const std::size_t r1 = std::min(N, r0 + kBlock);
+    for (Eigen::Index f = 0; f < F; ++f) {
+      double* column = X.col(f).data();
+      for (std::size_t r = r0; r < r1; ++r) column[r] = (*x[members ? (*members)[r] : r])[f];
+    }
+  }
+  return X;
+}
+}  // namespace
+
 void ClassifyMany(const GaussianNaiveBayes& nb, const std::vector<const Eigen::VectorXd*>& x, const std::vector<Gender>& genders,
                   const std::vector<Intensity>& intensities, std::vector<Prediction>& out, std::vector<std::string>& failed) {
-  out.assign(x.size(), Prediction{});
   failed.assign(x.size(), std::string());
+  const Eigen::Index F = nb.model().num_faps();
+  // Usually every sample has the same labels: one batch straight into out.
+  bool one_group = true;
+  for (std::size_t k = 1; k < x.size() && one_group; ++k) one_group = genders[k] == genders[0] && intensities[k] == intensities[0];
+  if (one_group && !x.empty()) {
+    const Eigen::MatrixXd X = GatherRows(x, nullptr, F);
+    try {
+      nb.ClassifyBatch(X, genders[0], intensities[0], out);
+    } catch (const InputError& e) {
+      out.assign(x.size(), Prediction{});
+      failed.assign(x.size(), e.what());
+    }
+    return;
+  }
+  out.assign(x.size(), Prediction{});
   std::map<std::pair<Gender, Intensity>, std::vector<std::size_t>> groups;
   for (std::size_t k = 0; k < x.size(); ++k) groups[{genders[k], intensities[k]}].push_back(k);
-  const Eigen::Index F = nb.model().num_faps();
   std::vector<Prediction> batch;
   for (const auto& [labels, members] : groups) {
-    Eigen::MatrixXd X(static_cast<Eigen::Index>(members.size()), F);
-    for (std::size_t r = 0; r < members.size(); ++r) X.row(static_cast<Eigen::Index>(r)) = x[members[r]]->transpose();
+    const Eigen::MatrixXd X = GatherRows(x, &members, F);
     try {
       nb.ClassifyBatch(X, labels.first, labels.second, batch);
     } catch (const InputError& e) {

@@ -66,6 +66,7 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
   }
   EvalResult result;
   result.repeats = options.repeats;
+  result.predictions.reserve(rows.size() * static_cast<std::size_t>(options.repeats));
   for (int rep = 0; rep < options.repeats; ++rep) {
     FoldPlan plan;
     if (!options.fixed_folds.empty()) {
@@ -116,6 +117,7 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
 EvalResult EvaluateModel(const Model& model, const std::string& model_name, const std::vector<FapRow>& rows, const ColumnSelection& columns,
                          const ClassifierOptions& classifier) {
   EvalResult result;
+  result.predictions.reserve(rows.size());
   const GaussianNaiveBayes nb(model, classifier, model_name);
   std::vector<std::size_t> all(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) all[i] = i;

@@ -20,8 +20,16 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
   if (values.size() != static_cast<Eigen::Index>(faps_.size())) {
     throw std::invalid_argument("Trainer::Add: expected " + std::to_string(faps_.size()) + " FAP values, got " + std::to_string(values.size()));
   }
+  const bool complete = !values.hasNaN();
   const auto add = [&](const CellKey& key) {
     Sums& s = SumsFor(key);
+    if (complete && s.every_shift) {  // the same sums as below, a whole row at a time
+      const Eigen::ArrayXd d = values.array() - s.shift;
+      s.n += 1;
+      s.s1 += d;
+      s.s2 += d * d;
+      return;
+    }
     for (Eigen::Index c = 0; c < values.size(); ++c) {
       const double x = values[c];
       if (std::isnan(x)) continue;  // unavailable
@@ -31,6 +39,7 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
       s.s1[c] += d;
       s.s2[c] += d * d;
     }
+    s.every_shift = (s.n > 0).all();
   };
   add({*emotion, CellGender::kMixt, intensity});
   if (gender != Gender::kUnknown) add({*emotion, ToCellGender(gender), intensity});

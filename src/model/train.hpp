@@ -34,6 +34,7 @@ class Trainer {
   // (no cancellation) and needs no division per sample.
   struct Sums {
     Eigen::ArrayXd n, shift, s1, s2;
+    bool every_shift = false;  // every FAP has its shift: complete rows take the vectorised path
   };
   Sums& SumsFor(const CellKey& key);
   std::vector<int> faps_;

@@ -6,12 +6,15 @@ usage: tests/bench/compare_sklearn.py [BUILD_DIR]   (default: build)
 1. `fapbayes synth --format fapcsv` writes 100,000 labelled FAP rows (33 FAPs,
    6 classes) drawn from the shipped CK+ model.
 2. In-process: fapbayes (tests/bench/fapcsv_bench) and GaussianNB fit and
-   predict on that matrix, best of 5; 10-fold CV of the first 10,000 rows.
+   predict on that matrix, best of 5; 10-fold CV of 10,000 rows (every 10th).
 3. Whole-process: `fapbayes train` + `fapbayes classify` on the CSV, against
    a python3 process that reads the CSV, fits and predicts.
 4. Files to emotions: 20,000 CK+ text pairs from `fapbayes synth`, read,
    measured, classified and written as CSV by `fapbayes classify` (second
-   run, warm page cache); and its peak memory for 2,000 and 20,000 pairs.
+   run, warm page cache), on every core and on one thread; and the peak
+   memory of classify and extract for 2,000 and 20,000 pairs.
+5. Scaling of predict with samples (10^3..10^6) and FAPs (33..500):
+   pipeline_bench against GaussianNB.predict on matrices of the same shape.
 Every figure is printed with the ratio that matters (machines are noisy;
 only ratios within one run mean anything).
 """
@@ -81,7 +84,7 @@ def main():
     fit = best(5, lambda: model.fit(x, y))
     predict = best(5, lambda: model.predict(x))
     proba = best(5, lambda: model.predict_log_proba(x))
-    x10, y10, g10 = x[:10000], y[:10000], groups[:10000]
+    x10, y10, g10 = x[::10][:10000], y[::10][:10000], groups[::10][:10000]  # as fapbayes: every 10th row, all classes
     cv = best(5, lambda: cross_val_predict(GaussianNB(), x10, y10, groups=g10, cv=GroupKFold(10)))
     n = ours["samples"]
     print(f"data: {n} samples x {ours['faps']} FAPs, 6 classes (fapbayes synth from the CK+ model)")
@@ -90,7 +93,8 @@ def main():
     print(f"  predict (labels)                 {ours['predict_s']*1e3:9.2f} ms  {predict*1e3:12.2f} ms   {predict/ours['predict_s']:8.1f}x")
     print(f"    samples per second             {n/ours['predict_s']/1e6:9.2f} M   {n/predict/1e6:12.2f} M")
     print(f"  posteriors / predict_log_proba   {ours['classify_s']*1e3:9.2f} ms  {proba*1e3:12.2f} ms   {proba/ours['classify_s']:8.1f}x")
-    print(f"  10-fold CV of 10,000 samples     {ours['cv10_s']*1e3:9.2f} ms  {cv*1e3:12.2f} ms   {cv/ours['cv10_s']:8.1f}x")
+    print(f"  10-fold CV of 10,000 samples     {ours['cv10_s']*1e3:9.2f} ms  {cv*1e3:12.2f} ms   {cv/ours['cv10_s']:8.1f}x"
+          f"   (accuracy {ours['cv10_accuracy']:.4f}, {len(set(y10))} classes, {len(set(g10))} subjects)")
 
     # Whole-process.
     model_path = os.path.join(tmp, "m.json")
@@ -117,14 +121,45 @@ def main():
     classify = [FAPBAYES, "classify", manifest, "-o", out]
     run(classify)  # warm the page cache
     t = run(classify)
+    t1 = run(classify + ["--threads", "1"])
     count = len(lines) - 1
-    print(f"\nfiles to emotions: {count} CK+ text pairs read, measured, classified, written: {t:.2f} s, {count/t:.0f} pairs/s (target 20,000)")
+    print(f"\nfiles to emotions: {count} CK+ text pairs read, measured, classified, written (process start included, warm page cache):")
+    print(f"  every core ({os.cpu_count()}): {t:.2f} s, {count/t:.0f} pairs/s; one thread: {t1:.2f} s, {count/t1:.0f} pairs/s (target 20,000)")
     rss_small = peak_rss_mb([FAPBAYES, "classify", small, "-o", out])
     rss_large = peak_rss_mb(classify)
     rss_extract_small = peak_rss_mb([FAPBAYES, "extract", small, "-o", out])
     rss_extract_large = peak_rss_mb([FAPBAYES, "extract", manifest, "-o", out])
     print(f"peak memory, 2,000 -> {count} pairs: classify {rss_small:.1f} -> {rss_large:.1f} MiB (x{rss_large/rss_small:.2f}), "
           f"extract {rss_extract_small:.1f} -> {rss_extract_large:.1f} MiB (x{rss_extract_large/rss_extract_small:.2f}) for x{count/2000:.0f} the samples")
+
+    scaling()
+
+
+def scaling():
+    """Predict time against samples and FAPs: pipeline_bench's PredictBatch
+    benchmarks and GaussianNB.predict on matrices of the same shapes (random
+    values: neither classifier's time depends on them)."""
+    bench = subprocess.run([os.path.join(BUILD, "tests", "bench", "pipeline_bench"), "--benchmark_filter=^BM_PredictBatch(Faps)?/",
+                            "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
+    ours = {b["name"]: b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
+            for b in json.loads(bench)["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
+    rng = np.random.default_rng(4)
+
+    def sklearn_predict(n, f):
+        x = rng.normal(0, 120, size=(n, f))
+        y = np.arange(n) % 6
+        m = GaussianNB().fit(x, y)
+        return best(3 if n < 10**6 else 2, lambda: m.predict(x))
+
+    print("\nscaling of predict (labels), in process; ns per sample and ratio sklearn / fapbayes")
+    print("  samples x 33 FAPs   fapbayes ms   ns/sample   scikit-learn ms   ns/sample   ratio")
+    for n in (10**3, 10**4, 10**5, 10**6):
+        a, b = ours[f"BM_PredictBatch/{n}"], sklearn_predict(n, 33)
+        print(f"  {n:>17,}   {a*1e3:11.3f}   {a/n*1e9:9.1f}   {b*1e3:15.3f}   {b/n*1e9:9.1f}   {b/a:5.1f}x")
+    print("  100,000 x FAPs      fapbayes ms   ns/FAP/sample  scikit-learn ms ns/FAP/sample ratio")
+    for f in (33, 66, 132, 264, 500):
+        a, b = ours[f"BM_PredictBatchFaps/{f}"], sklearn_predict(10**5, f)
+        print(f"  {f:>17}   {a*1e3:11.3f}   {a/1e5/f*1e9:9.2f}       {b*1e3:15.3f}   {b/1e5/f*1e9:9.2f}   {b/a:5.1f}x")
 
 
 if __name__ == "__main__":

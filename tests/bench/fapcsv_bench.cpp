@@ -1,6 +1,6 @@
 // In-process timings on a FAP table, for compare_sklearn.py: training on all
-// rows, classifying all rows (batch), and 10-fold cross-validation of the
-// first 10,000 rows; best of 5 runs each, printed as JSON (seconds).
+// rows, classifying all rows (batch), and 10-fold cross-validation of 10,000
+// rows (every 10th); best of 5 runs each, printed as JSON (seconds).
 //   build/tests/bench/fapcsv_bench FAPS.csv
 #include <chrono>
 #include <iostream>
@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
   const double predict = Best(5, [&] { labels = nb.PredictBatch(X, rows.front().gender, rows.front().intensity); });
   std::size_t right = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) right += rows[k].emotion == out[k].emotion;
-  const std::vector<FapRow> first(rows.begin(), rows.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(10000, rows.size())));
+  // Every 10th row, 10,000 of them: all classes and subjects (synth writes the rows class by class).
+  std::vector<FapRow> first;
+  for (std::size_t k = 0; k < rows.size() && first.size() < 10000; k += 10) first.push_back(rows[k]);
   CvOptions cv;
   cv.classifier = options;
   double cv_accuracy = 0;
