@@ -12,7 +12,7 @@ usage: tests/bench/compare_sklearn.py [BUILD_DIR]   (default: build)
 4. Files to emotions: 20,000 CK+ text pairs from `fapbayes synth`, read,
    measured, classified and written as CSV by `fapbayes classify` (second
    run, warm page cache), on every core and on one thread; and the peak
-   memory of classify and extract for 2,000 and 20,000 pairs.
+   memory of classify and extract for 2,000, 20,000 and 200,000 pairs.
 5. Scaling of predict with samples (10^3..10^6) and FAPs (33..500):
    pipeline_bench against GaussianNB.predict on matrices of the same shape.
 Every figure is printed with the ratio that matters (machines are noisy;
@@ -125,12 +125,18 @@ def main():
     count = len(lines) - 1
     print(f"\nfiles to emotions: {count} CK+ text pairs read, measured, classified, written (process start included, warm page cache):")
     print(f"  every core ({os.cpu_count()}): {t:.2f} s, {count/t:.0f} pairs/s; one thread: {t1:.2f} s, {count/t1:.0f} pairs/s (target 20,000)")
-    rss_small = peak_rss_mb([FAPBAYES, "classify", small, "-o", out])
-    rss_large = peak_rss_mb(classify)
-    rss_extract_small = peak_rss_mb([FAPBAYES, "extract", small, "-o", out])
-    rss_extract_large = peak_rss_mb([FAPBAYES, "extract", manifest, "-o", out])
-    print(f"peak memory, 2,000 -> {count} pairs: classify {rss_small:.1f} -> {rss_large:.1f} MiB (x{rss_large/rss_small:.2f}), "
-          f"extract {rss_extract_small:.1f} -> {rss_extract_large:.1f} MiB (x{rss_extract_large/rss_extract_small:.2f}) for x{count/2000:.0f} the samples")
+    # Memory against the number of samples: 2,000, 20,004 and 200,040 rows
+    # (the last lists every pair ten times: the rows stream whatever they name).
+    huge = os.path.join(pairs, "huge-manifest.csv")
+    with open(huge, "w") as f:
+        f.write(lines[0])
+        for _ in range(10):
+            f.writelines(lines[1:])
+    sizes = [("2,000", small), (f"{count:,}", manifest), (f"{10 * count:,}", huge)]
+    for command in ("classify", "extract"):
+        peaks = [peak_rss_mb([FAPBAYES, command, path, "-o", out]) for _, path in sizes]
+        print(f"peak memory of {command}: " + ", ".join(f"{mib:.1f} MiB for {label} pairs" for (label, _), mib in zip(sizes, peaks)) +
+              f" (x{peaks[2] / peaks[0]:.2f} for x{10 * count / 2000:.0f} the samples)")
 
     scaling()
 
