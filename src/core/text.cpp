@@ -159,30 +159,49 @@ std::vector<std::string_view> SplitLines(std::string_view text) {
   return lines;
 }
 
-LineReader::LineReader(std::istream& in, std::string where) : in_(in), where_(std::move(where)) {}
+LineReader::LineReader(std::istream& in, std::string where) : in_(in), where_(std::move(where)), chunk_(kChunkBytes) {}
 
 bool LineReader::Next(std::string_view& line) {
   std::streambuf* sb = in_.rdbuf();
   if (!sb) return false;
   buffer_.clear();
-  bool any = false, too_long = false, nul = false;
-  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
-    any = true;
-    if (c == '\n') break;
-    if (c == 0) nul = true;
-    if (buffer_.size() < kMaxLineBytes) {
-      buffer_.push_back(static_cast<char>(c));
-    } else {
-      too_long = true;  // keep reading to the end of the line, storing nothing more
+  bool any = false, too_long = false, in_chunk = false;
+  std::string_view found;
+  while (true) {
+    if (pos_ == end_) {
+      if (eof_) break;
+      pos_ = 0;
+      end_ = static_cast<std::size_t>(std::max<std::streamsize>(0, sb->sgetn(chunk_.data(), static_cast<std::streamsize>(chunk_.size()))));
+      if (end_ == 0) {
+        eof_ = true;
+        break;
+      }
     }
+    any = true;
+    const char* start = chunk_.data() + pos_;
+    const std::size_t avail = end_ - pos_;
+    const auto* newline = static_cast<const char*>(std::memchr(start, '\n', avail));
+    const std::size_t take = newline ? static_cast<std::size_t>(newline - start) : avail;
+    pos_ += take + (newline ? 1 : 0);
+    if (newline && buffer_.empty() && !too_long) {  // the whole line is in the chunk: no copy
+      found = std::string_view(start, take);
+      in_chunk = true;
+      break;
+    }
+    const std::size_t room = kMaxLineBytes - std::min(kMaxLineBytes, buffer_.size());
+    if (take > room) too_long = true;  // keep reading to the end of the line, storing nothing more
+    if (!too_long) buffer_.append(start, take);
+    if (newline) break;
   }
   if (!any) return false;
   ++line_number_;
-  if (too_long) throw InputError(where_, line_number_, "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB");
-  if (nul) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
-  std::size_t len = buffer_.size();
-  if (len > 0 && buffer_[len - 1] == '\r') --len;
-  line = std::string_view(buffer_.data(), len);
+  if (too_long || (in_chunk && found.size() > kMaxLineBytes)) {
+    throw InputError(where_, line_number_, "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB");
+  }
+  if (!in_chunk) found = buffer_;
+  if (std::memchr(found.data(), 0, found.size())) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
+  if (!found.empty() && found.back() == '\r') found.remove_suffix(1);
+  line = found;
   return true;
 }
 

@@ -42,10 +42,14 @@ std::vector<std::string_view> SplitLines(std::string_view text);
 
 // Reads lines from a stream one at a time without ever holding more than
 // kMaxLineBytes of one line (for manifests and CSV files that may be huge).
-// A longer line, or a NUL byte, is an InputError naming the line.
+// A longer line, or a NUL byte, is an InputError naming the line; the next
+// call goes on with the line after it. A final "\r" is dropped (CRLF files).
+// The stream is read in chunks of kChunkBytes: nothing else may read it
+// while the LineReader is in use.
 class LineReader {
  public:
   static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+  static constexpr std::size_t kChunkBytes = std::size_t{1} << 16;
   LineReader(std::istream& in, std::string where);
   // False at the end of the input. The view is valid until the next call.
   bool Next(std::string_view& line);
@@ -55,7 +59,10 @@ class LineReader {
  private:
   std::istream& in_;
   std::string where_;
-  std::string buffer_;
+  std::string buffer_;  // a line that spans chunks
+  std::vector<char> chunk_;
+  std::size_t pos_ = 0, end_ = 0;
+  bool eof_ = false;
   std::size_t line_number_ = 0;
 };
 
