@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <set>
 
 
 #include "codec/codec.hpp"
@@ -69,6 +70,16 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
   std::vector<std::string> summary(images.size()), errors(images.size());
   std::vector<std::size_t> face_counts(images.size(), 0);
+  // Output names from the image stems; images of the same stem (in other
+  // folders) get -2, -3, ... in the order given, so none overwrites another.
+  std::vector<std::string> stems(images.size());
+  std::set<std::string> used;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::string stem = fs::path(images[i]).stem().string();
+    std::string name = stem;
+    for (int k = 2; !used.insert(name).second; ++k) name = stem + "-" + std::to_string(k);
+    stems[i] = name;
+  }
   Progress progress(err, "detect");
   std::mutex progress_mutex;
   std::size_t done = 0;
@@ -78,7 +89,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       ImageFaces faces = landmarker.DetectImage(bgr, images[i]);
       if (faces.faces.empty()) throw InputError(images[i], "no face found (try --upsample 2 for small faces)");
       if (largest) faces.faces.resize(1);
-      const std::string stem = fs::path(images[i]).stem().string();
+      const std::string& stem = stems[i];
       std::string rows;
       for (std::size_t k = 0; k < faces.faces.size(); ++k) {
         const LandmarkSet& f = faces.faces[k];

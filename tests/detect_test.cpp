@@ -186,6 +186,16 @@ TEST(CliDetect, WritesLandmarkFilesAndASummaryAndGoesOnPastBadImages) {
   ASSERT_EQ(of.sets.size(), 1u);
   const std::string one_csv = test::ReadAll(dir / "one/detections.csv");
   EXPECT_EQ(std::count(one_csv.begin(), one_csv.end(), '\n'), 2);
+  // Two images of the same name in different folders: neither overwrites the other.
+  WriteText(dir / "a/face.jpg", tom);
+  WriteText(dir / "b/face.jpg", test::ReadAll(photos + "2008_001322.jpg"));
+  const auto same = test::RunCli({"detect", dir / "a/face.jpg", dir / "b/face.jpg", "-o", dir / "same", "--largest"});
+  EXPECT_EQ(same.status, 0) << same.err;
+  const LandmarkSet a = ReadOneLandmarkSet(dir / "same/face_face1.pts"), b = ReadOneLandmarkSet(dir / "same/face-2_face1.pts");
+  EXPECT_GT((a.points - b.points).cwiseAbs().maxCoeff(), 10.0);  // two different faces
+  const std::string same_csv = test::ReadAll(dir / "same/detections.csv");
+  EXPECT_NE(same_csv.find(dir / "b/face.jpg,1,"), std::string::npos) << same_csv;
+  EXPECT_NE(same_csv.find("face-2_face1.pts"), std::string::npos) << same_csv;
 }
 
 TEST(CliClassify, FromTwoPhotographs) {
