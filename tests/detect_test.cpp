@@ -136,6 +136,29 @@ TEST(ImageIo, CodecsModuleRoundTripsAndTheCliStartsWithoutImgcodecs) {
   EXPECT_EQ(ldd.out.find("imgcodecs"), std::string::npos) << ldd.out;
 }
 
+TEST(ImageIo, AMissingCodecsModuleIsAnErrorNamingWhereItWasLookedFor) {
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  TempDir dir;
+  cv::Mat image(40, 30, CV_8UC3, cv::Scalar(90, 120, 200));
+  const std::vector<unsigned char> png = EncodePng(image, "x.png");
+  for (const char* name : {"a.png", "b.png", "c.png"}) WriteText(dir / name, std::string(png.begin(), png.end()));
+  const std::string images = (dir / "a.png") + " " + (dir / "b.png") + " " + (dir / "c.png");
+  // Every image on two threads fails to load the module: an error, not a hang
+  // (timeout would exit with 124).
+  const test::CliResult r = test::RunShell("FAPBAYES_CODECS=" + (dir / "nowhere.so") + " timeout 120 " + std::string(FAPBAYES_BINARY) +
+                                           " detect " + images + " -o " + (dir / "out") + " --threads 2");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot load the image codecs module libfapbayes_codecs.so: tried " + (dir / "nowhere.so") + " (no such file)"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/detections.csv"));
+  // Not a shared object at all.
+  WriteText(dir / "junk.so", "not an ELF file");
+  const test::CliResult junk = test::RunShell("FAPBAYES_CODECS=" + (dir / "junk.so") + " " + std::string(FAPBAYES_BINARY) + " detect " + (dir / "a.png") +
+                                              " -o " + (dir / "out2"));
+  EXPECT_EQ(junk.status, 1) << junk.err;
+  EXPECT_NE(junk.err.find(dir / "junk.so"), std::string::npos) << junk.err;
+}
+
 TEST(ImageIo, ExifOrientationIsRespected) {
   const cv::Mat img(40, 60, CV_8UC3, cv::Scalar(10, 200, 30));
   std::string jpeg = Encode(img, ".jpg");

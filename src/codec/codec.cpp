@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "codec/module/codec_module.hpp"
@@ -29,11 +31,15 @@ std::string ExecutableDirectory() {
 
 Codecs Load() {
   std::vector<std::string> candidates;
-  const std::string exe_dir = ExecutableDirectory();
-  if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + kModuleName);
+  if (const char* given = std::getenv("FAPBAYES_CODECS"); given && *given) {
+    candidates.push_back(given);  // only that one
+  } else {
+    const std::string exe_dir = ExecutableDirectory();
+    if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + kModuleName);
 #ifdef FAPBAYES_CODECS_MODULE
-  if (candidates.empty() || candidates.front() != FAPBAYES_CODECS_MODULE) candidates.push_back(FAPBAYES_CODECS_MODULE);
+    if (candidates.empty() || candidates.front() != FAPBAYES_CODECS_MODULE) candidates.push_back(FAPBAYES_CODECS_MODULE);
 #endif
+  }
   std::string tried;
   for (const std::string& path : candidates) {
     if (!std::filesystem::exists(path)) {
@@ -61,11 +67,16 @@ Codecs Load() {
   throw std::runtime_error(std::string("cannot load the image codecs module ") + kModuleName + ": tried " + tried);
 }
 
+// A mutex rather than std::call_once: a failed load throws, and libstdc++'s
+// call_once with a throwing callable is unreliable on some targets (GCC bug
+// 66146: the flag stays locked and the next caller hangs; not seen on x86-64
+// with glibc, where the tests run).
 const Codecs& Get() {
-  static std::once_flag once;
-  static Codecs codecs;
-  std::call_once(once, [] { codecs = Load(); });  // a failed load throws and is retried next time
-  return codecs;
+  static std::mutex mutex;
+  static std::optional<Codecs> codecs;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (!codecs) codecs = Load();  // a failed load throws and is tried again next time
+  return *codecs;
 }
 }  // namespace
 

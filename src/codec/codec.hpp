@@ -9,9 +9,11 @@
 // script that runs fapbayes once per file does not pay for images it never
 // reads.
 //
-// Where the module is looked for: next to the executable, then where the
-// build put it (FAPBAYES_CODECS_MODULE at compile time). Not finding it is a
-// std::runtime_error naming both places.
+// Where the module is looked for: the path in the environment variable
+// FAPBAYES_CODECS if it is set (for installs that put it elsewhere), else
+// next to the executable, then where the build put it (FAPBAYES_CODECS_MODULE
+// at compile time). Not finding it is a std::runtime_error naming every place
+// tried; each image read or written after that tries again.
 //
 // Images are OpenCV matrices, 8-bit BGR (or grey), rows top to bottom.
 #pragma once
