@@ -64,7 +64,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   PredictionWriter writer(output.stream(), format);
   ConfusionMatrix cm;
   Progress progress(err, "classify");
-  // Rows are classified in blocks (matrix products), written in their order.
+  // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.
   std::vector<FapRow> block;
   std::vector<Eigen::VectorXd> selected;
   std::size_t block_failed = 0;

@@ -57,7 +57,7 @@ std::string Today();
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage);
 
 // Dataset (positional) or a pair (--neutral/--expressive with optional labels).
-// Also --measurement (for landmark data) and --strict.
+// Also --measurement (for landmark data), --strict and --threads.
 void AddDatasetOptions(po::options_description& options);
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // The rows to work on: the pair, the dataset or the FAP table named in vm,

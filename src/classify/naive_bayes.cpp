@@ -48,6 +48,10 @@ void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* 
   }
 }
 
+void CheckColumns(const Eigen::MatrixXd& X, int faps) {
+  if (X.cols() != faps) throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(faps) + " FAP columns, got " + std::to_string(X.cols()));
+}
+
 double LogAddExp(double a, double b) {
   const double m = std::max(a, b);
   return std::isfinite(m) ? m + std::log(std::exp(a - m) + std::exp(b - m)) : m;
@@ -62,6 +66,18 @@ struct GaussianNaiveBayes::Tile {
     bad.resize(static_cast<std::size_t>(capacity));
   }
   double& at(std::vector<double>& v, Eigen::Index c, Eigen::Index n) const { return v[static_cast<std::size_t>(c * capacity + n)]; }
+  // The class (of the first C slots) with the highest joint log-likelihood in row n, and that value.
+  Eigen::Index Best(Eigen::Index C, Eigen::Index n, double& top) {
+    Eigen::Index best = 0;
+    top = at(jll, 0, n);
+    for (Eigen::Index c = 1; c < C; ++c) {
+      const double v = at(jll, c, n);
+      if (v > top) top = v, best = c;
+    }
+    return best;
+  }
+  // Row n needs Classify: a value was NaN or infinite, or the scores are NaN.
+  bool Unscorable(Eigen::Index n, double top) const { return std::isnan(bad[static_cast<std::size_t>(n)] + top); }
   Eigen::Index capacity, rows = 0;
   std::vector<double> jll;                         // with the priors
   std::array<std::vector<double>, 2> by_intensity; // (mild, strong), weighted, without the priors
@@ -320,33 +336,24 @@ void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Ge
 }
 
 std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
-  if (X.cols() != model_.num_faps()) {
-    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
-  }
+  CheckColumns(X, model_.num_faps());
   const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
   Tile tile(X.cols());
   for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += tile.capacity) {
     ScoreTile(X, r0, gender, intensity, tile);
     for (Eigen::Index n = 0; n < tile.rows; ++n) {
-      Eigen::Index best = 0;
-      double top = tile.at(tile.jll, 0, n);
-      for (Eigen::Index c = 1; c < C; ++c) {
-        const double v = tile.at(tile.jll, c, n);
-        if (v > top) top = v, best = c;
-      }
-      const auto r = static_cast<std::size_t>(r0 + n);
-      out[r] = std::isnan(tile.bad[static_cast<std::size_t>(n)] + top) ? Classify(X.row(r0 + n).transpose(), gender, intensity).emotion
-                                                                       : classes_[static_cast<std::size_t>(best)];
+      double top = 0;
+      const Eigen::Index best = tile.Best(C, n, top);
+      out[static_cast<std::size_t>(r0 + n)] = tile.Unscorable(n, top) ? Classify(X.row(r0 + n).transpose(), gender, intensity).emotion
+                                                                      : classes_[static_cast<std::size_t>(best)];
     }
   }
   return out;
 }
 
 void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
-  if (X.cols() != model_.num_faps()) {
-    throw std::invalid_argument("GaussianNaiveBayes: expected " + std::to_string(model_.num_faps()) + " FAP columns, got " + std::to_string(X.cols()));
-  }
+  CheckColumns(X, model_.num_faps());
   const Eigen::Index C = static_cast<Eigen::Index>(classes_.size());
   out.resize(static_cast<std::size_t>(X.rows()));
   Tile tile(X.cols());
@@ -354,13 +361,9 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
     ScoreTile(X, r0, gender, intensity, tile);
     for (Eigen::Index n = 0; n < tile.rows; ++n) {
       Prediction& p = out[static_cast<std::size_t>(r0 + n)];
-      Eigen::Index best = 0;
-      double top = tile.at(tile.jll, 0, n);
-      for (Eigen::Index c = 1; c < C; ++c) {
-        const double v = tile.at(tile.jll, c, n);
-        if (v > top) top = v, best = c;
-      }
-      if (std::isnan(tile.bad[static_cast<std::size_t>(n)] + top)) {
+      double top = 0;
+      const Eigen::Index best = tile.Best(C, n, top);
+      if (tile.Unscorable(n, top)) {
         p = Classify(X.row(r0 + n).transpose(), gender, intensity);
         continue;
       }
@@ -393,14 +396,13 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
 }
 
 namespace {
-// The rows x[members[r]] (or x[r]) as a column-major matrix, filled in
-// blocks of rows so that reads and writes both stay in the cache (a plain
-// row by row fill touches a cache line per value once X outgrows L2).
-Eigen::MatrixXd GatherRows(const std::vector<const Eigen::VectorXd*>& x, const std::vector<std::size_t>* members, Eigen::Index F) {
-  const std::size_t N = members ? members->size() : x.size();
-  for (std::size_t r = 0; r < N; ++r) {
-    const Eigen::Index size = x[members ? (*members)[r] : r]->size();
-    if (size != F) throw std::invalid_argument("ClassifyMany: expected " + std::to_string(F) + " FAP values, got " + std::to_string(size));
+// The rows x[members[r]] as a column-major matrix, filled in blocks of rows
+// so that reads and writes both stay in the cache (a plain row by row fill
+// touches a cache line per value once X outgrows L2).
+Eigen::MatrixXd GatherRows(const std::vector<const Eigen::VectorXd*>& x, const std::vector<std::size_t>& members, Eigen::Index F) {
+  const std::size_t N = members.size();
+  for (std::size_t k : members) {
+    if (x[k]->size() != F) throw std::invalid_argument("ClassifyMany: expected " + std::to_string(F) + " FAP values, got " + std::to_string(x[k]->size()));
   }
   Eigen::MatrixXd X(static_cast<Eigen::Index>(N), F);
   constexpr std::size_t kBlock = 64;
@@ -408,7 +410,7 @@ Eigen::MatrixXd GatherRows(const std::vector<const Eigen::VectorXd*>& x, const s
     const std::size_t r1 = std::min(N, r0 + kBlock);
     for (Eigen::Index f = 0; f < F; ++f) {
       double* column = X.col(f).data();
-      for (std::size_t r = r0; r < r1; ++r) column[r] = (*x[members ? (*members)[r] : r])[f];
+      for (std::size_t r = r0; r < r1; ++r) column[r] = (*x[members[r]])[f];
     }
   }
   return X;
@@ -417,34 +419,25 @@ Eigen::MatrixXd GatherRows(const std::vector<const Eigen::VectorXd*>& x, const s
 
 void ClassifyMany(const GaussianNaiveBayes& nb, const std::vector<const Eigen::VectorXd*>& x, const std::vector<Gender>& genders,
                   const std::vector<Intensity>& intensities, std::vector<Prediction>& out, std::vector<std::string>& failed) {
-  failed.assign(x.size(), std::string());
-  const Eigen::Index F = nb.model().num_faps();
-  // Usually every sample has the same labels: one batch straight into out.
-  bool one_group = true;
-  for (std::size_t k = 1; k < x.size() && one_group; ++k) one_group = genders[k] == genders[0] && intensities[k] == intensities[0];
-  if (one_group && !x.empty()) {
-    const Eigen::MatrixXd X = GatherRows(x, nullptr, F);
-    try {
-      nb.ClassifyBatch(X, genders[0], intensities[0], out);
-    } catch (const InputError& e) {
-      out.assign(x.size(), Prediction{});
-      failed.assign(x.size(), e.what());
-    }
-    return;
-  }
   out.assign(x.size(), Prediction{});
+  failed.assign(x.size(), std::string());
   std::map<std::pair<Gender, Intensity>, std::vector<std::size_t>> groups;
   for (std::size_t k = 0; k < x.size(); ++k) groups[{genders[k], intensities[k]}].push_back(k);
+  const Eigen::Index F = nb.model().num_faps();
   std::vector<Prediction> batch;
   for (const auto& [labels, members] : groups) {
-    const Eigen::MatrixXd X = GatherRows(x, &members, F);
+    // One group (the usual case: every sample has the same labels) is classified straight into out.
+    std::vector<Prediction>& target = groups.size() == 1 ? out : batch;
     try {
-      nb.ClassifyBatch(X, labels.first, labels.second, batch);
+      nb.ClassifyBatch(GatherRows(x, members, F), labels.first, labels.second, target);
     } catch (const InputError& e) {
       for (std::size_t k : members) failed[k] = e.what();
+      if (&target == &out) out.assign(x.size(), Prediction{});
       continue;
     }
-    for (std::size_t r = 0; r < members.size(); ++r) out[members[r]] = batch[r];
+    if (&target != &out) {
+      for (std::size_t r = 0; r < members.size(); ++r) out[members[r]] = batch[r];
+    }
   }
 }
 

@@ -77,7 +77,8 @@ class GaussianNaiveBayes {
 
   // Many samples at once (rows of X, one column per model FAP), all of one
   // gender and intensity: the same results as Classify row by row, computed
-  // with matrix products. Rows with unavailable values (NaN) go through
+  // by a kernel over tiles of rows (log-likelihoods as
+  // constant + sum_f x_f (lin + x_f quad)). Rows with unavailable values (NaN) go through
   // Classify. `out` is resized to X.rows().
   void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const;
 

@@ -41,15 +41,16 @@ Codecs Load() {
 #endif
   }
   std::string tried;
+  const auto failed = [&tried](const std::string& path, const std::string& why) { tried += (tried.empty() ? "" : ", ") + path + " (" + why + ")"; };
   for (const std::string& path : candidates) {
     if (!std::filesystem::exists(path)) {
-      tried += (tried.empty() ? "" : ", ") + path + " (no such file)";
+      failed(path, "no such file");
       continue;
     }
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* why = ::dlerror();
-      tried += (tried.empty() ? "" : ", ") + path + " (" + (why ? why : "dlopen failed") + ")";
+      failed(path, why ? why : "dlopen failed");
       continue;
     }
     const auto abi = reinterpret_cast<decltype(&fapbayes_codecs_abi)>(::dlsym(handle, "fapbayes_codecs_abi"));
@@ -58,7 +59,7 @@ Codecs Load() {
     c.encode_png = reinterpret_cast<decltype(c.encode_png)>(::dlsym(handle, "fapbayes_codecs_encode_png"));
     c.decode_colour = reinterpret_cast<decltype(c.decode_colour)>(::dlsym(handle, "fapbayes_codecs_decode_colour"));
     if (!abi || abi() != FAPBAYES_CODECS_ABI || !c.encode_png || !c.decode_colour) {
-      tried += (tried.empty() ? "" : ", ") + path + " (from another version of fapbayes)";
+      failed(path, "from another version of fapbayes");
       ::dlclose(handle);
       continue;
     }

@@ -23,11 +23,10 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
   const bool complete = !values.hasNaN();
   const auto add = [&](const CellKey& key) {
     Sums& s = SumsFor(key);
-    if (complete && s.every_shift) {  // the same sums as below, a whole row at a time
-      const Eigen::ArrayXd d = values.array() - s.shift;
+    if (complete && s.every_shift) {  // the same sums as below, a whole row at a time, with no temporary
       s.n += 1;
-      s.s1 += d;
-      s.s2 += d * d;
+      s.s1 += values.array() - s.shift;
+      s.s2 += (values.array() - s.shift).square();
       return;
     }
     for (Eigen::Index c = 0; c < values.size(); ++c) {
