@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <iostream>
 
-#include "classify/naive_bayes.hpp"
 #include "classify/prediction_io.hpp"
 #include "common.hpp"
 #include "core/output.hpp"
+#include "eval/classify_rows.hpp"
 #include "eval/confusion.hpp"
 #include "model/model_io.hpp"
 
@@ -42,7 +42,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
                 "       fapbayes classify --neutral A --expressive B [--model M]\n\n"
-                "Classifies each sample as one of the six emotions with the Gaussian naive-Bayes classifier and writes\n"
+                "Classifies each sample as one of the six emotions with the Gaussian Bayes classifier (--covariance) and writes\n"
                 "id, true emotion (if known), predicted emotion and intensity, and the posterior of each emotion. When\n"
                 "labels are known, a last line gives the accuracy (on stdout for the table, on stderr for csv/jsonl).\n"
                 "Exit status: 0 all good, 1 some samples failed (each reported on stderr), 2 usage error.")) {
@@ -56,7 +56,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const Model model = ReadModel(model_path);
   CheckRequestedLabels(vm, model, model_path);
-  const GaussianNaiveBayes classifier(model, classifier_options, model_path);
+  const auto classifier = MakeClassifier(model, classifier_options, model_path);
   auto source = OpenFapSource(vm, measure);
   const ColumnSelection columns(source->faps(), model.faps(), vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
 
@@ -66,36 +66,23 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   Progress progress(err, "classify");
   // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.
   std::vector<FapRow> block;
-  std::vector<Eigen::VectorXd> selected;
   std::size_t block_failed = 0;
   const auto flush = [&] {
-    std::vector<const Eigen::VectorXd*> x;
-    std::vector<Gender> genders;
-    std::vector<Intensity> intensities;
+    const RowPredictions predictions = ClassifyFapRows(*classifier, block, nullptr, &columns);
     for (std::size_t k = 0; k < block.size(); ++k) {
-      x.push_back(&selected[k]);
-      genders.push_back(block[k].gender);
-      intensities.push_back(block[k].intensity);
-    }
-    std::vector<Prediction> predictions;
-    std::vector<std::string> failed;
-    ClassifyMany(classifier, x, genders, intensities, predictions, failed);
-    for (std::size_t k = 0; k < block.size(); ++k) {
-      if (!failed[k].empty() && vm.count("strict")) throw InputError("sample " + block[k].id, failed[k]);
-      if (!failed[k].empty()) {
-        err << "fapbayes classify: sample " << block[k].id << ": " << failed[k] << "\n";
+      if (!predictions.ok(k) && vm.count("strict")) throw InputError("sample " + block[k].id, predictions.error(k));
+      if (!predictions.ok(k)) {
+        err << "fapbayes classify: sample " << block[k].id << ": " << predictions.error(k) << "\n";
         ++block_failed;
         continue;
       }
-      writer.Write(block[k].id, block[k].emotion, predictions[k]);
-      if (block[k].emotion) cm.Add(*block[k].emotion, predictions[k].emotion);
+      writer.Write(block[k].id, block[k].emotion, predictions.prediction(k));
+      if (block[k].emotion) cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
     }
     block.clear();
-    selected.clear();
   };
   BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm, err, progress), [&](const FapRow& row) {
     block.push_back(row);
-    selected.push_back(columns.Select(row.values));
     if (block.size() == 4096) flush();
   });
   flush();

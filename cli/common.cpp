@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <iostream>
 
@@ -9,6 +10,7 @@
 #include <mutex>
 
 #include "core/labels.hpp"
+#include "core/text.hpp"
 #include "detect/detect.hpp"
 #include "landmarks/landmark_io.hpp"
 
@@ -82,14 +84,34 @@ ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
   o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
   o.var_smoothing = vm["var-smoothing"].as<double>();
   if (!(o.var_smoothing >= 0)) throw UsageError("--var-smoothing must be >= 0");
+  const auto covariances = CovariancesFrom(vm);
+  if (covariances.size() > 1) throw UsageError("--covariance takes one of shared or diagonal here, found a list");
+  if (!covariances.empty()) o.covariance = covariances.front();
   return o;
+}
+
+std::vector<Covariance> CovariancesFrom(const po::variables_map& vm) {
+  std::vector<Covariance> out;
+  if (!vm.count("covariance")) return out;
+  const std::string text = vm["covariance"].as<std::string>();
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const auto c = ParseCovariance(Trim(std::string_view(text).substr(start, comma - start)));
+    if (!c) throw UsageError("unknown --covariance \"" + text + "\": expected shared or diagonal (evaluate: a comma-separated list)");
+    if (std::find(out.begin(), out.end(), *c) != out.end()) throw UsageError("--covariance names " + std::string(Name(*c)) + " twice");
+    out.push_back(*c);
+    start = comma + 1;
+  }
+  return out;
 }
 
 void AddClassifierOptions(po::options_description& options) {
   options.add_options()
       ("priors", po::value<std::string>()->default_value("uniform"), "class priors: uniform or trained (the model's training counts)")
       ("variance", po::value<std::string>()->default_value("sample"), "sample (the model's sd^2) or ml (m2/n, as scikit-learn)")
-      ("var-smoothing", po::value<double>()->default_value(1e-9), "variance floor: this times the largest pooled FAP variance");
+      ("var-smoothing", po::value<double>()->default_value(1e-9), "variance floor: this times the largest pooled FAP variance")
+      ("covariance", po::value<std::string>(), "shared (one covariance per intensity; the default for models with scatter matrices) or diagonal (naive Bayes, the paper's)");
 }
 
 void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where) {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "classify/naive_bayes.hpp"
+#include "classify/classifier.hpp"
 #include "core/error.hpp"
 #include "landmarks/dataset.hpp"
 #include "measure/fap_source.hpp"
@@ -44,9 +44,11 @@ BatchOptions ReportingBatchOptions(const std::string& command, const po::variabl
 // Prints the closing summary of a batch (failed and skipped counts); returns the exit status.
 int FinishBatch(const std::string& command, const BatchSummary& summary, std::ostream& err);
 
-// --priors, --variance, --var-smoothing and the classifier options they give.
+// --priors, --variance, --var-smoothing, --covariance and the classifier options they give.
 void AddClassifierOptions(po::options_description& options);
 ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm);
+// The --covariance list (empty when not given).
+std::vector<Covariance> CovariancesFrom(const po::variables_map& vm);
 // A --gender or --intensity that the model has no cells for is an error naming the model.
 void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where);
 

@@ -1,8 +1,10 @@
 // fapbayes model: import published statistics, show a model, merge models.
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 
+#include "classify/shared_covariance.hpp"
 #include "common.hpp"
 #include "model/import.hpp"
 #include "model/model_io.hpp"
@@ -11,7 +13,33 @@
 namespace fapbayes::cli {
 
 namespace {
-void Show(const Model& model, std::ostream& out) {
+// Pooled correlations |r| >= threshold and the OAS shrinkage, per intensity.
+void ShowCorrelations(const Model& model, double threshold, const std::string& where, std::ostream& out) {
+  const SharedCovarianceBayes shared(model, {}, where);
+  for (Intensity i : kCellIntensities) {
+    if (!model.HasIntensity(i)) continue;
+    const PooledCovariance pooled = PoolCovariance(model, i, VarianceEstimate::kSample, where);
+    const Eigen::VectorXd inv_sd = pooled.covariance.diagonal().cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd r = inv_sd.asDiagonal() * pooled.covariance * inv_sd.asDiagonal();
+    char line[200];
+    std::snprintf(line, sizeof line, "\n%s: pooled covariance of %zu mixt cells, %.0f samples, %.0f degrees of freedom; OAS shrinkage %.4f\n",
+                  std::string(Name(i)).c_str(), pooled.cells.size(), pooled.samples, pooled.dof, shared.ShrinkageOf(i));
+    out << line;
+    int shown = 0;
+    for (Eigen::Index a = 0; a < r.rows(); ++a) {
+      for (Eigen::Index b = a + 1; b < r.cols(); ++b) {
+        if (std::abs(r(a, b)) < threshold) continue;
+        std::snprintf(line, sizeof line, "  r = %+.3f  %s ~ %s\n", r(a, b), FapColumnName(model.faps()[static_cast<std::size_t>(a)]).c_str(),
+                      FapColumnName(model.faps()[static_cast<std::size_t>(b)]).c_str());
+        out << line;
+        ++shown;
+      }
+    }
+    if (shown == 0) out << "  no pair of FAPs with |r| >= " << threshold << "\n";
+  }
+}
+
+void Show(const Model& model, double threshold, const std::string& where, std::ostream& out) {
   out << "source:      " << model.provenance.source << "\ncreated:     " << model.provenance.created
       << "\nmeasurement: " << model.provenance.measurement << "\n";
   if (!model.provenance.notes.empty()) out << "notes:       " << model.provenance.notes << "\n";
@@ -21,6 +49,8 @@ void Show(const Model& model, std::ostream& out) {
     for (const auto& [key, n] : model.counts()) out << " " << Name(key.first) << "/" << Name(key.second) << "=" << n;
     out << "\n";
   }
+  out << "covariance:  " << (model.has_scatter() ? "scatter matrices in every cell (shared covariance by default)" : "per-FAP statistics only (diagonal)") << "\n";
+  if (model.has_scatter()) ShowCorrelations(model, threshold, where, out);
   out << "\nRange = variation range (paper eq. 1, bidirectional: [m - sd, m + sd]; eq. 2, unidirectional: clipped at 0).\n";
   for (const auto& [key, cell] : model.cells()) {
     out << "\n" << ToString(key) << "\n";
@@ -50,17 +80,21 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
       ("output,o", po::value<std::string>(), "output model file (import, merge)")
       ("source", po::value<std::string>(), "import: provenance, what the statistics were made from")
       ("notes", po::value<std::string>()->default_value(""), "import: provenance notes")
-      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "import: the FAP measurement the statistics were made with");
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "import: the FAP measurement the statistics were made with")
+      ("reference", po::value<std::string>()->default_value("own-neutral"), "import of a ckplus-2 folder: own-neutral or mean-neutral")
+      ("min-correlation", po::value<double>()->default_value(0.8), "show: list the pooled correlations at least this large in absolute value");
   po::positional_options_description positional;
   positional.add("action", 1).add("inputs", -1);
   po::variables_map vm;
   if (ParseArgs(args, options, positional, vm, out,
-                "usage: fapbayes model import STATS.csv -o MODEL.json [--source TEXT] [--notes TEXT]\n"
+                "usage: fapbayes model import STATS.csv|CKPLUS2_DIR -o MODEL.json [--reference own-neutral] [--source TEXT] [--notes TEXT]\n"
                 "       fapbayes model show MODEL.json\n"
                 "       fapbayes model merge A.json B.json -o C.json\n\n"
                 "import reads published statistics (emotion,intensity,gender,fap,name,unit,n,mean,sd or the paper's\n"
-                "Table 2 layout row,faps,emotion,gender,intensity,mean,sd) and writes a model; show prints a model's cells\n"
-                "with each FAP's variation range; merge adds models trained on disjoint data (exactly).")) {
+                "Table 2 layout row,faps,emotion,gender,intensity,mean,sd), or a folder of the ckplus-2 layout (cells.csv and\n"
+                "scatter.csv: mild and strong cells with scatter matrices, for one --reference), and writes a model; show prints\n"
+                "a model's cells with each FAP's variation range, and for models with scatter matrices the pooled correlations\n"
+                "|r| >= --min-correlation and the OAS shrinkage per intensity; merge adds models trained on disjoint data (exactly).")) {
     return 0;
   }
   if (!vm.count("action")) throw UsageError("expected an action: import, show or merge");
@@ -76,14 +110,21 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   if (action == "import") {
     need(1);
     const std::string path = output();
-    Provenance p{vm.count("source") ? vm["source"].as<std::string>() : std::filesystem::path(inputs[0]).filename().string(), Today(),
-                 MeasureOptionsByName(vm["measurement"].as<std::string>()).name, vm["notes"].as<std::string>()};
-    WriteModel(ImportStatisticsCsv(inputs[0], p), path);
+    const bool folder = std::filesystem::is_directory(inputs[0]);
+    const std::string reference = vm["reference"].as<std::string>();
+    if (!folder && !vm["reference"].defaulted()) throw UsageError("--reference is for ckplus-2 folders; " + inputs[0] + " is a file");
+    const std::string name = std::filesystem::path(inputs[0]).lexically_normal().filename().string();
+    Provenance p{vm.count("source") ? vm["source"].as<std::string>()
+                                    : folder ? name + "/cells.csv + " + name + "/scatter.csv, reference " + reference : name,
+                 Today(), MeasureOptionsByName(vm["measurement"].as<std::string>()).name, vm["notes"].as<std::string>()};
+    WriteModel(folder ? ImportCkplus2(inputs[0], reference, p) : ImportStatisticsCsv(inputs[0], p), path);
     return 0;
   }
   if (action == "show") {
     need(1);
-    Show(ReadModel(inputs[0]), out);
+    const double threshold = vm["min-correlation"].as<double>();
+    if (!(threshold >= 0 && threshold <= 1)) throw UsageError("--min-correlation must be between 0 and 1");
+    Show(ReadModel(inputs[0]), threshold, inputs[0], out);
     return 0;
   }
   if (action == "merge") {

@@ -123,7 +123,7 @@ TEST(CliAnimate, WritesAFapFileThatReadsBackAndAPlot) {
   EXPECT_EQ(a.name, "demo");
   EXPECT_EQ(a.frames.size(), 101u);
   EXPECT_EQ(std::count(a.frames[0].mask.begin(), a.frames[0].mask.end(), true), 33);
-  const Model m = ReadModel(kRepo + "/models/ckplus-strong.json");
+  const Model m = ReadModel(kRepo + "/models/ckplus.json");  // the default
   const auto& joy = *m.FindCell({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong});
   EXPECT_EQ(a.frames[25].values[12 - 1], std::round(joy[static_cast<std::size_t>(m.Column(12))]->mean));
   const cv::Mat png = cv::imread(dir / "a.png");
@@ -134,7 +134,7 @@ TEST(CliAnimate, WritesAFapFileThatReadsBackAndAPlot) {
   cv::meanStdDev(png, mean, sd);
   EXPECT_GT(sd[0], 10.0);  // not blank
   EXPECT_EQ(test::RunCli({"animate", "neutral@0", "joy@1", "-o", dir / "b.fap", "--model", kRepo + "/models/paper-table2.json"}).status, 0);
-  const auto bad = test::RunCli({"animate", "neutral@0", "anger:mild@1", "-o", dir / "c.fap"});
+  const auto bad = test::RunCli({"animate", "neutral@0", "anger:mild@1", "-o", dir / "c.fap", "--model", kRepo + "/models/ckplus-strong.json"});
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("no cell for anger at intensity mild"), std::string::npos) << bad.err;
   EXPECT_FALSE(test::fs::exists(dir / "c.fap"));

@@ -117,7 +117,7 @@ TEST(CliClassify, ClassifiesALandmarkPair) {
 TEST(CliClassify, ModelMismatchesAreClearErrors) {
   TempDir dir;
   WriteFapTable(dir / "t.csv", 12, 4);
-  const auto mild = RunCli({"classify", dir / "t.csv", "--intensity", "mild"});
+  const auto mild = RunCli({"classify", dir / "t.csv", "--intensity", "mild", "--model", kRepo + "/models/ckplus-strong.json"});
   EXPECT_EQ(mild.status, 1);
   EXPECT_NE(mild.err.find("ckplus-strong.json: the model has no mild cells"), std::string::npos) << mild.err;
   const auto female = RunCli({"classify", dir / "t.csv", "--gender", "female"});
@@ -127,7 +127,7 @@ TEST(CliClassify, ModelMismatchesAreClearErrors) {
   const auto few = RunCli({"classify", dir / "few.csv"});
   EXPECT_EQ(few.status, 1);
   EXPECT_NE(few.err.find(dir / "few.csv: expected the model's FAP columns, missing: f4_lower_t_midlip"), std::string::npos) << few.err;
-  WriteText(dir / "bad.json", "{\"format\": \"fapbayes-model\", \"version\": 2}");
+  WriteText(dir / "bad.json", "{\"format\": \"fapbayes-model\", \"version\": 3}");
   const auto bad = RunCli({"classify", dir / "t.csv", "--model", dir / "bad.json"});
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find(dir / "bad.json: version:"), std::string::npos) << bad.err;

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <random>
 
+#include "classify/classifier.hpp"
 #include "classify/naive_bayes.hpp"
 #include "model/model_io.hpp"
 #include "model/train.hpp"

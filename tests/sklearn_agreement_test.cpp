@@ -87,7 +87,7 @@ TEST(SklearnAgreement, CrossValidationPredictionsEqualGaussianNBPerFold) {
   ASSERT_EQ(r.status, 0) << r.err;
   r = test::RunCli({"extract", dir / "d/synthetic-manifest.csv", "-o", dir / "d/faps.csv"});
   ASSERT_EQ(r.status, 0) << r.err;
-  r = test::RunCli({"evaluate", dir / "d/faps.csv", "--variance", "ml", "--priors", "trained", "--folds-out", dir / "folds.csv", "--json", dir / "ours.json"});
+  r = test::RunCli({"evaluate", dir / "d/faps.csv", "--covariance", "diagonal", "--variance", "ml", "--priors", "trained", "--folds-out", dir / "folds.csv", "--json", dir / "ours.json"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string command = std::string(FAPBAYES_PYTHON) + " " + repo + "/tests/sklearn_gnb.py - " + (dir / "d/faps.csv") + " " + (dir / "sk.json") + " " +
                               (dir / "folds.csv");

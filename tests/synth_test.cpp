@@ -210,7 +210,7 @@ TEST(CliSynth, WritesADatasetThatClassifyReads) {
   EXPECT_NE(r.err.find("of 8 labelled samples"), std::string::npos) << r.err;
   EXPECT_EQ(test::RunCli({"synth", "--out", dir / "d"}).status, 1);  // exists
   EXPECT_EQ(test::RunCli({"synth", "--out", dir / "e", "--format", "svg"}).status, 2);
-  EXPECT_EQ(test::RunCli({"synth", "--out", dir / "e", "--intensity", "mild"}).status, 1);  // CK+ has no mild cells
+  EXPECT_EQ(test::RunCli({"synth", "--out", dir / "e", "--intensity", "mild", "--model", kRepo + "/models/ckplus-strong.json"}).status, 1);  // no mild cells
   EXPECT_FALSE(test::fs::exists(dir / "e"));
 }
 

@@ -7,7 +7,7 @@
 #include <ostream>
 #include <string>
 
-#include "classify/naive_bayes.hpp"
+#include "classify/classifier.hpp"
 
 namespace fapbayes {
 

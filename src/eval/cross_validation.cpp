@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "eval/classify_rows.hpp"
 #include "model/train.hpp"
 
 namespace fapbayes {
@@ -20,31 +21,16 @@ void AddNote(std::vector<std::string>& notes, const std::string& note) {
   if (std::find(notes.begin(), notes.end(), note) == notes.end()) notes.push_back(note);
 }
 
-// Classifies rows [indices] with nb and records them.
-void ClassifyInto(const GaussianNaiveBayes& nb, const std::vector<FapRow>& rows, const std::vector<std::size_t>& indices, int repeat, int fold,
+// Classifies rows [indices] and records them.
+void ClassifyInto(const Classifier& classifier, const std::vector<FapRow>& rows, const std::vector<std::size_t>& indices, int repeat, int fold,
                   const ColumnSelection* columns, EvalResult& result, std::size_t& correct, std::size_t& total) {
-  std::vector<Eigen::VectorXd> selected;
-  if (columns) {
-    for (std::size_t i : indices) selected.push_back(columns->Select(rows[i].values));
-  }
-  std::vector<const Eigen::VectorXd*> x;
-  std::vector<Gender> genders;
-  std::vector<Intensity> intensities;
+  const RowPredictions predictions = ClassifyFapRows(classifier, rows, &indices, columns);
   for (std::size_t k = 0; k < indices.size(); ++k) {
-    const FapRow& row = rows[indices[k]];
-    x.push_back(columns ? &selected[k] : &row.values);
-    genders.push_back(row.gender);
-    intensities.push_back(row.intensity);
-  }
-  std::vector<Prediction> predictions;
-  std::vector<std::string> failed;
-  ClassifyMany(nb, x, genders, intensities, predictions, failed);
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    if (!failed[k].empty()) {
-      AddNote(result.notes, "some samples could not be classified (" + failed[k] + "); they are left out");
+    if (!predictions.ok(k)) {
+      AddNote(result.notes, "some samples could not be classified (" + predictions.error(k) + "); they are left out");
       continue;
     }
-    const Prediction& p = predictions[k];
+    const Prediction& p = predictions.prediction(k);
     const FapRow& row = rows[indices[k]];
     result.predictions.push_back({repeat, fold, indices[k], p});
     result.confusion.Add(*row.emotion, p.emotion);
@@ -101,9 +87,9 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
         AddNote(result.notes, "a fold had no training data and was not tested");
         continue;
       }
-      const GaussianNaiveBayes nb(train, options.classifier, "fold " + std::to_string(f + 1) + " model");
+      const auto classifier = MakeClassifier(train, options.classifier, "fold " + std::to_string(f + 1) + " model");
       std::size_t correct = 0, total = 0;
-      ClassifyInto(nb, rows, members[static_cast<std::size_t>(f)], rep, f, nullptr, result, correct, total);
+      ClassifyInto(*classifier, rows, members[static_cast<std::size_t>(f)], rep, f, nullptr, result, correct, total);
       if (total > 0) result.fold_accuracies.push_back(static_cast<double>(correct) / static_cast<double>(total));
       rep_correct += correct;
       rep_total += total;
@@ -118,11 +104,11 @@ EvalResult EvaluateModel(const Model& model, const std::string& model_name, cons
                          const ClassifierOptions& classifier) {
   EvalResult result;
   result.predictions.reserve(rows.size());
-  const GaussianNaiveBayes nb(model, classifier, model_name);
+  const auto nb = MakeClassifier(model, classifier, model_name);
   std::vector<std::size_t> all(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) all[i] = i;
   std::size_t correct = 0, total = 0;
-  ClassifyInto(nb, rows, all, 0, -1, &columns, result, correct, total);
+  ClassifyInto(*nb, rows, all, 0, -1, &columns, result, correct, total);
   result.folds.push_back(std::vector<int>(rows.size(), -1));
   result.repeat_accuracies.push_back(total ? static_cast<double>(correct) / static_cast<double>(total) : 0.0);
   return result;

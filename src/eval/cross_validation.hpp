@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "classify/naive_bayes.hpp"
+#include "classify/classifier.hpp"
 #include "eval/confusion.hpp"
 #include "eval/folds.hpp"
 #include "measure/fap_source.hpp"

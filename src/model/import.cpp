@@ -1,6 +1,9 @@
 #include "model/import.hpp"
 
 #include <cmath>
+#include <map>
+
+#include <Eigen/Core>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -87,6 +90,99 @@ Model ImportStatisticsCsv(const std::string& path, const Provenance& provenance)
     ++rows;
   }
   if (rows == 0) throw InputError(path, "expected statistics rows after the header, found none");
+  return model;
+}
+
+Model ImportCkplus2(const std::string& folder, const std::string& reference, const Provenance& provenance) {
+  if (reference != "own-neutral" && reference != "mean-neutral") {
+    throw InputError(folder, "expected the reference own-neutral or mean-neutral, found " + Quote(reference));
+  }
+  const std::string cells_path = folder + "/cells.csv", scatter_path = folder + "/scatter.csv";
+  Model model(Table1Faps());
+  model.provenance = provenance;
+  {
+    const std::string text = ReadTextFile(cells_path);
+    const auto lines = SplitLines(text);
+    const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap", "name", "unit", "n", "mean", "sd"};
+    if (lines.empty() || SplitCsvLine(lines.front(), {cells_path, 1}) != expected) {
+      Fail({cells_path, 1}, "expected the header reference,emotion,intensity,gender,fap,name,unit,n,mean,sd, found " + Quote(lines.empty() ? "" : lines.front(), 80));
+    }
+    for (std::size_t r = 1; r < lines.size(); ++r) {
+      if (Trim(lines[r]).empty()) continue;
+      const Location at{cells_path, r + 1};
+      const auto f = SplitCsvLine(lines[r], at);
+      if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
+      if (f[0] != reference) continue;
+      if (f[1] == "neutral") Fail(at, "the neutral class (intensity none) is not supported by this fapbayes; import the own-neutral reference");
+      const Labels labels = ParseLabels(f[1], f[3], f[2], at);
+      const long long number = ParseInteger(f[4], at, "a FAP number");
+      const int column = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
+      if (column < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(f[4]));
+      const FapInfo& fap = Fap(static_cast<int>(number));
+      if (f[5] != fap.name) Fail(at, "FAP " + f[4] + " is " + std::string(fap.name) + ", found the name " + Quote(f[5]));
+      if (f[6] != Name(fap.unit)) Fail(at, "FAP " + f[4] + " is measured in " + std::string(Name(fap.unit)) + ", found the unit " + Quote(f[6]));
+      const double n = ParseDouble(f[7], at, "a sample count");
+      if (n < 2 || n != std::floor(n)) Fail(at, "expected a whole sample count >= 2, found " + Quote(f[7]));
+      const CellKey key{labels.emotion, labels.gender, labels.intensity};
+      const Model::Cell* cell = model.FindCell(key);
+      if (cell && (*cell)[static_cast<std::size_t>(column)]) Fail(at, "statistics for " + ToString(key) + " " + FapColumnName(fap.number) + " given twice");
+      model.SetStats(key, column, FapStats::FromMeanSd(n, ParseDouble(f[8], at, "a mean"), Sd(f[9], at)));
+      model.SetCount(labels.emotion, labels.intensity, n);
+    }
+  }
+  if (model.cells().empty()) throw InputError(cells_path, "no cells of the reference " + reference);
+  std::map<CellKey, Eigen::MatrixXd> scatters;
+  {
+    const std::string text = ReadTextFile(scatter_path);
+    const auto lines = SplitLines(text);
+    const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap_i", "fap_j", "scatter"};
+    if (lines.empty() || SplitCsvLine(lines.front(), {scatter_path, 1}) != expected) {
+      Fail({scatter_path, 1}, "expected the header reference,emotion,intensity,gender,fap_i,fap_j,scatter, found " + Quote(lines.empty() ? "" : lines.front(), 80));
+    }
+    const auto F = static_cast<Eigen::Index>(model.num_faps());
+    std::vector<std::string> f;
+    for (std::size_t r = 1; r < lines.size(); ++r) {
+      if (Trim(lines[r]).empty()) continue;
+      const Location at{scatter_path, r + 1};
+      SplitCsvLine(lines[r], at, f);
+      if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
+      if (f[0] != reference) continue;
+      const Labels labels = ParseLabels(f[1], f[3], f[2], at);
+      const CellKey key{labels.emotion, labels.gender, labels.intensity};
+      if (!model.FindCell(key)) Fail(at, "a scatter matrix for " + ToString(key) + ", which cells.csv does not have");
+      const auto column = [&](const std::string& token) {
+        const long long number = ParseInteger(token, at, "a FAP number");
+        const int c = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
+        if (c < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(token));
+        return static_cast<Eigen::Index>(c);
+      };
+      const Eigen::Index i = column(f[4]), j = column(f[5]);
+      if (i > j) Fail(at, "expected the upper triangle (fap_i before fap_j in FAP order), found " + f[4] + " after " + f[5]);
+      auto it = scatters.find(key);
+      if (it == scatters.end()) it = scatters.emplace(key, Eigen::MatrixXd::Constant(F, F, NAN)).first;
+      if (!std::isnan(it->second(i, j))) Fail(at, "the scatter of " + ToString(key) + " at " + f[4] + "," + f[5] + " given twice");
+      it->second(i, j) = it->second(j, i) = ParseDouble(f[6], at, "a scatter value");
+    }
+  }
+  for (const auto& [key, cell] : model.cells()) {
+    const auto it = scatters.find(key);
+    if (it == scatters.end()) throw InputError(scatter_path, "no scatter matrix for the cell " + ToString(key));
+    if (it->second.hasNaN()) throw InputError(scatter_path, "the scatter matrix of " + ToString(key) + " lacks entries of its upper triangle");
+    for (std::size_t c = 0; c < cell.size(); ++c) {
+      if (!cell[c]) throw InputError(cells_path, "the cell " + ToString(key) + " lacks " + FapColumnName(model.faps()[c]));
+      FapStats s = *cell[c];
+      const double m2 = it->second(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c));
+      const double sd = std::sqrt(m2 / (s.n - 1));
+      if (!(std::abs(sd - s.sd) <= 1e-4 * s.sd + 1e-4)) {
+        throw InputError(scatter_path, "the scatter diagonal of " + ToString(key) + " " + FapColumnName(model.faps()[c]) + " gives sd " + FormatNumber(sd) +
+                                           ", cells.csv says " + FormatNumber(s.sd));
+      }
+      s.m2 = m2;
+      s.sd = sd;
+      model.SetStats(key, static_cast<int>(c), s);
+    }
+    model.SetScatter(key, it->second);
+  }
   return model;
 }
 

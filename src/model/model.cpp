@@ -1,6 +1,7 @@
 #include "model/model.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "mpeg4/faps.hpp"
@@ -31,6 +32,29 @@ void Model::SetStats(const CellKey& key, int column, const FapStats& stats) {
   MutableCell(key)[static_cast<std::size_t>(column)] = stats;
 }
 
+const Eigen::MatrixXd* Model::FindScatter(const CellKey& key) const {
+  const auto it = scatters_.find(key);
+  return it == scatters_.end() ? nullptr : &it->second;
+}
+
+void Model::SetScatter(const CellKey& key, Eigen::MatrixXd scatter) {
+  if (scatter.rows() != num_faps() || scatter.cols() != num_faps()) {
+    throw std::invalid_argument("Model::SetScatter: expected a " + std::to_string(num_faps()) + " x " + std::to_string(num_faps()) + " matrix");
+  }
+  scatters_[key] = std::move(scatter);
+}
+
+double Model::CellCount(const CellKey& key) const {
+  const Cell* cell = FindCell(key);
+  double n = 0;
+  if (cell) {
+    for (const auto& s : *cell) {
+      if (s) n = std::max(n, s->n);
+    }
+  }
+  return n;
+}
+
 std::vector<Emotion> Model::Emotions() const {
   std::vector<Emotion> out;
   for (const auto& [key, cell] : cells_) {
@@ -55,6 +79,24 @@ Model MergeModels(const Model& a, const Model& b, const std::string& where_a, co
                                   a.provenance.measurement + "\"");
   }
   Model out = a;
+  // Scatter first, from the statistics before they are merged.
+  for (const auto& [key, cell] : b.cells()) {
+    const Eigen::MatrixXd* sb = b.FindScatter(key);
+    if (!a.FindCell(key)) {
+      if (sb) out.scatters_[key] = *sb;
+      continue;
+    }
+    const Eigen::MatrixXd* sa = a.FindScatter(key);
+    if (!sa || !sb) {
+      out.scatters_.erase(key);
+      continue;
+    }
+    const Model::Cell& ca = *a.FindCell(key);
+    const double na = a.CellCount(key), nb = b.CellCount(key), n = na + nb;
+    Eigen::VectorXd d(a.num_faps());
+    for (std::size_t c = 0; c < cell.size(); ++c) d[static_cast<Eigen::Index>(c)] = ca[c]->mean - cell[c]->mean;
+    out.scatters_[key] = *sa + *sb + (na * nb / n) * d * d.transpose();
+  }
   for (const auto& [key, cell] : b.cells()) {
     for (std::size_t c = 0; c < cell.size(); ++c) {
       if (!cell[c]) continue;

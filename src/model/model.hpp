@@ -8,12 +8,23 @@
 // merge exactly. A model also records its FAP list (column order), the
 // number of training samples per emotion and intensity (for trained priors),
 // and its provenance (source, date, counts, measurement).
+//
+// A cell may also hold its scatter matrix (FAPU^2): the sum over its samples
+// of (x - mean)(x - mean)^T, F x F in the model's FAP order, for the
+// shared-covariance classifier. A cell with a scatter matrix has statistics
+// with counts for every FAP, all from the same n samples, and its diagonal
+// is each FAP's m2. Scatter matrices merge exactly, as the per-FAP
+// statistics do: S = S_a + S_b + (n_a n_b / n) d d^T, d = mean_a - mean_b.
+//
+// Thread safety: a const Model may be read from several threads at once.
 #pragma once
 
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/labels.hpp"
 #include "model/stats.hpp"
@@ -61,6 +72,16 @@ class Model {
   Cell& MutableCell(const CellKey& key);
   void SetStats(const CellKey& key, int column, const FapStats& stats);
 
+  // The cell's scatter matrix (F x F, FAPU^2), or nullptr.
+  const Eigen::MatrixXd* FindScatter(const CellKey& key) const;
+  // Requires: the cell exists with counted statistics for every FAP.
+  void SetScatter(const CellKey& key, Eigen::MatrixXd scatter);
+  void ClearScatters() { scatters_.clear(); }
+  // True when the model has cells and every one of them has a scatter matrix.
+  bool has_scatter() const { return !cells_.empty() && scatters_.size() == cells_.size(); }
+  // Samples behind a cell: the largest n of its FAP statistics (0 without counts).
+  double CellCount(const CellKey& key) const;
+
   // Training samples per emotion and intensity (empty when unknown).
   const std::map<std::pair<Emotion, Intensity>, double>& counts() const { return counts_; }
   void SetCount(Emotion e, Intensity i, double n) { counts_[{e, i}] = n; }
@@ -74,13 +95,16 @@ class Model {
   Provenance provenance;
 
  private:
+  friend Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b);
   std::vector<int> faps_;
   std::map<CellKey, Cell> cells_;
+  std::map<CellKey, Eigen::MatrixXd> scatters_;
   std::map<std::pair<Emotion, Intensity>, double> counts_;
 };
 
-// Merges two models trained on disjoint data: statistics cell by cell
-// (exactly), counts added. Throws InputError (naming `where_a`/`where_b`)
+// Merges two models trained on disjoint data: statistics and scatter
+// matrices cell by cell (exactly), counts added. A cell present in both
+// keeps a scatter matrix only when both have one. Throws InputError (naming `where_a`/`where_b`)
 // when their FAP lists or measurements differ, or when a cell to merge has
 // no counts (imported statistics).
 Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -18,7 +19,7 @@ namespace fapbayes {
 
 using nlohmann::json;
 
-std::string DefaultModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus-strong.json").string(); }
+std::string DefaultModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus.json").string(); }
 
 std::string FormatModel(const Model& model) {
   std::string out = "{\n";
@@ -55,7 +56,17 @@ std::string FormatModel(const Model& model) {
       out += std::string(first_stat ? "\n" : ",\n") + "      " + json(FapColumnName(model.faps()[c])).dump() + ": " + stat.dump();
       first_stat = false;
     }
-    out += first_stat ? "}}" : "\n    }}";
+    out += first_stat ? "}" : "\n    }";
+    if (const Eigen::MatrixXd* scatter = model.FindScatter(key)) {
+      out += ", \"scatter\": [";
+      for (Eigen::Index r = 0; r < scatter->rows(); ++r) {
+        json row = json::array();
+        for (Eigen::Index c = r; c < scatter->cols(); ++c) row.push_back((*scatter)(r, c));
+        out += std::string(r ? ",\n" : "\n") + "      " + row.dump();
+      }
+      out += "\n    ]";
+    }
+    out += "}";
   }
   out += first ? "]\n}\n" : "\n  ]\n}\n";
   return out;
@@ -96,6 +107,69 @@ std::size_t LineOfByte(const std::string& text, std::size_t byte) {
   return line;
 }
 
+// The upper triangle of a cell's scatter matrix, checked against its statistics.
+Eigen::MatrixXd ParseScatter(const Checker& check, const json& cell, const std::string& field, const Model& model, const CellKey& key) {
+  const std::string sfield = field + ".scatter";
+  const json& rows = check.Member(cell, field, "scatter", json::value_t::array, "an array of rows (the upper triangle)");
+  const Eigen::Index F = model.num_faps();
+  if (static_cast<Eigen::Index>(rows.size()) != F) {
+    check.Fail(sfield, "expected " + std::to_string(F) + " rows (one per FAP), found " + std::to_string(rows.size()));
+  }
+  const Model::Cell& stats = *model.FindCell(key);
+  const double n = model.CellCount(key);
+  for (Eigen::Index f = 0; f < F; ++f) {
+    const auto& st = stats[static_cast<std::size_t>(f)];
+    if (!st || !st->has_counts() || st->n != n) {
+      check.Fail(sfield, "a cell with a scatter matrix needs counted statistics of the same n for every FAP; " + FapColumnName(model.faps()[static_cast<std::size_t>(f)]) +
+                             (st ? " has n " + FormatNumber(st->n) + ", others " + FormatNumber(n) : " has none"));
+    }
+  }
+  Eigen::MatrixXd S(F, F);
+  for (Eigen::Index r = 0; r < F; ++r) {
+    const std::string rfield = sfield + "[" + std::to_string(r) + "]";
+    const json& row = rows[static_cast<std::size_t>(r)];
+    if (!row.is_array() || static_cast<Eigen::Index>(row.size()) != F - r) {
+      check.Fail(rfield, "expected " + std::to_string(F - r) + " numbers (row " + std::to_string(r) + " of the upper triangle), found " + Quote(row.dump(), 30));
+    }
+    for (Eigen::Index c = r; c < F; ++c) {
+      const json& v = row[static_cast<std::size_t>(c - r)];
+      if (!v.is_number() || !std::isfinite(v.get<double>())) check.Fail(rfield + "[" + std::to_string(c - r) + "]", "expected a finite number, found " + Quote(v.dump(), 30));
+      S(r, c) = S(c, r) = v.get<double>();
+    }
+    const double m2 = stats[static_cast<std::size_t>(r)]->m2;
+    if (std::abs(S(r, r) - m2) > 1e-9 * std::max(std::abs(m2), 1e-300) && !(m2 == 0 && S(r, r) == 0)) {
+      check.Fail(rfield + "[0]", "the diagonal must equal m2 of " + FapColumnName(model.faps()[static_cast<std::size_t>(r)]) + " (" + FormatNumber(m2) +
+                                      ") within a relative 1e-9, found " + FormatNumber(S(r, r)));
+    }
+  }
+  return S;
+}
+
+// Every intensity's pooled mixt scatter positive semi-definite; counts consistent.
+void CheckScatters(const Checker& check, const Model& model) {
+  for (Intensity i : kCellIntensities) {
+    Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(model.num_faps(), model.num_faps());
+    std::string names;
+    for (const auto& [key, cell] : model.cells()) {
+      const Eigen::MatrixXd* S = model.FindScatter(key);
+      if (!S || key.intensity != i || key.gender != CellGender::kMixt) continue;
+      pooled += *S;
+      names += (names.empty() ? "" : ", ") + ToString(key);
+      const auto count = model.counts().find({key.emotion, key.intensity});
+      if (model.has_counts() && (count == model.counts().end() || count->second != model.CellCount(key))) {
+        check.Fail("counts", "the cell " + ToString(key) + " has " + FormatNumber(model.CellCount(key)) + " samples, the counts say " +
+                                 (count == model.counts().end() ? std::string("none") : FormatNumber(count->second)));
+      }
+    }
+    if (names.empty()) continue;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(pooled);
+    const double scale = std::max(pooled.diagonal().maxCoeff(), 1e-300);
+    if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() < -1e-9 * scale).any()) {
+      check.Fail("cells", "the pooled scatter matrix of the " + std::string(Name(i)) + " cells (" + names + ") is not positive semi-definite");
+    }
+  }
+}
+
 }  // namespace
 
 Model ParseModel(const std::string& text, const std::string& where) {
@@ -115,8 +189,10 @@ Model ParseModel(const std::string& text, const std::string& where) {
   if (!doc.is_object()) check.Fail("(top level)", "expected a JSON object");
   if (check.String(doc, "", "format") != "fapbayes-model") check.Fail("format", "expected \"fapbayes-model\", found " + Quote(doc["format"].get<std::string>()));
   const json& version = check.Member(doc, "", "version", json::value_t::number_unsigned, "a whole version number");
-  if (version.get<long long>() != kModelFormatVersion) {
-    check.Fail("version", "expected version " + std::to_string(kModelFormatVersion) + " (this fapbayes), found " + version.dump() +
+  const long long file_version = version.get<long long>();
+  if (file_version < kOldestModelFormatVersion || file_version > kModelFormatVersion) {
+    check.Fail("version", "expected version " + std::to_string(kOldestModelFormatVersion) + " to " + std::to_string(kModelFormatVersion) +
+                              " (this fapbayes), found " + version.dump() +
                               " (unknown version: made by another fapbayes?)");
   }
   const json& prov = check.Member(doc, "", "provenance", json::value_t::object, "an object");
@@ -190,7 +266,12 @@ Model ParseModel(const std::string& text, const std::string& where) {
       }
       model.SetStats(key, column, s);
     }
+    if (cells[k].is_object() && cells[k].contains("scatter")) {
+      if (file_version < 2) check.Fail(field + ".scatter", "scatter matrices need version 2, the file says version " + version.dump());
+      model.SetScatter(key, ParseScatter(check, cells[k], field, model, key));
+    }
   }
+  CheckScatters(check, model);
   return model;
 }
 

@@ -15,6 +15,37 @@ Trainer::Sums& Trainer::SumsFor(const CellKey& key) {
   return it->second;
 }
 
+namespace {
+constexpr Eigen::Index kBlock = 64;
+}
+
+Trainer::Scatter& Trainer::ScatterFor(const CellKey& key) {
+  auto it = scatters_.find(key);
+  if (it == scatters_.end()) {
+    const auto F = static_cast<Eigen::Index>(faps_.size());
+    Scatter s;
+    s.mean = Eigen::VectorXd::Zero(F);
+    s.scatter = Eigen::MatrixXd::Zero(F, F);
+    s.block.resize(kBlock, F);
+    it = scatters_.emplace(key, std::move(s)).first;
+  }
+  return it->second;
+}
+
+void Trainer::Scatter::Flush() {
+  if (filled == 0) return;
+  const auto rows = block.topRows(filled);
+  const Eigen::RowVectorXd block_mean = rows.colwise().mean();
+  const Eigen::MatrixXd centred = rows.rowwise() - block_mean;
+  const double nb = static_cast<double>(filled), total = n + nb;
+  const Eigen::VectorXd d = block_mean.transpose() - mean;
+  scatter.noalias() += centred.transpose() * centred;
+  scatter.noalias() += (n * nb / total) * d * d.transpose();
+  mean += d * (nb / total);
+  n = total;
+  filled = 0;
+}
+
 bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values) {
   if (!emotion || intensity == Intensity::kUnknown) return false;
   if (values.size() != static_cast<Eigen::Index>(faps_.size())) {
@@ -22,6 +53,14 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
   }
   const bool complete = !values.hasNaN();
   const auto add = [&](const CellKey& key) {
+    Scatter& sc = ScatterFor(key);
+    if (!complete) {
+      sc.complete = false;
+      sc.block.resize(0, 0);
+    } else if (sc.complete) {
+      sc.block.row(sc.filled++) = values.transpose();
+      if (sc.filled == kBlock) sc.Flush();
+    }
     Sums& s = SumsFor(key);
     if (complete && s.every_shift) {  // the same sums as below, a whole row at a time, with no temporary
       s.n += 1;
@@ -44,6 +83,7 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
   if (gender != Gender::kUnknown) add({*emotion, ToCellGender(gender), intensity});
   counts_[{*emotion, intensity}] += 1.0;
   ++added_;
+  incomplete_ += !complete;
   return true;
 }
 
@@ -62,6 +102,16 @@ Model Trainer::Finish(Provenance provenance) const {
       st.sd = n >= 2 ? std::sqrt(st.m2 / (n - 1)) : 0.0;
       model.SetStats(key, static_cast<int>(c), st);
     }
+    const auto sc = scatters_.find(key);
+    if (sc == scatters_.end() || !sc->second.complete) continue;
+    Scatter done = sc->second;
+    done.Flush();
+    for (Eigen::Index c = 0; c < s.n.size(); ++c) {
+      FapStats st{done.n, done.mean[c], std::max(0.0, done.scatter(c, c)), 0.0};
+      st.sd = st.n >= 2 ? std::sqrt(st.m2 / (st.n - 1)) : 0.0;
+      model.SetStats(key, static_cast<int>(c), st);
+    }
+    model.SetScatter(key, done.scatter);
   }
   for (const auto& [key, n] : counts_) model.SetCount(key.first, key.second, n);
   return model;

@@ -9,6 +9,16 @@
 // trained on disjoint data merge exactly; the classifier leaves out
 // statistics with fewer than 2 samples (see classify/naive_bayes.hpp for
 // the fallback).
+//
+// Scatter matrices: each cell also accumulates the scatter of its samples,
+// in blocks of rows (a block's own mean and scatter, then Chan, Golub and
+// LeVeque's pairwise merge into the running ones: no raw sums of squares).
+// A cell any of whose samples lacks a FAP gets no scatter matrix (its
+// statistics would come from different samples per FAP); `incomplete()`
+// counts such samples. Cells with a scatter matrix take their per-FAP mean
+// and m2 from the same accumulation, so the diagonal is m2 exactly.
+//
+// Thread safety: one Trainer per thread; Finish is const.
 #pragma once
 
 #include <map>
@@ -26,6 +36,8 @@ class Trainer {
   // nothing) when the sample has no emotion or no intensity.
   bool Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values);
   std::size_t added() const { return added_; }
+  // Samples added with at least one unavailable FAP.
+  std::size_t incomplete() const { return incomplete_; }
   Model Finish(Provenance provenance) const;
 
  private:
@@ -36,9 +48,22 @@ class Trainer {
     Eigen::ArrayXd n, shift, s1, s2;
     bool every_shift = false;  // every FAP has its shift: complete rows take the vectorised path
   };
+  // Running scatter of a cell's complete samples, rows buffered in blocks.
+  struct Scatter {
+    double n = 0;
+    Eigen::VectorXd mean;
+    Eigen::MatrixXd scatter;
+    Eigen::MatrixXd block;  // kBlock x F rows not merged yet
+    Eigen::Index filled = 0;
+    bool complete = true;
+    void Flush();
+  };
   Sums& SumsFor(const CellKey& key);
+  Scatter& ScatterFor(const CellKey& key);
   std::vector<int> faps_;
   std::map<CellKey, Sums> sums_;
+  std::map<CellKey, Scatter> scatters_;
+  std::size_t incomplete_ = 0;
   std::map<std::pair<Emotion, Intensity>, double> counts_;
   std::size_t added_ = 0;
 };

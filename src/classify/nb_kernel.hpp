@@ -1,0 +1,27 @@
+// The naive-Bayes batch kernel: per-FAP quadratic scores of 8 rows at a
+// time for up to six class slots, straight from a column-major matrix.
+// Internal to classify/ (naive_bayes.cpp); no state, safe on any thread.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/labels.hpp"
+
+namespace fapbayes::nb_kernel {
+
+// Class slots of the kernel (a model has at most six classes).
+inline constexpr Eigen::Index kMaxClasses = kNumEmotions;
+// Rows scored together: eight doubles, two AVX registers, per class slot.
+inline constexpr Eigen::Index kLanes = 8;
+// Rows per tile: the tile's share of X (rows x FAPs doubles) stays near 128 KiB.
+inline Eigen::Index TileRows(Eigen::Index faps) {
+  return std::max<Eigen::Index>(kLanes, 16384 / std::max<Eigen::Index>(faps, 1) / kLanes * kLanes);
+}
+
+// acc[c][n] += sum_f x_nf * (lin_cf + x_nf * quad_cf) for kLanes rows of a
+// column-major block x (leading dimension ld, F columns), with
+// coef[f * 2 * kMaxClasses + c] = quad_cf and [... + kMaxClasses + c] = lin_cf;
+// bad[n] turns NaN when a value of row n is NaN or infinite (x * 0 is NaN exactly then).
+void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* coef, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
+
+}  // namespace fapbayes::nb_kernel

@@ -1,0 +1,228 @@
+#include "classify/shared_covariance.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+
+#include "core/error.hpp"
+
+namespace fapbayes {
+
+namespace {
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+const double kLog2Pi = std::log(2.0 * M_PI);
+constexpr Eigen::Index kBlockRows = 1024;
+std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
+}  // namespace
+
+PooledCovariance PoolCovariance(const Model& model, Intensity i, VarianceEstimate variance, const std::string& where) {
+  PooledCovariance p;
+  p.covariance = Eigen::MatrixXd::Zero(model.num_faps(), model.num_faps());
+  for (const auto& [key, cell] : model.cells()) {
+    const Eigen::MatrixXd* S = model.FindScatter(key);
+    const double n = model.CellCount(key);
+    if (!S || key.intensity != i || key.gender != CellGender::kMixt || n < 2) continue;
+    p.covariance += *S;
+    p.samples += n;
+    p.dof += n - 1;
+    p.cells.push_back(key);
+  }
+  if (p.cells.empty()) {
+    throw InputError(where, "the model has no scatter matrices of " + std::string(Name(i)) +
+                                " mixt cells with 2 or more samples: its statistics are per FAP only, for the diagonal covariance");
+  }
+  p.covariance /= variance == VarianceEstimate::kMaximumLikelihood ? p.samples : p.dof;
+  return p;
+}
+
+double OasShrinkage(const Eigen::MatrixXd& correlation, double n) {
+  const double p = static_cast<double>(correlation.rows());
+  const double alpha = correlation.array().square().mean();
+  const double den = (n + 1) * (alpha - 1 / p);
+  return den <= 0 ? 1.0 : std::min(1.0, (alpha + 1) / den);
+}
+
+ShrunkCovariance ShrinkCovariance(const PooledCovariance& pooled, double epsilon) {
+  Eigen::MatrixXd sigma = pooled.covariance;
+  sigma.diagonal().array() += epsilon;
+  const Eigen::VectorXd d = sigma.diagonal().cwiseSqrt();
+  const Eigen::VectorXd inv_d = d.cwiseInverse();
+  Eigen::MatrixXd R = inv_d.asDiagonal() * sigma * inv_d.asDiagonal();
+  R.diagonal().setOnes();
+  ShrunkCovariance out;
+  out.shrinkage = OasShrinkage(R, pooled.dof);
+  Eigen::MatrixXd shrunk = (1 - out.shrinkage) * R;
+  shrunk.diagonal().array() += out.shrinkage;
+  out.covariance = d.asDiagonal() * shrunk * d.asDiagonal();
+  return out;
+}
+
+SharedCovarianceBayes::SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where)
+    : Classifier(model, options, where) {
+  if (!this->model().has_scatter()) {
+    throw InputError(where, "the model has no scatter matrices (per-FAP statistics only): it supports the diagonal covariance, not the shared one");
+  }
+  const Eigen::Index F = this->model().num_faps();
+  for (Intensity i : kCellIntensities) {
+    if (!this->model().HasIntensity(i)) continue;
+    const PooledCovariance pooled = PoolCovariance(this->model(), i, this->options().variance, where);
+    const ShrunkCovariance shrunk = ShrinkCovariance(pooled, ClassMoments(CellGender::kMixt, i).epsilon);
+    Gaussian gauss;
+    gauss.sigma = shrunk.covariance;
+    gauss.shrinkage = shrunk.shrinkage;
+    const Eigen::LLT<Eigen::MatrixXd> llt(gauss.sigma);
+    if (llt.info() != Eigen::Success) {
+      throw InputError(where, "the shrunk " + std::string(Name(i)) + " covariance is not positive definite (Cholesky failed)");
+    }
+    gauss.lower = llt.matrixL();
+    gauss.log_det = 2 * gauss.lower.diagonal().array().log().sum();
+    gauss.whiten_t = gauss.lower.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(F, F)).transpose();
+    for (CellGender g : kCellGenders) {
+      const Moments m = ClassMoments(g, i);
+      Table t;
+      t.mean = m.mean;
+      t.has_class = m.has_class;
+      t.u = gauss.lower.triangularView<Eigen::Lower>().solve(m.mean.transpose());
+      t.w = gauss.lower.transpose().triangularView<Eigen::Upper>().solve(t.u);
+      t.bias = -0.5 * t.u.colwise().squaredNorm();
+      for (std::size_t c = 0; c < t.has_class.size(); ++c) {
+        if (!t.has_class[c]) t.bias[static_cast<Eigen::Index>(c)] = kNegInf;
+      }
+      t.constant = t.bias.array() - 0.5 * gauss.log_det - 0.5 * static_cast<double>(F) * kLog2Pi;
+      tables_.emplace(std::make_pair(g, i), std::move(t));
+    }
+    gaussians_.emplace(i, std::move(gauss));
+  }
+}
+
+const SharedCovarianceBayes::Gaussian& SharedCovarianceBayes::GaussianFor(Intensity i) const {
+  const auto it = gaussians_.find(i);
+  if (it == gaussians_.end()) IntensitiesFor(i);  // throws: the model has no cells at that intensity
+  return it->second;
+}
+
+const SharedCovarianceBayes::Table& SharedCovarianceBayes::TableFor(CellGender g, Intensity i) const {
+  const auto it = tables_.find({g, i});
+  if (it == tables_.end()) IntensitiesFor(i);
+  return it->second;
+}
+
+Eigen::VectorXd SharedCovarianceBayes::LogLikelihoods(CellGender g, Intensity i, const Eigen::VectorXd& x) const {
+  const Gaussian& gauss = GaussianFor(i);
+  const Table& t = TableFor(g, i);
+  const Eigen::Index C = t.mean.rows(), F = x.size();
+  Eigen::VectorXd ll(C);
+  if (x.allFinite()) {
+    const Eigen::VectorXd y = gauss.whiten_t.transpose() * x;
+    for (Eigen::Index c = 0; c < C; ++c) ll[c] = -0.5 * (y - t.u.col(c)).squaredNorm() - 0.5 * gauss.log_det - 0.5 * static_cast<double>(F) * kLog2Pi;
+  } else {
+    // Exact marginal of the observed FAPs: their sub-vector and sub-matrix.
+    std::vector<Eigen::Index> observed;
+    for (Eigen::Index f = 0; f < F; ++f) {
+      if (!std::isnan(x[f])) observed.push_back(f);
+    }
+    const auto O = static_cast<Eigen::Index>(observed.size());
+    Eigen::MatrixXd sub(O, O);
+    Eigen::VectorXd xo(O);
+    for (Eigen::Index a = 0; a < O; ++a) {
+      xo[a] = x[observed[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < O; ++b) sub(a, b) = gauss.sigma(observed[static_cast<std::size_t>(a)], observed[static_cast<std::size_t>(b)]);
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(sub);
+    const double log_det = O ? 2 * Eigen::MatrixXd(llt.matrixL()).diagonal().array().log().sum() : 0.0;
+    for (Eigen::Index c = 0; c < C; ++c) {
+      Eigen::VectorXd d(O);
+      for (Eigen::Index a = 0; a < O; ++a) d[a] = xo[a] - t.mean(c, observed[static_cast<std::size_t>(a)]);
+      const double quad = O ? llt.matrixL().solve(d).squaredNorm() : 0.0;
+      ll[c] = -0.5 * quad - 0.5 * log_det - 0.5 * static_cast<double>(O) * kLog2Pi;
+    }
+  }
+  for (Eigen::Index c = 0; c < C; ++c) {
+    if (!t.has_class[static_cast<std::size_t>(c)]) ll[c] = kNegInf;
+  }
+  return ll;
+}
+
+void SharedCovarianceBayes::ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
+                                       std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const {
+  scored = {false, false};
+  const auto block = X.middleRows(r0, rows);
+  for (Intensity i : IntensitiesFor(intensity)) {
+    const Gaussian& gauss = GaussianFor(i);
+    const Table& t = TableFor(g, i);
+    const std::size_t k = IntensityIndex(i);
+    Eigen::RowVectorXd constant = t.constant;
+    if (intensity == Intensity::kUnknown) {
+      for (Eigen::Index c = 0; c < constant.size(); ++c) constant[c] += log_intensity_weight(static_cast<std::size_t>(c), k);
+    }
+    const Eigen::MatrixXd Y = block * gauss.whiten_t;
+    const Eigen::VectorXd q = Y.rowwise().squaredNorm();
+    ll[k].noalias() = Y * t.u;
+    ll[k].colwise() -= 0.5 * q;
+    ll[k].rowwise() += constant;
+    scored[k] = true;
+  }
+}
+
+void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+  CheckColumns(X.cols(), "SharedCovarianceBayes::ClassifyBatch");
+  const CellGender g = ToCellGender(gender);
+  const auto C = static_cast<Eigen::Index>(classes().size());
+  out.resize(static_cast<std::size_t>(X.rows()));
+  std::array<Eigen::MatrixXd, 2> ll;
+  std::array<bool, 2> scored{};
+  Eigen::MatrixXd jll;
+  Eigen::RowVectorXd priors(C);
+  for (Eigen::Index c = 0; c < C; ++c) priors[c] = log_prior(classes()[static_cast<std::size_t>(c)]);
+  for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
+    const Eigen::Index rows = std::min(kBlockRows, X.rows() - r0);
+    ScoreBlock(X, r0, rows, g, intensity, ll, scored);
+    if (scored[0] && scored[1]) {
+      jll = ll[0].binaryExpr(ll[1], [](double a, double b) { return LogAddExp(a, b); });
+    } else {
+      jll = ll[scored[0] ? 0 : 1];
+    }
+    jll.rowwise() += priors;
+    for (Eigen::Index n = 0; n < rows; ++n) {
+      Prediction& p = out[static_cast<std::size_t>(r0 + n)];
+      if (!std::isfinite(jll.row(n).maxCoeff()) || jll.row(n).hasNaN()) {  // unavailable values: the exact marginal
+        p = Classify(X.row(r0 + n).transpose(), gender, intensity);
+        continue;
+      }
+      const auto best = static_cast<Eigen::Index>(Normalise(&jll(n, 0), jll.outerStride(), p));
+      p.intensity = PredictedIntensity(intensity, scored[0] ? ll[0](n, best) : kNegInf, scored[1] ? ll[1](n, best) : kNegInf);
+    }
+  }
+}
+
+std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
+  CheckColumns(X.cols(), "SharedCovarianceBayes::PredictBatch");
+  std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
+  if (intensity == Intensity::kUnknown) {  // a mixture of two Gaussians per class: not linear
+    std::vector<Prediction> p;
+    ClassifyBatch(X, gender, intensity, p);
+    for (std::size_t k = 0; k < p.size(); ++k) out[k] = p[k].emotion;
+    return out;
+  }
+  IntensitiesFor(intensity);  // throws when the model lacks it
+  const Table& t = TableFor(ToCellGender(gender), intensity);
+  const auto C = static_cast<Eigen::Index>(classes().size());
+  Eigen::RowVectorXd bias = t.bias;
+  for (Eigen::Index c = 0; c < C; ++c) bias[c] += log_prior(classes()[static_cast<std::size_t>(c)]);
+  Eigen::MatrixXd scores;
+  for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
+    const Eigen::Index rows = std::min(kBlockRows, X.rows() - r0);
+    scores.noalias() = X.middleRows(r0, rows) * t.w;
+    scores.rowwise() += bias;
+    for (Eigen::Index n = 0; n < rows; ++n) {
+      Eigen::Index best = 0;
+      const double top = scores.row(n).maxCoeff(&best);
+      out[static_cast<std::size_t>(r0 + n)] = std::isfinite(top) && !scores.row(n).hasNaN() ? classes()[static_cast<std::size_t>(best)]
+                                                                                           : Classify(X.row(r0 + n).transpose(), gender, intensity).emotion;
+    }
+  }
+  return out;
+}
+
+}  // namespace fapbayes

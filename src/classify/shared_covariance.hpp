@@ -1,0 +1,104 @@
+// The shared-covariance observation model: for each intensity, one
+// covariance pooled over that intensity's cells and shared by every class
+// (a linear discriminant per intensity), because FAPs move together (left
+// and right lip corners correlate at 0.93 within an emotion in CK+; a
+// diagonal model counts such evidence twice). Statistics policy, priors,
+// intensity mixture and floor: classify/classifier.hpp.
+//
+// For intensity i (mild or strong), with the model's mixt cells of that
+// intensity that have a scatter matrix and n >= 2 (every sample counted
+// once, whatever its gender):
+//   Sigma   = sum of their scatter matrices / (sum of n - number of cells)
+//             (sample; VarianceEstimate::kMaximumLikelihood: / sum of n),
+//   + the variance floor epsilon of the policy on the diagonal,
+//   R       = D^-1 Sigma D^-1, D = diag(sqrt(diag Sigma)) (correlations),
+//   rho     = OAS shrinkage (Chen, Wiesel, Eldar and Hero, IEEE TSP 2010)
+//             of R toward the identity, with p FAPs and n = sum n - cells:
+//             alpha = mean of the squared entries of R,
+//             rho = min(1, (alpha + 1) / ((n + 1) (alpha - 1/p))),
+//   Sigma_s = D ((1 - rho) R + rho I) D, Cholesky once, log-determinant from it.
+// The class means are the policy's (gender cells, mixt fallback, background
+// mean for a FAP a class lacks: its covariance is Sigma_s like every other
+// FAP's; a model with scatter matrices has every FAP in every cell, so this
+// only arises for cells with fewer than 2 samples).
+//
+// log p(x | e, i) = log N(x; m_e,i, Sigma_s,i); an unavailable value (NaN)
+// is marginalised exactly: the sub-vector and the sub-matrix of the
+// observed FAPs. Batches whiten once per block (y = L^-1 x) and score every
+// class with one matrix product; labels alone need only the linear
+// discriminants w = Sigma_s^-1 m, b = -m^T Sigma_s^-1 m / 2 + log prior.
+//
+// Thread safety: as Classifier (immutable once constructed).
+#pragma once
+
+#include <map>
+
+#include "classify/classifier.hpp"
+
+namespace fapbayes {
+
+// The pooled within-cell covariance of one intensity, before floor and shrinkage.
+struct PooledCovariance {
+  Eigen::MatrixXd covariance;  // F x F, FAPU^2
+  double samples = 0;          // sum of the cells' n
+  double dof = 0;              // sum of n - number of cells
+  std::vector<CellKey> cells;
+};
+// Throws InputError (naming `where`) when the model has no scatter matrix
+// at that intensity.
+PooledCovariance PoolCovariance(const Model& model, Intensity i, VarianceEstimate variance, const std::string& where);
+// OAS coefficient of a correlation matrix (unit diagonal) estimated with n degrees of freedom.
+double OasShrinkage(const Eigen::MatrixXd& correlation, double n);
+// Sigma_s and rho of the header's recipe; `epsilon` is added to the diagonal first.
+struct ShrunkCovariance {
+  Eigen::MatrixXd covariance;
+  double shrinkage = 0;
+};
+ShrunkCovariance ShrinkCovariance(const PooledCovariance& pooled, double epsilon);
+
+class SharedCovarianceBayes : public Classifier {
+ public:
+  // Throws InputError (naming `where`) when the model has no scatter
+  // matrices, or none at an intensity it has cells of.
+  SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where = "model");
+
+  void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
+  std::vector<Emotion> PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const override;
+  Covariance covariance() const override { return Covariance::kShared; }
+
+  // The shrunk covariance of an intensity (FAPU^2) and its OAS coefficient.
+  const Eigen::MatrixXd& SharedCovarianceOf(Intensity i) const { return GaussianFor(i).sigma; }
+  double ShrinkageOf(Intensity i) const { return GaussianFor(i).shrinkage; }
+  // Class means (rows in classes() order) at a gender and intensity.
+  const Eigen::MatrixXd& ClassMeans(Gender gender, Intensity i) const { return TableFor(ToCellGender(gender), i).mean; }
+
+ protected:
+  Eigen::VectorXd LogLikelihoods(CellGender g, Intensity i, const Eigen::VectorXd& x) const override;
+
+ private:
+  struct Gaussian {  // per intensity
+    Eigen::MatrixXd sigma;     // Sigma_s
+    Eigen::MatrixXd lower;     // L, Sigma_s = L L^T
+    Eigen::MatrixXd whiten_t;  // (L^-1)^T: Y = X whiten_t
+    double log_det = 0, shrinkage = 0;
+  };
+  struct Table {  // per gender and intensity
+    Eigen::MatrixXd mean;          // C x F
+    Eigen::MatrixXd u;             // F x C: L^-1 m_c
+    Eigen::MatrixXd w;             // F x C: Sigma_s^-1 m_c
+    Eigen::RowVectorXd constant;   // -|u_c|^2 / 2 - log det / 2 - F log(2 pi) / 2; -inf without the class
+    Eigen::RowVectorXd bias;       // -|u_c|^2 / 2; -inf without the class
+    std::vector<bool> has_class;
+  };
+  const Gaussian& GaussianFor(Intensity i) const;
+  const Table& TableFor(CellGender g, Intensity i) const;
+  // Per class and intensity k, the weighted log-likelihoods of rows
+  // [r0, r0 + rows) into ll[k] (rows x C); which intensities were scored.
+  void ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
+                  std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const;
+
+  std::map<Intensity, Gaussian> gaussians_;
+  std::map<std::pair<CellGender, Intensity>, Table> tables_;
+};
+
+}  // namespace fapbayes
