@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "core/output.hpp"
+#include "core/text.hpp"
 #include "synth/neutral_face.hpp"
 
 namespace fapbayes::cli {
@@ -13,12 +14,13 @@ int RunFace(const Args& args, std::ostream& out, std::ostream& /*err*/) {
       ("action", po::value<std::string>(), "import")
       ("input", po::value<std::string>(), "CSV with header point,x,y,sd_x,sd_y (68 rows, ES0 = 100 frame)")
       ("output,o", po::value<std::string>()->default_value("-"), "output file; - = stdout")
+      ("modes", po::value<std::string>(), "principal modes of the face (mode,variance,x0,y0,...), written beside the output as <stem>-modes.csv")
       ("note", po::value<std::string>()->default_value(""), "a provenance line to record in the file");
   po::positional_options_description positional;
   positional.add("action", 1).add("input", 1);
   po::variables_map vm;
   if (ParseArgs(args, options, positional, vm, out,
-                "usage: fapbayes face import SHAPE.csv -o data/neutral-face.csv [--note TEXT]\n\n"
+                "usage: fapbayes face import SHAPE.csv -o data/neutral-face.csv [--modes MODES.csv] [--note TEXT]\n\n"
                 "Checks a mean neutral 68-point face (point,x,y,sd_x,sd_y) and writes it with its provenance,\n"
                 "for `synth` to start from.")) {
     return 0;
@@ -31,8 +33,18 @@ int RunFace(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   if (!vm["note"].as<std::string>().empty()) provenance += vm["note"].as<std::string>() + "\n";
   provenance += "Imported from " + std::filesystem::path(input).filename().string() + " by `fapbayes face import`.\n";
   face.provenance = provenance + face.provenance;
-  AtomicOutput output(vm["output"].as<std::string>(), &out);
+  const std::string output_path = vm["output"].as<std::string>();
+  if (vm.count("modes")) {
+    if (output_path == "-") throw UsageError("--modes needs -o FILE: the modes are written beside it");
+    ParseNeutralFaceModes(ReadTextFile(vm["modes"].as<std::string>()), vm["modes"].as<std::string>(), face);
+  }
+  AtomicOutput output(output_path, &out);
   output.stream() << FormatNeutralFace(face);
+  if (vm.count("modes")) {
+    AtomicOutput modes(ModesPathFor(output_path), nullptr);
+    modes.stream() << FormatNeutralFaceModes(face);
+    modes.Commit();
+  }
   output.Commit();
   return 0;
 }

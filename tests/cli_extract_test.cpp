@@ -46,7 +46,7 @@ TEST(CliExtract, WritesOneRowPerSampleWithThe33FapColumns) {
   EXPECT_EQ(row.id, "one");
   EXPECT_EQ(row.emotion, Emotion::kSurprise);
   EXPECT_EQ(row.gender, Gender::kFemale);
-  EXPECT_NEAR(row.values[15], 6.0 / (1.2 * 70.87 / 1024), 1e-6);  // f31 = k / ENS
+  EXPECT_NEAR(row.values[15], 6.0 / (1.2 * 72.8813 / 1024), 1e-6);  // f31 = k / ENS; ENS0 = y(33) - mean y of points 36..47 = 72.8813 in data/neutral-face.csv (ES0 = 100)
   EXPECT_NEAR(row.values.cwiseAbs().sum(), std::abs(row.values[15]), 1e-6);
   ASSERT_TRUE(table.Next(row));
   EXPECT_EQ(row.id, "three");
@@ -72,7 +72,7 @@ TEST(CliExtract, PairToJsonLines) {
   const auto r = RunCli({"extract", "--neutral", f.dir / "n.pts", "--expressive", f.dir / "e.pts", "--format", "jsonl", "--emotion", "fear"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("{\"id\":\"pair\",\"subject\":\"unknown\",\"emotion\":\"fear\",\"intensity\":\"unknown\"", 0), 0u) << r.out;
-  EXPECT_NE(r.out.find("\"f31_raise_l_i_eyebrow\":" + FormatNumber(6.0 / (1.2 * 70.87 / 1024)).substr(0, 6)), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"f31_raise_l_i_eyebrow\":" + FormatNumber(6.0 / (1.2 * 72.8813 / 1024)).substr(0, 6)), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
 }
 

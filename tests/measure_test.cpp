@@ -59,7 +59,7 @@ TEST(Measure, MovingFp41UpByKPixelsGivesFap31EqualsKOverEns) {
     const double expected = faps[i] == 31 ? k / HandUnit(n, FapUnit::kENS) : 0.0;
     EXPECT_NEAR(m.values[static_cast<Eigen::Index>(i)], expected, 1e-9) << FapColumnName(faps[i]);
   }
-  EXPECT_NEAR(m.values[15], 3.25 * 1024 / (1.5 * 70.87), 1e-6);  // ENS0 of the mean face is 70.87 at ES0 = 100
+  EXPECT_NEAR(m.values[15], 3.25 * 1024 / (1.5 * 72.8813), 1e-6);  // ENS0 of the mean face: y(33) - mean y of points 36..47 = 72.8813 at ES0 = 100
 }
 
 // For every one of the 33 FAPs: move the points of its FP by k pixels in the

@@ -21,6 +21,7 @@ using test::TempDir;
 const std::string kRepo = FAPBAYES_SOURCE_DIR;
 Model Ck() { return ReadModel(kRepo + "/models/ckplus-strong.json"); }
 Model Paper() { return ReadModel(kRepo + "/models/paper-table2.json"); }
+Model Default() { return ReadModel(kRepo + "/models/ckplus.json"); }
 NeutralFace Face() { return ReadNeutralFace(kRepo + "/data/neutral-face.csv"); }
 
 TEST(Random, IsTheStandardEngineWithFixedTransforms) {
@@ -133,8 +134,9 @@ TEST(Synth, TheSameSeedGivesTheSameDataset) {
 // that model equals (within sampling error) the Bayes rate of the model,
 // estimated by Monte Carlo on FAP vectors drawn from it directly.
 TEST(Synth, ClassifyingSynthesizedLandmarksReachesTheMonteCarloBayesRate) {
-  for (const Model& m : {Ck(), Paper()}) {
-    const GaussianNaiveBayes nb(m, {});
+  for (const Model& m : {Ck(), Paper(), Default()}) {
+    const auto classifier = MakeClassifier(m, {});
+    const Classifier& nb = *classifier;
     Random rng(2024);
     int right = 0, total = 0;
     for (Emotion e : m.Emotions()) {
@@ -166,6 +168,68 @@ TEST(Synth, ClassifyingSynthesizedLandmarksReachesTheMonteCarloBayesRate) {
               << " (tolerance " << tolerance << ")\n";
     EXPECT_NEAR(accuracy, bayes, tolerance);
   }
+}
+
+// A model with scatter matrices draws correlated FAPs: the sample
+// covariance of many draws is the shrunk shared covariance, computed here
+// from the model's scatter matrices by hand (pooled, OAS as in
+// ckplus-2/README.md), not by the library.
+TEST(Synth, FullGaussianDrawsHaveTheSharedShrunkCovariance) {
+  const Model m = Default();
+  Eigen::MatrixXd pooled = Eigen::MatrixXd::Zero(33, 33);
+  double dof = 0;
+  for (const auto& [key, cell] : m.cells()) {
+    if (key.intensity != Intensity::kStrong) continue;
+    pooled += *m.FindScatter(key);
+    dof += (*cell[0]).n - 1;
+  }
+  pooled /= dof;
+  const Eigen::VectorXd sd = pooled.diagonal().cwiseSqrt();
+  const Eigen::MatrixXd r = sd.cwiseInverse().asDiagonal() * pooled * sd.cwiseInverse().asDiagonal();
+  const double alpha = r.array().square().mean();
+  const double rho = std::min(1.0, (alpha + 1) / ((dof + 1) * (alpha - 1.0 / 33)));
+  const FapDistribution d = DistributionFor(m, Emotion::kJoy, Gender::kUnknown, Intensity::kStrong, "m");
+  Random rng(5);
+  const int n = 40000;
+  Eigen::MatrixXd x(n, 33);
+  for (int k = 0; k < n; ++k) x.row(k) = SampleFaps(d, rng, false).transpose();
+  const Eigen::RowVectorXd mean = x.colwise().mean();
+  const Eigen::MatrixXd centred = x.rowwise() - mean;
+  const Eigen::MatrixXd cov = centred.transpose() * centred / (n - 1);
+  const int a = m.Column(12), b = m.Column(13);  // raise_l_cornerlip, raise_r_cornerlip
+  const double expected = (1 - rho) * r(a, b);
+  EXPECT_GT(expected, 0.85);
+  EXPECT_NEAR(cov(a, b) / std::sqrt(cov(a, a) * cov(b, b)), expected, 0.01);
+  for (int f = 0; f < 33; ++f) {
+    EXPECT_NEAR(std::sqrt(cov(f, f)), sd[f], 0.02 * sd[f]) << f;
+    EXPECT_NEAR(mean[f], (*(*m.FindCell({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}))[static_cast<std::size_t>(f)]).mean, 0.03 * sd[f]) << f;
+  }
+}
+
+// Identity variation from the neutral face's principal modes is coherent:
+// the two ends of the jaw line (points 0 and 16) move apart together, as
+// the modes' covariance says (x0 ~ x16 correlate at -0.46 by the shipped
+// modes; independent per-point draws give about 0).
+TEST(Synth, NeutralFacesFromTheModesVaryCoherently) {
+  const auto correlation = [](const NeutralFace& face) {
+    Random rng(3);
+    FaceOptions fo;
+    fo.face_size = 230;  // ES0 = 100 pixels: the face's own frame, moved to fo.centre
+    const int n = 4000;
+    Eigen::ArrayXd x0(n), x16(n);
+    for (int k = 0; k < n; ++k) {
+      const LandmarkSet s = SynthesizeNeutral(face, fo, rng);
+      x0[k] = s.points(0, 0);
+      x16[k] = s.points(0, 16);
+    }
+    const Eigen::ArrayXd a = x0 - x0.mean(), b = x16 - x16.mean();
+    return (a * b).sum() / std::sqrt((a * a).sum() * (b * b).sum());
+  };
+  NeutralFace face = Face();
+  ASSERT_EQ(face.modes.cols(), 12);
+  EXPECT_NEAR(correlation(face), -0.46, 0.08);
+  face.modes.resize(0, 0);
+  EXPECT_NEAR(correlation(face), 0.0, 0.08);
 }
 
 // Training on many synthetic samples recovers the model's means and sds

@@ -49,11 +49,11 @@
 #include <Eigen/Core>
 
 #include "core/labels.hpp"
+#include "model/covariance.hpp"
 #include "model/model.hpp"
 
 namespace fapbayes {
 
-enum class VarianceEstimate { kSample, kMaximumLikelihood };
 enum class Covariance { kDiagonal, kShared };
 std::string_view Name(Covariance c);                        // diagonal, shared
 std::optional<Covariance> ParseCovariance(std::string_view text);  // diagonal, shared

@@ -34,27 +34,9 @@
 #include <map>
 
 #include "classify/classifier.hpp"
+#include "model/covariance.hpp"
 
 namespace fapbayes {
-
-// The pooled within-cell covariance of one intensity, before floor and shrinkage.
-struct PooledCovariance {
-  Eigen::MatrixXd covariance;  // F x F, FAPU^2
-  double samples = 0;          // sum of the cells' n
-  double dof = 0;              // sum of n - number of cells
-  std::vector<CellKey> cells;
-};
-// Throws InputError (naming `where`) when the model has no scatter matrix
-// at that intensity.
-PooledCovariance PoolCovariance(const Model& model, Intensity i, VarianceEstimate variance, const std::string& where);
-// OAS coefficient of a correlation matrix (unit diagonal) estimated with n degrees of freedom.
-double OasShrinkage(const Eigen::MatrixXd& correlation, double n);
-// Sigma_s and rho of the header's recipe; `epsilon` is added to the diagonal first.
-struct ShrunkCovariance {
-  Eigen::MatrixXd covariance;
-  double shrinkage = 0;
-};
-ShrunkCovariance ShrinkCovariance(const PooledCovariance& pooled, double epsilon);
 
 class SharedCovarianceBayes : public Classifier {
  public:

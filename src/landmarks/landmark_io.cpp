@@ -1,5 +1,7 @@
 #include "landmarks/landmark_io.hpp"
 
+#include <algorithm>
+
 #include <charconv>
 #include <cmath>
 
@@ -128,8 +130,16 @@ LandmarkSet ParsePts(std::string_view text, const std::string& where) {
     auto [line, lno] = next("point " + std::to_string(k + 1) + " of 68");
     if (line == "}") Fail({where, lno}, "expected 68 points, found " + std::to_string(k) + " before \"}\"");
     const auto tokens = SplitWhitespace(line);
-    if (tokens.size() != 2) Fail({where, lno}, "expected 2 numbers (x y), found " + Quote(line));
-    set.points.col(k) = ParsePoint(tokens, {where, lno});
+    // A bad last line of a file that never closes its "{" is a cut file.
+    const bool last = lno == lines.size() || std::all_of(lines.begin() + static_cast<std::ptrdiff_t>(lno), lines.end(), [](std::string_view l) { return Trim(l).empty(); });
+    const std::string cut = last ? " (the file ends there without \"}\": truncated?)" : "";
+    if (tokens.size() != 2) Fail({where, lno}, "expected 2 numbers (x y), found " + Quote(line) + cut);
+    try {
+      set.points.col(k) = ParsePoint(tokens, {where, lno});
+    } catch (const InputError& e) {
+      if (!last) throw;
+      throw InputError(where, lno, e.message() + cut);
+    }
   }
   auto [close, eline] = next("\"}\"");
   if (close != "}") Fail({where, eline}, "expected \"}\" after 68 points, found " + Quote(close));

@@ -1,5 +1,8 @@
 #include "synth/dataset_synth.hpp"
 
+#include <map>
+#include <tuple>
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -71,6 +74,8 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
     neutrals.push_back(SynthesizeNeutral(face, fo, rng));
     genders.push_back(options.gender ? *options.gender : alternate ? (s % 2 ? Gender::kMale : Gender::kFemale) : Gender::kUnknown);
   }
+  // One distribution per label set (a full Gaussian costs a Cholesky factorisation).
+  std::map<std::tuple<Emotion, Gender, Intensity>, FapDistribution> distributions;
   std::uint64_t index = 0;
   for (Emotion e : model.Emotions()) {
     for (int k = 0; k < options.per_class; ++k, ++index) {
@@ -82,7 +87,11 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
       sample.gender = genders[static_cast<std::size_t>(s)];
       sample.id = sample.subject + "_" + std::string(Name(e)) + "_" + Padded(k + 1, 4);
       Random rng(Mix(~options.seed ^ Mix(index)));
-      const FapDistribution d = DistributionFor(model, e, sample.gender, sample.intensity, model_name);
+      auto it = distributions.find({e, sample.gender, sample.intensity});
+      if (it == distributions.end()) {
+        it = distributions.emplace(std::make_tuple(e, sample.gender, sample.intensity), DistributionFor(model, e, sample.gender, sample.intensity, model_name)).first;
+      }
+      const FapDistribution& d = it->second;
       sample.faps = SampleFaps(d, rng, options.within_range);
       sample.neutral = neutrals[static_cast<std::size_t>(s)];
       sample.expressive = ApplyFaps(sample.neutral, model.faps(), sample.faps);

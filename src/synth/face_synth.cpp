@@ -21,10 +21,11 @@ Eigen::Matrix2d Rotation(double angle) {
 }  // namespace
 
 LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& options, Random& rng) {
-  // Identity variation: each coordinate drawn from the face's mean and sd,
-  // independently; a draw whose FAP units fall below half those of the mean
-  // face (lids or lips crossing, which no real neutral face shows) is drawn
-  // again.
+  // Identity variation: from the face's principal modes when it has them
+  // (mean + sum_k b_k sqrt(variance_k) mode_k), else each coordinate drawn
+  // from its mean and sd independently; a draw whose FAP units fall below
+  // half those of the mean face (lids or lips crossing, which no real
+  // neutral face shows) is drawn again.
   const auto distances = [](const Eigen::Matrix2Xd& points) {
     LandmarkSet s;
     s.points = points;
@@ -34,9 +35,16 @@ LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& option
   Eigen::Matrix2Xd p = face.mean;
   for (int attempt = 0; options.identity && attempt < 1000; ++attempt) {
     p = face.mean;
-    for (Eigen::Index j = 0; j < p.cols(); ++j) {
-      p(0, j) += face.sd(0, j) * rng.Normal();
-      p(1, j) += face.sd(1, j) * rng.Normal();
+    if (face.modes.cols() > 0) {
+      Eigen::VectorXd b(face.modes.cols());
+      for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = rng.Normal() * std::sqrt(face.mode_variance[k]);
+      const Eigen::VectorXd offset = face.modes * b;  // x0, y0, x1, y1, ...: the column-major layout of a 2 x 68 matrix
+      p += Eigen::Map<const Eigen::Matrix2Xd>(offset.data(), 2, p.cols());
+    } else {
+      for (Eigen::Index j = 0; j < p.cols(); ++j) {
+        p(0, j) += face.sd(0, j) * rng.Normal();
+        p(1, j) += face.sd(1, j) * rng.Normal();
+      }
     }
     const auto d = distances(p);
     bool plausible = true;

@@ -1,5 +1,6 @@
 #include "synth/neutral_face.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -52,7 +53,63 @@ NeutralFace ParseNeutralFace(std::string_view text, const std::string& where) {
   return face;
 }
 
-NeutralFace ReadNeutralFace(const std::string& path) { return ParseNeutralFace(ReadTextFile(path), path); }
+std::string ModesPathFor(const std::string& face_path) {
+  const std::filesystem::path p(face_path);
+  return (p.parent_path() / (p.stem().string() + "-modes.csv")).string();
+}
+
+void ParseNeutralFaceModes(std::string_view text, const std::string& where, NeutralFace& face) {
+  const auto lines = SplitLines(text);
+  std::vector<std::string> expected{"mode", "variance"};
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    expected.push_back("x" + std::to_string(k));
+    expected.push_back("y" + std::to_string(k));
+  }
+  if (lines.empty() || SplitCsvLine(lines.front(), {where, 1}) != expected) {
+    Fail({where, 1}, "expected the header mode,variance,x0,y0,...,x67,y67, found " + Quote(lines.empty() ? "" : lines.front(), 60));
+  }
+  std::vector<double> variances;
+  std::vector<Eigen::VectorXd> loadings;
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    if (Trim(lines[r]).empty()) continue;
+    const Location at{where, r + 1};
+    const auto f = SplitCsvLine(lines[r], at);
+    if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
+    if (ParseInteger(f[0], at, "a mode number") != static_cast<long long>(variances.size()) + 1) {
+      Fail(at, "expected mode " + std::to_string(variances.size() + 1) + ", found " + Quote(f[0]));
+    }
+    const double v = ParseDouble(f[1], at, "a variance");
+    if (!(v >= 0)) Fail(at, "expected a variance >= 0, found " + Quote(f[1]));
+    Eigen::VectorXd m(2 * kNumIbugPoints);
+    for (Eigen::Index j = 0; j < m.size(); ++j) m[j] = ParseDouble(f[static_cast<std::size_t>(j) + 2], at, "a loading");
+    if (std::abs(m.norm() - 1.0) > 1e-3) Fail(at, "expected a unit-length loading vector, found length " + FormatNumber(m.norm()));
+    variances.push_back(v);
+    loadings.push_back(m);
+  }
+  if (variances.empty()) throw InputError(where, "expected at least one mode after the header, found none");
+  face.mode_variance = Eigen::Map<const Eigen::VectorXd>(variances.data(), static_cast<Eigen::Index>(variances.size()));
+  face.modes.resize(2 * kNumIbugPoints, static_cast<Eigen::Index>(loadings.size()));
+  for (std::size_t k = 0; k < loadings.size(); ++k) face.modes.col(static_cast<Eigen::Index>(k)) = loadings[k];
+}
+
+std::string FormatNeutralFaceModes(const NeutralFace& face) {
+  std::string out = "mode,variance";
+  for (int k = 0; k < kNumIbugPoints; ++k) out += ",x" + std::to_string(k) + ",y" + std::to_string(k);
+  out += "\n";
+  for (Eigen::Index k = 0; k < face.modes.cols(); ++k) {
+    out += std::to_string(k + 1) + "," + FormatNumber(face.mode_variance[k]);
+    for (Eigen::Index j = 0; j < face.modes.rows(); ++j) out += "," + FormatNumber(face.modes(j, k));
+    out += "\n";
+  }
+  return out;
+}
+
+NeutralFace ReadNeutralFace(const std::string& path) {
+  NeutralFace face = ParseNeutralFace(ReadTextFile(path), path);
+  const std::string modes = ModesPathFor(path);
+  if (std::filesystem::exists(modes)) ParseNeutralFaceModes(ReadTextFile(modes), modes, face);
+  return face;
+}
 
 std::string FormatNeutralFace(const NeutralFace& face) {
   std::string out;

@@ -1,6 +1,7 @@
 #include "synth/sampler.hpp"
 
 #include "core/error.hpp"
+#include "model/covariance.hpp"
 #include "mpeg4/faps.hpp"
 
 namespace fapbayes {
@@ -27,11 +28,16 @@ FapDistribution DistributionFor(const Model& model, Emotion emotion, Gender gend
     d.low[f] = r.low;
     d.high[f] = r.high;
   }
+  if (model.has_scatter()) d.lower = SharedCovarianceFactor(model, intensity, where);
   return d;
 }
 
 Eigen::VectorXd SampleFaps(const FapDistribution& d, Random& rng, bool within_range) {
   Eigen::VectorXd x(d.mean.size());
+  if (d.lower.size() > 0 && !within_range) {
+    for (Eigen::Index f = 0; f < x.size(); ++f) x[f] = rng.Normal();
+    return d.mean + d.lower * x;
+  }
   for (Eigen::Index f = 0; f < x.size(); ++f) {
     if (d.sd[f] == 0.0) {
       x[f] = d.mean[f];
