@@ -1,4 +1,7 @@
 // fapbayes evaluate: cross-validation by subject, confusion matrices, reports.
+#include <filesystem>
+#include <optional>
+
 #include "common.hpp"
 #include "core/output.hpp"
 #include "eval/report.hpp"
@@ -59,7 +62,8 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       ("pose", "with --synthetic: a random head pose per frame")
       ("json", po::value<std::string>(), "write the report and every prediction as JSON")
       ("csv", po::value<std::string>(), "write the report's numbers and every prediction as CSV")
-      ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG)");
+      ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG; with several --covariance, one per covariance: F-shared.png, ...)")
+      ("plot-calibration", po::value<std::string>(), "draw reliability diagrams of the posteriors (PNG)");
   AddClassifierOptions(options);
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
@@ -69,14 +73,22 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
                 "How well are emotions recognised on people never seen? Cross-validation in folds grouped by subject\n"
                 "(no subject in both the training and the test part) and stratified by emotion: per fold, train as\n"
                 "`train` does and classify as `classify` does. Prints accuracy with a 95% Wilson interval, mean +- sd\n"
-                "over folds and repeats, confusion matrices, per-class precision/recall/F1 and macro-F1.")) {
+                "over folds and repeats, confusion matrices, per-class precision/recall/F1, macro-F1 and the calibration of\n"
+                "the posteriors (log-loss, Brier score, expected calibration error). --covariance diagonal,shared evaluates\n"
+                "each on the same folds and compares them with McNemar's exact test.")) {
     return 0;
   }
-  const ClassifierOptions classifier = ClassifierOptionsFrom(vm);
+  std::vector<std::optional<Covariance>> covariances;
+  for (Covariance c : CovariancesFrom(vm)) covariances.emplace_back(c);
+  if (covariances.empty()) covariances.emplace_back(std::nullopt);  // the model's default
+  po::variables_map single = vm;
+  single.erase("covariance");
+  const ClassifierOptions classifier = ClassifierOptionsFrom(single);
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const bool fixed = vm.count("no-train") > 0;
   if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
+  if (fixed && vm.count("folds-out")) throw UsageError("--folds-out is for cross-validation; --no-train makes no folds");
   if (vm.count("folds-in") && (vm.count("loso") || vm["repeats"].as<int>() != 1)) {
     throw UsageError("--folds-in fixes the folds: it goes with neither --loso nor --repeats");
   }
@@ -107,39 +119,59 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     ids.push_back(r.id);
     subjects.push_back(r.subject);
   }
-  EvalResult result;
-  std::string method;
-  if (fixed) {
-    const std::string model_path = vm["model"].as<std::string>();
-    const Model model = ReadModel(model_path);
-    CheckRequestedLabels(vm, model, model_path);
-    result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), classifier);
-    method = "fixed model " + model_path + " on every labelled sample (no training)";
-  } else {
-    CvOptions cv;
-    cv.folds = vm["folds"].as<int>();
-    cv.leave_one_subject_out = vm.count("loso") > 0;
-    cv.repeats = vm["repeats"].as<int>();
-    cv.seed = vm["seed"].as<std::uint64_t>();
-    cv.classifier = classifier;
-    if (vm.count("folds-in")) {
-      const FoldPlan plan = ReadFoldFile(vm["folds-in"].as<std::string>(), ids, subjects);
-      cv.fixed_folds = plan.fold;
-      cv.fixed_fold_count = plan.folds;
+  std::vector<EvalResult> results;
+  std::vector<EvalReport> reports;
+  for (const auto& covariance : covariances) {
+    ClassifierOptions options = classifier;
+    options.covariance = covariance;
+    EvalResult result;
+    std::string method;
+    if (fixed) {
+      const std::string model_path = vm["model"].as<std::string>();
+      const Model model = ReadModel(model_path);
+      CheckRequestedLabels(vm, model, model_path);
+      result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), options);
+      method = "fixed model " + model_path + " on every labelled sample (no training)";
+    } else {
+      CvOptions cv;
+      cv.folds = vm["folds"].as<int>();
+      cv.leave_one_subject_out = vm.count("loso") > 0;
+      cv.repeats = vm["repeats"].as<int>();
+      cv.seed = vm["seed"].as<std::uint64_t>();
+      cv.classifier = options;
+      if (vm.count("folds-in")) {
+        const FoldPlan plan = ReadFoldFile(vm["folds-in"].as<std::string>(), ids, subjects);
+        cv.fixed_folds = plan.fold;
+        cv.fixed_fold_count = plan.folds;
+      }
+      result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
+      method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
+               : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
+                                          : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
+      if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
+      method += ", a model trained per fold on the other folds";
     }
-    result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
-    method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
-             : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
-                                        : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
-    if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
-    if (vm.count("folds-out")) WriteFileAtomically(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, result.folds));
+    if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
+    reports.push_back(Summarize(result, data.rows, method, options, data.skipped, data.failed, vm["seed"].as<std::uint64_t>()));
+    results.push_back(std::move(result));
   }
-  if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
-  const EvalReport report = Summarize(result, data.rows, method, data.skipped, data.failed, vm["seed"].as<std::uint64_t>());
-  if (vm.count("json")) WriteFileAtomically(vm["json"].as<std::string>(), FormatJsonReport(report, result, data.rows));
-  if (vm.count("csv")) WriteFileAtomically(vm["csv"].as<std::string>(), FormatCsvReport(report, result, data.rows));
-  if (vm.count("plot")) DrawHeatMap(ConfusionHeatMap(report), vm["plot"].as<std::string>());
-  out << FormatTextReport(report);
+  std::vector<Comparison> comparisons;
+  for (std::size_t a = 0; a < reports.size(); ++a) {
+    for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));
+  }
+  if (vm.count("folds-out")) WriteFileAtomically(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
+  if (vm.count("json")) WriteFileAtomically(vm["json"].as<std::string>(), FormatJsonReport(reports, results, data.rows, comparisons));
+  if (vm.count("csv")) WriteFileAtomically(vm["csv"].as<std::string>(), FormatCsvReport(reports, results, data.rows, comparisons));
+  if (vm.count("plot")) {
+    const std::filesystem::path plot = vm["plot"].as<std::string>();
+    for (const EvalReport& report : reports) {
+      const std::filesystem::path path = reports.size() == 1 ? plot : plot.parent_path() / (plot.stem().string() + "-" + std::string(Name(report.covariance)) + plot.extension().string());
+      DrawHeatMap(ConfusionHeatMap(report), path.string());
+    }
+  }
+  if (vm.count("plot-calibration")) DrawReliability(CalibrationPlot(reports), vm["plot-calibration"].as<std::string>());
+  for (std::size_t k = 0; k < reports.size(); ++k) out << (k ? "\n" : "") << FormatTextReport(reports[k]);
+  out << FormatComparisons(comparisons);
   return data.failed > 0 ? 1 : 0;
 }
 

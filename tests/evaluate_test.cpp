@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -9,6 +10,7 @@
 
 #include "eval/cross_validation.hpp"
 #include "eval/folds.hpp"
+#include "eval/calibration.hpp"
 #include "eval/report.hpp"
 #include "test_util.hpp"
 
@@ -133,7 +135,7 @@ TEST(Evaluate, FixedModelConfusionMatrixIsKnown) {
   EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kJoy), static_cast<int>(Emotion::kFear)), 1);
   EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kFear), static_cast<int>(Emotion::kJoy)), 2);
   EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kFear), static_cast<int>(Emotion::kFear)), 10);
-  const EvalReport report = Summarize(r, rows, "fixed", 0, 0, 1);
+  const EvalReport report = Summarize(r, rows, "fixed", {}, 0, 0, 1);
   EXPECT_DOUBLE_EQ(report.accuracy, 20.0 / 23);
   EXPECT_EQ(report.subjects, 13u);
   EXPECT_EQ(report.classes, (std::vector<Emotion>{Emotion::kFear, Emotion::kJoy}));
@@ -187,8 +189,8 @@ TEST(CliEvaluate, ReportsParseAgreeAndRepeatWithTheSameSeed) {
   // The heat map.
   const cv::Mat png = cv::imread(dir / "cm.png");
   ASSERT_FALSE(png.empty());
-  EXPECT_EQ(png.cols, 170 + 6 * 90 + 140);
-  EXPECT_EQ(png.rows, 110 + 6 * 90 + 40);
+  EXPECT_GE(png.cols, 170 + 6 * 90 + 140);
+  EXPECT_EQ(png.rows, 130 + 6 * 90 + 40);
   cv::Scalar mean, sd;
   cv::meanStdDev(png, mean, sd);
   EXPECT_GT(sd[1], 20.0);
@@ -230,6 +232,95 @@ TEST(CliEvaluate, BadRequestsAreClear) {
   const auto fixed = RunCli({"evaluate", kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus-strong.json", "--no-train"});
   EXPECT_EQ(fixed.status, 0) << fixed.err;
   EXPECT_NE(fixed.out.find("samples 48, subjects 8"), std::string::npos) << fixed.out;
+}
+
+TEST(Calibration, LogLossBrierAndEceOfHandComputedPredictions) {
+  const auto prediction = [](Emotion top, std::initializer_list<std::pair<Emotion, double>> p) {
+    Prediction out;
+    out.emotion = top;
+    for (const auto& [e, v] : p) out.posterior[static_cast<std::size_t>(e)] = v;
+    return out;
+  };
+  const Prediction a = prediction(Emotion::kJoy, {{Emotion::kJoy, 0.8}, {Emotion::kAnger, 0.2}});    // right, top 0.8
+  const Prediction b = prediction(Emotion::kJoy, {{Emotion::kJoy, 0.6}, {Emotion::kAnger, 0.4}});    // truth anger: wrong, top 0.6
+  const Prediction c = prediction(Emotion::kFear, {{Emotion::kFear, 1.0}});                          // right, top 1 (last bin)
+  const Calibration cal = Calibrate({Emotion::kJoy, Emotion::kAnger, Emotion::kFear}, {&a, &b, &c});
+  EXPECT_NEAR(cal.log_loss, (-std::log(0.8) - std::log(0.4)) / 3, 1e-12);
+  EXPECT_NEAR(cal.brier, (0.04 + 0.04 + 0.36 + 0.36) / 3, 1e-12);
+  EXPECT_NEAR(cal.ece, (0.2 + 0.6) / 3, 1e-12);
+  EXPECT_EQ(cal.bin_count[8], 1u);
+  EXPECT_EQ(cal.bin_count[6], 1u);
+  EXPECT_EQ(cal.bin_count[9], 1u);
+  EXPECT_EQ(cal.bin_accuracy[6], 0.0);
+  // A posterior of 0 for the truth is clipped at 1e-15, as scikit-learn's log_loss.
+  const Prediction d = prediction(Emotion::kJoy, {{Emotion::kJoy, 1.0}});
+  EXPECT_NEAR(Calibrate({Emotion::kSadness}, {&d}).log_loss, -std::log(1e-15), 1e-9);
+}
+
+TEST(Calibration, McNemarExactTestByHand) {
+  // b = 1 right only for the first, c = 5 only for the second: 2 (C(6,0) + C(6,1)) / 2^6.
+  const std::vector<bool> first = {true, false, false, false, false, false, true, false};
+  const std::vector<bool> second = {false, true, true, true, true, true, true, false};
+  const McNemar m = McNemarExact(first, second);
+  EXPECT_EQ(m.only_first, 1u);
+  EXPECT_EQ(m.only_second, 5u);
+  EXPECT_NEAR(m.p_value, 2.0 * 7 / 64, 1e-14);
+  EXPECT_EQ(McNemarExact({true, false}, {true, false}).p_value, 1.0);  // no discordant pair
+  EXPECT_NEAR(McNemarExact(std::vector<bool>(10, true), std::vector<bool>(10, false)).p_value, 2.0 / 1024, 1e-15);
+}
+
+TEST(CliEvaluate, SeveralCovariancesOnTheSameFoldsWithMcNemarAndCalibration) {
+  TempDir dir;
+  const auto r = RunCli({"evaluate", "--synthetic", kRepo + "/models/ckplus.json", "--per-class", "40", "--subjects", "16", "--covariance", "diagonal,shared",
+                         "--json", dir / "r.json", "--plot", dir / "cm.png", "--plot-calibration", dir / "cal.png", "--csv", dir / "r.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("classifier: Gaussian naive Bayes (diagonal covariance)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("classifier: Gaussian Bayes, one covariance per intensity"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("McNemar's exact test p = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  mild: log-loss "), std::string::npos) << r.out;  // the data has mild and strong samples
+  const auto json = nlohmann::json::parse(test::ReadAll(dir / "r.json"));
+  ASSERT_EQ(json["evaluations"].size(), 2u);
+  const auto& diag = json["evaluations"][0];
+  const auto& shared = json["evaluations"][1];
+  EXPECT_EQ(diag["covariance"], "diagonal");
+  EXPECT_EQ(shared["covariance"], "shared");
+  // The same folds: the same samples in the same folds.
+  ASSERT_EQ(diag["predictions"].size(), shared["predictions"].size());
+  std::size_t b = 0, c = 0;
+  for (std::size_t k = 0; k < diag["predictions"].size(); ++k) {
+    const auto& p = diag["predictions"][k];
+    const auto& q = shared["predictions"][k];
+    ASSERT_EQ(p["id"], q["id"]);
+    ASSERT_EQ(p["fold"], q["fold"]);
+    b += p["predicted"] == p["true"] && q["predicted"] != q["true"];
+    c += p["predicted"] != p["true"] && q["predicted"] == q["true"];
+  }
+  // The exact binomial tail, summed here term by term.
+  double tail = 0, term = std::pow(0.5, static_cast<double>(b + c));
+  for (std::size_t k = 0; k <= std::min(b, c); ++k) {
+    tail += term;
+    term *= static_cast<double>(b + c - k) / static_cast<double>(k + 1);
+  }
+  const auto& cmp = json["comparisons"][0];
+  EXPECT_EQ(cmp["right_only_first"].get<std::size_t>(), b);
+  EXPECT_EQ(cmp["right_only_second"].get<std::size_t>(), c);
+  EXPECT_NEAR(cmp["mcnemar_exact_p"].get<double>(), std::min(1.0, 2 * tail), 1e-12);
+  // Correlated FAPs (drawn from the full Gaussian): the shared covariance is better and better calibrated.
+  EXPECT_GT(shared["metrics"]["accuracy"].get<double>(), diag["metrics"]["accuracy"].get<double>() + 0.05);
+  EXPECT_LT(shared["metrics"]["log_loss"].get<double>(), diag["metrics"]["log_loss"].get<double>());
+  for (const std::string f : {"cm-diagonal.png", "cm-shared.png", "cal.png"}) EXPECT_FALSE(cv::imread(dir / f).empty()) << f;
+  EXPECT_FALSE(test::fs::exists(dir / "cm.png"));
+  const std::string csv = test::ReadAll(dir / "r.csv");
+  EXPECT_NE(csv.find("\ncomparison,mcnemar_exact_p,,"), std::string::npos);
+  EXPECT_NE(csv.find(",diagonal\n"), std::string::npos);
+  // One covariance per classify run; a list is for evaluate.
+  EXPECT_EQ(RunCli({"classify", kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv", "--covariance", "diagonal,shared"}).status, 2);
+  EXPECT_EQ(RunCli({"evaluate", "--synthetic", kRepo + "/models/ckplus.json", "--covariance", "full"}).status, 2);
+  // A model without scatter matrices cannot give the shared covariance.
+  const auto paper = RunCli({"evaluate", "--synthetic", kRepo + "/models/paper-table2.json", "--no-train", "--model", kRepo + "/models/paper-table2.json",
+                             "--covariance", "shared", "--per-class", "5", "--subjects", "5"});
+  EXPECT_EQ(paper.status, 1);
+  EXPECT_NE(paper.err.find("paper-table2.json: the model has no scatter matrices"), std::string::npos) << paper.err;
 }
 
 }  // namespace

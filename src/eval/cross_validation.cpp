@@ -88,6 +88,8 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
         continue;
       }
       const auto classifier = MakeClassifier(train, options.classifier, "fold " + std::to_string(f + 1) + " model");
+      result.classifier = classifier->Description();
+      result.covariance = classifier->covariance();
       std::size_t correct = 0, total = 0;
       ClassifyInto(*classifier, rows, members[static_cast<std::size_t>(f)], rep, f, nullptr, result, correct, total);
       if (total > 0) result.fold_accuracies.push_back(static_cast<double>(correct) / static_cast<double>(total));
@@ -105,6 +107,8 @@ EvalResult EvaluateModel(const Model& model, const std::string& model_name, cons
   EvalResult result;
   result.predictions.reserve(rows.size());
   const auto nb = MakeClassifier(model, classifier, model_name);
+  result.classifier = nb->Description();
+  result.covariance = nb->covariance();
   std::vector<std::size_t> all(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) all[i] = i;
   std::size_t correct = 0, total = 0;

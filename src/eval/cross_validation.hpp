@@ -36,6 +36,9 @@ struct EvalResult {
   std::vector<std::string> notes;             // fallbacks and warnings
   int repeats = 1;
   int folds_per_repeat = 0;
+  // The classifier that produced the predictions (Classifier::Description) and its covariance.
+  std::string classifier;
+  Covariance covariance = Covariance::kDiagonal;
 };
 
 struct CvOptions {

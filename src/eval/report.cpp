@@ -41,7 +41,15 @@ std::vector<std::tuple<std::string, std::string, double>> Metrics(const EvalRepo
       {"accuracy_ci_high", "", r.interval.high},           {"fold_accuracy_mean", "", r.fold_mean},
       {"fold_accuracy_sd", "", r.fold_sd},                 {"repeat_accuracy_mean", "", r.repeat_mean},
       {"repeat_accuracy_sd", "", r.repeat_sd},             {"macro_f1", "", r.confusion.MacroF1()},
+      {"log_loss", "", r.calibration.log_loss},            {"brier", "", r.calibration.brier},
+      {"ece", "", r.calibration.ece},
   };
+  for (const auto& [i, c] : r.calibration_by_intensity) {
+    const std::string suffix = ":" + std::string(Name(i));
+    m.emplace_back("log_loss" + suffix, "", c.log_loss);
+    m.emplace_back("brier" + suffix, "", c.brier);
+    m.emplace_back("ece" + suffix, "", c.ece);
+  }
   for (Emotion e : r.classes) {
     const std::string name(Name(e));
     m.emplace_back("precision", name, r.confusion.Precision(e));
@@ -53,10 +61,29 @@ std::vector<std::tuple<std::string, std::string, double>> Metrics(const EvalRepo
 }
 }  // namespace
 
-EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, std::string method, std::size_t skipped, std::size_t failed,
-                     std::uint64_t seed) {
+EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, std::string method, const ClassifierOptions& options,
+                     std::size_t skipped, std::size_t failed, std::uint64_t seed) {
   EvalReport r;
   r.method = std::move(method);
+  r.covariance = result.covariance;
+  r.classifier = result.classifier + "; " + (options.variance == VarianceEstimate::kMaximumLikelihood ? "maximum-likelihood" : "sample") +
+                 " variances, " + (options.trained_priors ? "trained" : "uniform") + " priors";
+  std::vector<Emotion> truth;
+  std::vector<const Prediction*> predictions;
+  std::map<Intensity, std::pair<std::vector<Emotion>, std::vector<const Prediction*>>> by_intensity;
+  for (const auto& p : result.predictions) {
+    const FapRow& row = rows[p.row];
+    truth.push_back(*row.emotion);
+    predictions.push_back(&p.prediction);
+    if (row.intensity != Intensity::kUnknown) {
+      by_intensity[row.intensity].first.push_back(*row.emotion);
+      by_intensity[row.intensity].second.push_back(&p.prediction);
+    }
+  }
+  r.calibration = Calibrate(truth, predictions);
+  if (by_intensity.size() == 2) {
+    for (const auto& [i, data] : by_intensity) r.calibration_by_intensity[i] = Calibrate(data.first, data.second);
+  }
   r.samples = rows.size();
   std::set<std::string> subjects;
   for (const auto& row : rows) subjects.insert(row.subject);
@@ -81,6 +108,7 @@ EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, 
 
 std::string FormatTextReport(const EvalReport& r) {
   std::string out = "fapbayes evaluate: " + r.method + "\n";
+  out += "classifier: " + r.classifier + "\n";
   out += "samples " + std::to_string(r.samples) + ", subjects " + std::to_string(r.subjects) + ", skipped inputs " + std::to_string(r.skipped) +
          ", failed inputs " + std::to_string(r.failed) + "\n";
   if (r.folds > 0) out += "folds " + std::to_string(r.folds) + ", repeats " + std::to_string(r.repeats) + ", seed " + std::to_string(r.seed) + "\n";
@@ -89,6 +117,11 @@ std::string FormatTextReport(const EvalReport& r) {
   if (r.folds > 0) out += "per fold   " + Fixed(r.fold_mean) + " +- " + Fixed(r.fold_sd) + " (mean +- sd)\n";
   if (r.repeats > 1) out += "per repeat " + Fixed(r.repeat_mean) + " +- " + Fixed(r.repeat_sd) + " (mean +- sd)\n";
   out += "macro-F1 " + Fixed(r.confusion.MacroF1()) + "\n";
+  const auto calibration = [](const Calibration& c) {
+    return "log-loss " + Fixed(c.log_loss) + ", Brier " + Fixed(c.brier) + ", ECE " + Fixed(c.ece) + " (" + std::to_string(c.samples) + " predictions)";
+  };
+  out += "calibration: " + calibration(r.calibration) + "\n";
+  for (const auto& [i, c] : r.calibration_by_intensity) out += "  " + std::string(Name(i)) + ": " + calibration(c) + "\n";
   const auto table = [&](bool normalised) {
     const auto m = normalised ? r.confusion.RowNormalised() : r.confusion.counts();
     std::string t = std::string(normalised ? "\nconfusion (row-normalised)" : "\nconfusion (counts; rows true, columns predicted)") + "\n" + Pad("", 10);
@@ -113,9 +146,12 @@ std::string FormatTextReport(const EvalReport& r) {
   return out;
 }
 
-std::string FormatJsonReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {
+namespace {
+nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {
   nlohmann::json j;
   j["method"] = r.method;
+  j["classifier"] = r.classifier;
+  j["covariance"] = Name(r.covariance);
   j["seed"] = r.seed;
   j["notes"] = r.notes;
   nlohmann::json metrics = nlohmann::json::object();
@@ -140,28 +176,63 @@ std::string FormatJsonReport(const EvalReport& r, const EvalResult& result, cons
                            {"intensity", Name(p.prediction.intensity)}, {"posterior", posterior}});
   }
   j["predictions"] = predictions;
+  return j;
+}
+}  // namespace
+
+std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                             const std::vector<Comparison>& comparisons) {
+  nlohmann::json j;
+  if (reports.size() == 1) {
+    j = JsonReport(reports[0], results[0], rows);
+  } else {
+    j["evaluations"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < reports.size(); ++k) j["evaluations"].push_back(JsonReport(reports[k], results[k], rows));
+    j["comparisons"] = nlohmann::json::array();
+    for (const auto& c : comparisons) {
+      j["comparisons"].push_back({{"first", Name(c.first)}, {"second", Name(c.second)}, {"accuracy_first", c.accuracy_first},
+                                  {"accuracy_second", c.accuracy_second}, {"right_only_first", c.test.only_first},
+                                  {"right_only_second", c.test.only_second}, {"mcnemar_exact_p", c.test.p_value}});
+    }
+  }
   return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-std::string FormatCsvReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {
+std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                            const std::vector<Comparison>& comparisons) {
   std::string out = "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity";
   for (const auto& info : Emotions()) out += ",p_" + std::string(info.name);
-  out += "\n";
+  out += ",covariance\n";
   const std::string empty_prediction(static_cast<std::size_t>(7 + kNumEmotions), ',');
-  for (const auto& [name, emotion, value] : Metrics(r)) out += "metric," + name + "," + emotion + "," + FormatNumber(value) + empty_prediction + "\n";
-  for (const auto& p : result.predictions) {
-    const FapRow& row = rows[p.row];
-    out += "prediction,,,," + std::to_string(p.repeat + 1) + "," + std::to_string(p.fold + 1) + "," + CsvField(row.id) + "," + CsvField(row.subject) + "," +
-           std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity));
-    for (double v : p.prediction.posterior) out += "," + FormatNumber(v);
-    out += "\n";
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const EvalReport& r = reports[k];
+    const std::string covariance(Name(r.covariance));
+    for (const auto& [name, emotion, value] : Metrics(r)) {
+      out += "metric," + name + "," + emotion + "," + FormatNumber(value) + empty_prediction + "," + covariance + "\n";
+    }
+    for (const auto& p : results[k].predictions) {
+      const FapRow& row = rows[p.row];
+      out += "prediction,,,," + std::to_string(p.repeat + 1) + "," + std::to_string(p.fold + 1) + "," + CsvField(row.id) + "," + CsvField(row.subject) +
+             "," + std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity));
+      for (double v : p.prediction.posterior) out += "," + FormatNumber(v);
+      out += "," + covariance + "\n";
+    }
+  }
+  for (const auto& c : comparisons) {
+    out += "comparison,mcnemar_exact_p,," + FormatNumber(c.test.p_value) + empty_prediction + "," + std::string(Name(c.first)) + " vs " +
+           std::string(Name(c.second)) + "\n";
   }
   return out;
 }
 
 HeatMap ConfusionHeatMap(const EvalReport& r) {
   HeatMap map;
-  map.title = "Confusion matrix, accuracy " + Fixed(r.accuracy, 3) + " (" + std::to_string(r.samples) + " samples, " + std::to_string(r.subjects) + " subjects)";
+  map.title = "Confusion matrix, " + std::string(Name(r.covariance)) + " covariance: accuracy " + Fixed(r.accuracy, 3);
+  map.subtitle = r.method + "; " +
+                 (r.repeats > 1 ? std::to_string(static_cast<long long>(r.confusion.total())) + " predictions (" + std::to_string(r.repeats) + " repeats x " +
+                                      std::to_string(r.samples) + " samples)"
+                                : std::to_string(static_cast<long long>(r.confusion.total())) + " predictions") +
+                 ", " + std::to_string(r.subjects) + " subjects";
   map.row_label = "true emotion";
   map.column_label = "predicted emotion (colour: share of the row; number: count)";
   const auto norm = r.confusion.RowNormalised();
@@ -178,6 +249,53 @@ HeatMap ConfusionHeatMap(const EvalReport& r) {
     }
   }
   return map;
+}
+
+ReliabilityPlot CalibrationPlot(const std::vector<EvalReport>& reports) {
+  ReliabilityPlot plot;
+  plot.title = "Reliability of the top posterior (" + std::to_string(kCalibrationBins) + " equal-width bins)";
+  const auto panel = [](const std::string& title, const Calibration& c) {
+    ReliabilityPanel p;
+    p.title = title + ": ECE " + Fixed(c.ece, 3) + ", log-loss " + Fixed(c.log_loss, 3);
+    p.accuracy.assign(c.bin_accuracy.begin(), c.bin_accuracy.end());
+    p.confidence.assign(c.bin_confidence.begin(), c.bin_confidence.end());
+    p.count.assign(c.bin_count.begin(), c.bin_count.end());
+    return p;
+  };
+  for (const EvalReport& r : reports) {
+    const std::string name(Name(r.covariance));
+    plot.panels.push_back(panel(name + ", all", r.calibration));
+    for (const auto& [i, c] : r.calibration_by_intensity) plot.panels.push_back(panel(name + ", " + std::string(Name(i)), c));
+  }
+  return plot;
+}
+
+Comparison Compare(const EvalReport& a, const EvalResult& ra, const EvalReport& b, const EvalResult& rb, const std::vector<FapRow>& rows) {
+  Comparison c{a.covariance, b.covariance, a.accuracy, b.accuracy, {}};
+  // Paired on (repeat, row): the same sample tested in the same repeat by both.
+  std::map<std::pair<int, std::size_t>, Emotion> second_prediction;
+  for (const auto& p : rb.predictions) second_prediction[{p.repeat, p.row}] = p.prediction.emotion;
+  std::vector<bool> first, second;
+  for (const auto& p : ra.predictions) {
+    const auto it = second_prediction.find({p.repeat, p.row});
+    if (it == second_prediction.end()) continue;
+    const Emotion truth = *rows[p.row].emotion;
+    first.push_back(p.prediction.emotion == truth);
+    second.push_back(it->second == truth);
+  }
+  c.test = McNemarExact(first, second);
+  return c;
+}
+
+std::string FormatComparisons(const std::vector<Comparison>& comparisons) {
+  std::string out;
+  for (const auto& c : comparisons) {
+    out += "\ncomparison: " + std::string(Name(c.first)) + " accuracy " + Fixed(c.accuracy_first) + ", " + std::string(Name(c.second)) +
+           " accuracy " + Fixed(c.accuracy_second) + "; on the same test predictions " + std::to_string(c.test.only_first) + " right only with " +
+           std::string(Name(c.first)) + ", " + std::to_string(c.test.only_second) + " right only with " + std::string(Name(c.second)) +
+           "; McNemar's exact test p = " + FormatNumber(c.test.p_value) + "\n";
+  }
+  return out;
 }
 
 }  // namespace fapbayes

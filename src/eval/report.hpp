@@ -5,12 +5,17 @@
 // the repeats' accuracies), with a 95% Wilson score interval computed on
 // the number of samples; plus the mean and sample sd of the per-fold
 // accuracies and of the per-repeat accuracies. The confusion matrix sums
-// the repeats.
+// the repeats. Every report names the protocol (method), the classifier
+// and its covariance; calibration (eval/calibration.hpp) is over every
+// test prediction, and per true intensity when the data has mild and strong.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "eval/calibration.hpp"
 #include "eval/cross_validation.hpp"
 #include "plot/plot.hpp"
 
@@ -27,17 +32,42 @@ struct EvalReport {
   ConfusionMatrix confusion;
   std::vector<Emotion> classes;  // the emotions that occur, truth or prediction
   std::vector<std::string> notes;
+  std::string classifier;  // Classifier::Description, with the variance and priors
+  Covariance covariance = Covariance::kDiagonal;
+  Calibration calibration;
+  std::map<Intensity, Calibration> calibration_by_intensity;  // mild and strong, when the data has both
 };
 
-EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, std::string method, std::size_t skipped,
-                     std::size_t failed, std::uint64_t seed);
+EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, std::string method, const ClassifierOptions& options,
+                     std::size_t skipped, std::size_t failed, std::uint64_t seed);
+
+// Two evaluations of the same protocol on the same data (the same folds),
+// compared on their paired predictions: McNemar's exact test.
+struct Comparison {
+  Covariance first, second;
+  double accuracy_first = 0, accuracy_second = 0;
+  McNemar test;
+};
+Comparison Compare(const EvalReport& a, const EvalResult& ra, const EvalReport& b, const EvalResult& rb, const std::vector<FapRow>& rows);
+std::string FormatComparisons(const std::vector<Comparison>& comparisons);
 
 std::string FormatTextReport(const EvalReport& report);
-// The report's numbers and every prediction (id, subject, repeat, fold, truth, prediction, posteriors).
-std::string FormatJsonReport(const EvalReport& report, const EvalResult& result, const std::vector<FapRow>& rows);
-// One CSV: "metric" records (metric, emotion, value) then "prediction" records.
-std::string FormatCsvReport(const EvalReport& report, const EvalResult& result, const std::vector<FapRow>& rows);
-// The row-normalised confusion matrix, counts in the cells' labels.
+// The reports' numbers and every prediction (id, subject, repeat, fold,
+// truth, prediction, posteriors): one report is one JSON object; several
+// (one per covariance) are {"evaluations": [...], "comparisons": [...]}.
+std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                             const std::vector<Comparison>& comparisons);
+// One CSV: "metric" records (metric, emotion, value) then "prediction"
+// records, the last column naming the covariance; "comparison" records last.
+std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                            const std::vector<Comparison>& comparisons);
+// The row-normalised confusion matrix, counts in the cells' labels; the
+// title names the protocol, the covariance and what the counts are.
 HeatMap ConfusionHeatMap(const EvalReport& report);
+// Reliability diagrams of the reports: per report, every prediction and
+// (when the data has both) mild and strong apart.
+ReliabilityPlot CalibrationPlot(const std::vector<EvalReport>& reports);
+
+
 
 }  // namespace fapbayes

@@ -118,8 +118,8 @@ void DrawCurves(const CurvePlot& plot, const std::string& png_path) {
 
 void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
   const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
-  const int cell = 90, left = 170, top = 110;
-  const int width = left + n_cols * cell + 140, height = top + n_rows * cell + 40;
+  const int cell = 90, left = 170, top = 130;
+  const int width = std::max(left + n_cols * cell + 140, TextWidth(map.subtitle, 0.42) + 40), height = top + n_rows * cell + 40;
   cv::Mat img(height, width, CV_8UC3, kWhite);
   const auto colour = [](double v) {
     v = std::min(1.0, std::max(0.0, v));
@@ -147,6 +147,7 @@ void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
     Text(img, s, {left + c * cell + cell / 2 - TextWidth(s, 0.55) / 2, top - 12}, 0.55);
   }
   Text(img, map.title, {20, 32}, 0.7, kBlack, 2);
+  if (!map.subtitle.empty()) Text(img, map.subtitle, {20, 56}, 0.42);
   Text(img, map.column_label, {left + n_cols * cell / 2 - TextWidth(map.column_label, 0.6) / 2, top - 45}, 0.6);
   cv::Mat label(30, TextWidth(map.row_label, 0.6) + 10, CV_8UC3, kWhite);
   Text(label, map.row_label, {5, 20}, 0.6);
@@ -163,6 +164,39 @@ void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
     char buf[16];
     std::snprintf(buf, sizeof buf, "%.2f", v);
     Text(img, buf, {sx + 30, y + 5}, 0.45);
+  }
+  WritePng(img, png_path);
+}
+
+void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path) {
+  const int side = 420, margin = 70, top = 90;
+  const int width = std::max<int>(1, static_cast<int>(plot.panels.size())) * (side + 2 * margin), height = top + side + 90;
+  cv::Mat img(height, width, CV_8UC3, kWhite);
+  Text(img, plot.title, {20, 32}, 0.65, kBlack, 2);
+  for (std::size_t k = 0; k < plot.panels.size(); ++k) {
+    const ReliabilityPanel& p = plot.panels[k];
+    const int x0 = static_cast<int>(k) * (side + 2 * margin) + margin, y0 = top + side;
+    const auto at = [&](double x, double y) { return cv::Point(x0 + static_cast<int>(std::lround(x * side)), y0 - static_cast<int>(std::lround(y * side))); };
+    Text(img, p.title, {x0, top - 14}, 0.55, kBlack, 1);
+    for (double v = 0; v <= 1.0001; v += 0.2) {
+      cv::line(img, at(0, v), at(1, v), kLight, 1);
+      Text(img, Tick(v), {x0 - 38, at(0, v).y + 5}, 0.45);
+      Text(img, Tick(v), {at(v, 0).x - 8, y0 + 20}, 0.45);
+    }
+    const std::size_t bins = p.accuracy.size();
+    for (std::size_t b = 0; b < bins; ++b) {
+      if (p.count[b] == 0) continue;
+      const double lo = static_cast<double>(b) / static_cast<double>(bins), hi = static_cast<double>(b + 1) / static_cast<double>(bins);
+      cv::rectangle(img, at(lo, p.accuracy[b]), at(hi, 0), Colour(0, 4), cv::FILLED);
+      cv::rectangle(img, at(lo, p.accuracy[b]), at(hi, 0), kWhite, 1);
+      cv::circle(img, at((lo + hi) / 2, p.confidence[b]), 4, kBlack, cv::FILLED, cv::LINE_AA);
+      const std::string n = std::to_string(p.count[b]);
+      Text(img, n, {at((lo + hi) / 2, 0).x - TextWidth(n, 0.35) / 2, y0 + 38}, 0.35, kGrey);
+    }
+    cv::line(img, at(0, 0), at(1, 1), kGrey, 1, cv::LINE_AA);
+    cv::rectangle(img, at(0, 1), at(1, 0), kBlack, 1);
+    Text(img, "top posterior (bins; dot: its mean; grey: count)", {x0, y0 + 62}, 0.45);
+    Text(img, "accuracy (bars)", {x0 - 60, top - 40}, 0.45);
   }
   WritePng(img, png_path);
 }

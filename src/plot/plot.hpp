@@ -1,5 +1,6 @@
 // Pictures drawn with OpenCV and written as PNG (atomically): curves over
-// time (FAP animations) and heat maps (confusion matrices).
+// time (FAP animations), heat maps (confusion matrices) and reliability
+// diagrams (calibration of posteriors).
 #pragma once
 
 #include <string>
@@ -27,12 +28,27 @@ struct CurvePlot {
 void DrawCurves(const CurvePlot& plot, const std::string& png_path);
 
 struct HeatMap {
-  std::string title, row_label, column_label;
+  std::string title, subtitle, row_label, column_label;
   std::vector<std::string> rows, columns;
   Eigen::MatrixXd values;       // shown in colour (0..1 of the colour scale)
   Eigen::MatrixXd annotations;  // printed in each cell
   bool integer_annotations = true;
 };
 void DrawHeatMap(const HeatMap& map, const std::string& png_path);
+
+// One reliability diagram per panel, side by side: per equal-width bin of
+// the top posterior over [0, 1], a bar up to the bin's accuracy, a dot at
+// its mean top posterior, the bin's count under it; the diagonal is
+// perfect calibration. Empty bins (count 0) are left blank.
+struct ReliabilityPanel {
+  std::string title;
+  std::vector<double> accuracy, confidence;
+  std::vector<std::size_t> count;
+};
+struct ReliabilityPlot {
+  std::string title;
+  std::vector<ReliabilityPanel> panels;
+};
+void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path);
 
 }  // namespace fapbayes
