@@ -36,7 +36,8 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   options.add_options()
       ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model (default: the shipped CK+ model)")
       ("format", po::value<std::string>(), "table (default on a terminal), csv (default otherwise) or jsonl")
-      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout");
+      ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
+      ("precision", po::value<int>()->default_value(6), "significant digits of the posteriors in csv and jsonl (1-17; 0 = enough to read back the same double)");
   AddClassifierOptions(options);
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
@@ -61,7 +62,9 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const ColumnSelection columns(source->faps(), model.faps(), vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
 
   AtomicOutput output(output_path, &out);
-  PredictionWriter writer(output.stream(), format);
+  const int precision = vm["precision"].as<int>();
+  if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
+  PredictionWriter writer(output.stream(), format, precision);
   ConfusionMatrix cm;
   Progress progress(err, "classify");
   // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.

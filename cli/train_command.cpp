@@ -33,6 +33,9 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
     if (!trainer.Add(row.emotion, row.gender, row.intensity, row.values)) ++unusable;
   });
   if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";
+  if (trainer.incomplete() > 0) {
+    err << "fapbayes train: " << trainer.incomplete() << " samples lack some FAPs: the cells they fall in have no scatter matrix, so the model is for the diagonal covariance only\n";
+  }
   if (trainer.added() == 0) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to train on");
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : vm["expressive"].as<std::string>();
   Provenance p;

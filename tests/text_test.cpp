@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "measure/fap_source.hpp"
+#include "test_util.hpp"
 
 namespace fapbayes {
 namespace {
@@ -73,6 +77,71 @@ TEST(Csv, FieldsReuseTheirStringsAndMatchTheAllocatingSplit) {
   EXPECT_EQ(fields, (std::vector<std::string>{"1", "", "q\"q"}));
   EXPECT_EQ(fields, SplitCsvLine("1,,\"q\"\"q\"", {"x", 2}));
   EXPECT_THROW(SplitCsvLine("\"open", {"x", 3}, fields), InputError);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// A FAP table read in parallel blocks gives the rows and the errors of a
+// one-by-one read, in the table's order, with their line numbers, across
+// block boundaries (blocks of 8,192 lines), with 1 and 2 threads.
+TEST(FapTableSource, ParallelBlocksKeepRowsErrorsAndLineNumbersInOrder) {
+  test::TempDir dir;
+  std::string text = "id,subject,emotion,intensity,gender,f3_open_jaw,f31_raise_l_i_eyebrow\n";
+  const std::set<int> bad = {5, 8192, 8193, 8194, 16386, 19999};  // data row numbers (file line = row + 1)
+  for (int r = 1; r <= 20000; ++r) {
+    if (r == 8193) {
+      text += "long," + std::string(LineReader::kMaxLineBytes + 10, 'x') + "\n";  // too long for the line reader
+    } else if (bad.count(r)) {
+      text += "r" + std::to_string(r) + ",s,joy,strong,female,1,not-a-number\n";
+    } else if (r == 12000) {
+      text += "\n";  // a blank line is no row
+    } else {
+      text += "\"r" + std::to_string(r) + "\",s" + std::to_string(r % 7) + ",joy,strong,female," + std::to_string(r) + ",-0.5\n";
+    }
+  }
+  test::WriteText(dir / "t.csv", text);
+  const auto events = [&](int threads) {
+    std::vector<std::string> out;
+    BatchOptions o;
+    o.threads = threads;
+    o.on_error = [&](const InputError& e) { out.push_back(std::string("error ") + e.what()); };
+    const auto source = FapSource::Open(dir / "t.csv", MeasureOptions{});
+    const BatchSummary s = source->ForEach(o, [&](const FapRow& row) {
+      if (row.values[0] != std::stod(row.id.substr(1))) out.push_back("wrong value in " + row.id);
+      out.push_back(row.id);
+    });
+    out.push_back("processed " + std::to_string(s.processed) + " failed " + std::to_string(s.failed));
+    return out;
+  };
+  const auto one = events(1), two = events(2);
+  EXPECT_EQ(one, two);
+  ASSERT_EQ(one.back(), "processed 19993 failed 6");
+  EXPECT_EQ(one[4].rfind("error " + (dir / "t.csv") + ":6: expected a value of f31_raise_l_i_eyebrow, found \"not-a-number\"", 0), 0u) << one[4];
+  std::vector<std::string> errors;
+  for (const auto& e : one) {
+    if (e.rfind("error ", 0) == 0) errors.push_back(e);
+  }
+  ASSERT_EQ(errors.size(), 6u);
+  EXPECT_NE(errors[1].find(":8193: "), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find(":8194: "), std::string::npos) << errors[2];  // the long line
+  EXPECT_NE(errors[3].find(":8195: "), std::string::npos) << errors[3];
+  EXPECT_NE(errors[5].find(":20000: "), std::string::npos) << errors[5];
+  EXPECT_EQ(std::count(one.begin(), one.end(), "r12000"), 0);
+  const auto after = std::find(one.begin(), one.end(), "r8191") + 1;  // then the errors of rows 8192-8194, then r8195
+  ASSERT_LT(after + 3, one.end());
+  EXPECT_EQ(after[0].rfind("error ", 0), 0u);
+  EXPECT_EQ(after[3], "r8195");
+  // Strict: the first bad row stops the batch with its error.
+  BatchOptions strict;
+  strict.strict = true;
+  strict.threads = 2;
+  std::size_t seen = 0;
+  test::ExpectInputError([&] { FapSource::Open(dir / "t.csv", MeasureOptions{})->ForEach(strict, [&](const FapRow&) { ++seen; }); }, {":6: "});
+  EXPECT_EQ(seen, 4u);
 }
 
 }  // namespace

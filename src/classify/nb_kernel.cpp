@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
+
 namespace fapbayes::nb_kernel {
 
 namespace {
@@ -25,6 +29,45 @@ void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* 
       for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] = MulAdd(xv[n], MulAdd(xv[n], q, l), acc[c][n]);
     }
   }
+}
+
+void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* w, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
+  static_assert(kLanes == 8 && kMaxClasses == 6, "the AVX path holds 6 classes x 8 lanes in 12 registers");
+#if defined(__AVX2__) && defined(__FMA__)
+  // GCC vectorises the plain loops below across the classes, with shuffles
+  // and spills (5x slower); here each class keeps two registers of 4 lanes.
+  __m256d a[kMaxClasses][2];
+  for (int c = 0; c < kMaxClasses; ++c) {
+    a[c][0] = _mm256_loadu_pd(acc[c]);
+    a[c][1] = _mm256_loadu_pd(acc[c] + 4);
+  }
+  __m256d b0 = _mm256_loadu_pd(bad), b1 = _mm256_loadu_pd(bad + 4);
+  const __m256d zero = _mm256_setzero_pd();
+  for (Eigen::Index f = 0; f < F; ++f, x += ld, w += kMaxClasses) {
+    __builtin_prefetch(x + 8 * kLanes);
+    const __m256d x0 = _mm256_loadu_pd(x), x1 = _mm256_loadu_pd(x + 4);
+    b0 = _mm256_fmadd_pd(x0, zero, b0);
+    b1 = _mm256_fmadd_pd(x1, zero, b1);
+    for (int c = 0; c < kMaxClasses; ++c) {
+      const __m256d l = _mm256_broadcast_sd(w + c);
+      a[c][0] = _mm256_fmadd_pd(x0, l, a[c][0]);
+      a[c][1] = _mm256_fmadd_pd(x1, l, a[c][1]);
+    }
+  }
+  for (int c = 0; c < kMaxClasses; ++c) {
+    _mm256_storeu_pd(acc[c], a[c][0]);
+    _mm256_storeu_pd(acc[c] + 4, a[c][1]);
+  }
+  _mm256_storeu_pd(bad, b0);
+  _mm256_storeu_pd(bad + 4, b1);
+#else
+  for (Eigen::Index f = 0; f < F; ++f, x += ld, w += kMaxClasses) {
+    for (Eigen::Index n = 0; n < kLanes; ++n) bad[n] += x[n] * 0.0;
+    for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+      for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] = MulAdd(x[n], w[c], acc[c][n]);
+    }
+  }
+#endif
 }
 
 }  // namespace fapbayes::nb_kernel

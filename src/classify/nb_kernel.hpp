@@ -1,6 +1,7 @@
-// The naive-Bayes batch kernel: per-FAP quadratic scores of 8 rows at a
-// time for up to six class slots, straight from a column-major matrix.
-// Internal to classify/ (naive_bayes.cpp); no state, safe on any thread.
+// The batch kernels: per-FAP quadratic (naive Bayes) or linear (shared
+// covariance, labels only) scores of 8 rows at a time for up to six class
+// slots, straight from a column-major matrix. Internal to classify/; no
+// state, safe on any thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,5 +24,8 @@ inline Eigen::Index TileRows(Eigen::Index faps) {
 // coef[f * 2 * kMaxClasses + c] = quad_cf and [... + kMaxClasses + c] = lin_cf;
 // bad[n] turns NaN when a value of row n is NaN or infinite (x * 0 is NaN exactly then).
 void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* coef, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
+// The linear part only: acc[c][n] += sum_f x_nf * w[f * kMaxClasses + c]
+// (linear discriminants of the shared-covariance model); bad as above.
+void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* w, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
 
 }  // namespace fapbayes::nb_kernel

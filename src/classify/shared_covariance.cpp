@@ -5,7 +5,9 @@
 
 #include <Eigen/Cholesky>
 
+#include "classify/nb_kernel.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace fapbayes {
 
@@ -48,6 +50,10 @@ SharedCovarianceBayes::SharedCovarianceBayes(const Model& model, ClassifierOptio
         if (!t.has_class[c]) t.bias[static_cast<Eigen::Index>(c)] = kNegInf;
       }
       t.constant = t.bias.array() - 0.5 * gauss.log_det - 0.5 * static_cast<double>(F) * kLog2Pi;
+      t.w_slots.assign(static_cast<std::size_t>(F * nb_kernel::kMaxClasses), 0.0);
+      for (Eigen::Index f = 0; f < F; ++f) {
+        for (Eigen::Index c = 0; c < t.w.cols(); ++c) t.w_slots[static_cast<std::size_t>(f * nb_kernel::kMaxClasses + c)] = t.w(f, c);
+      }
       tables_.emplace(std::make_pair(g, i), std::move(t));
     }
     gaussians_.emplace(i, std::move(gauss));
@@ -165,21 +171,42 @@ std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& 
   }
   IntensitiesFor(intensity);  // throws when the model lacks it
   const Table& t = TableFor(ToCellGender(gender), intensity);
-  const auto C = static_cast<Eigen::Index>(classes().size());
-  Eigen::RowVectorXd bias = t.bias;
-  for (Eigen::Index c = 0; c < C; ++c) bias[c] += log_prior(classes()[static_cast<std::size_t>(c)]);
-  Eigen::MatrixXd scores;
-  for (Eigen::Index r0 = 0; r0 < X.rows(); r0 += kBlockRows) {
-    const Eigen::Index rows = std::min(kBlockRows, X.rows() - r0);
-    scores.noalias() = X.middleRows(r0, rows) * t.w;
-    scores.rowwise() += bias;
-    for (Eigen::Index n = 0; n < rows; ++n) {
-      Eigen::Index best = 0;
-      const double top = scores.row(n).maxCoeff(&best);
-      out[static_cast<std::size_t>(r0 + n)] = std::isfinite(top) && !scores.row(n).hasNaN() ? classes()[static_cast<std::size_t>(best)]
-                                                                                           : Classify(X.row(r0 + n).transpose(), gender, intensity).emotion;
+  using nb_kernel::kLanes;
+  using nb_kernel::kMaxClasses;
+  const auto C = static_cast<Eigen::Index>(classes().size()), F = X.cols();
+  std::array<double, kMaxClasses> bias;
+  bias.fill(kNegInf);
+  for (Eigen::Index c = 0; c < C; ++c) bias[static_cast<std::size_t>(c)] = t.bias[c] + log_prior(classes()[static_cast<std::size_t>(c)]);
+  // Blocks of rows on every core for large batches (the kernel is bound by memory bandwidth, which both cores share better than one).
+  const Eigen::Index block = 16384;
+  const auto blocks = static_cast<std::size_t>((X.rows() + block - 1) / block);
+  ParallelFor(blocks, X.rows() >= 2 * block ? 0 : 1, [&](std::size_t k) {
+    const Eigen::Index r0 = static_cast<Eigen::Index>(k) * block, r1 = std::min(X.rows(), r0 + block);
+    std::vector<double> pad(static_cast<std::size_t>(F * kLanes));
+    for (Eigen::Index n0 = r0; n0 < r1; n0 += kLanes) {
+      const Eigen::Index lanes = std::min(kLanes, r1 - n0);
+      const double* x = X.data() + n0;
+      Eigen::Index ld = X.outerStride();
+      if (lanes < kLanes) {  // the last rows, padded with zeros
+        std::fill(pad.begin(), pad.end(), 0.0);
+        for (Eigen::Index f = 0; f < F; ++f) std::copy(x + f * ld, x + f * ld + lanes, pad.begin() + f * kLanes);
+        x = pad.data();
+        ld = kLanes;
+      }
+      double acc[kMaxClasses][kLanes], bad[kLanes] = {};
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
+      nb_kernel::ScoreLinearLanes(x, ld, F, t.w_slots.data(), acc, bad);
+      for (Eigen::Index n = 0; n < lanes; ++n) {
+        Eigen::Index best = 0;
+        double top = acc[0][n];
+        for (Eigen::Index c = 1; c < C; ++c) {
+          if (acc[c][n] > top) top = acc[c][n], best = c;
+        }
+        out[static_cast<std::size_t>(n0 + n)] = std::isfinite(top) && !std::isnan(bad[n]) ? classes()[static_cast<std::size_t>(best)]
+                                                                                           : Classify(X.row(n0 + n).transpose(), gender, intensity).emotion;
+      }
     }
-  }
+  });
   return out;
 }
 

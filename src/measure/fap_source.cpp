@@ -1,29 +1,95 @@
 #include "measure/fap_source.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <future>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "mpeg4/faps.hpp"
 
 namespace fapbayes {
 
 namespace {
 
+// Rows of a FAP table, parsed in blocks on every core: while fn sees the
+// rows of one block, the next block is read and parsed in the background.
+// Rows and errors keep the table's order.
 class TableSource : public FapSource {
  public:
   explicit TableSource(const std::string& path) : reader_(path) {}
   const std::vector<int>& faps() const override { return reader_.faps(); }
   std::string measurement() const override { return ""; }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
-    FapRow row;
-    return RunBatch(options, [&] {
-      if (!reader_.Next(row)) return false;
-      fn(row);
+    Block current, next;
+    bool more = Fill(current, options.threads);
+    std::future<bool> pending;
+    if (more) pending = std::async(std::launch::async, [&] { return Fill(next, options.threads); });
+    std::size_t k = 0;
+    BatchSummary summary = RunBatch(options, [&] {
+      while (k == current.size()) {
+        if (!more) return false;
+        more = pending.get();
+        std::swap(current, next);
+        k = 0;
+        if (more) pending = std::async(std::launch::async, [&] { return Fill(next, options.threads); });
+      }
+      const std::size_t i = k++;
+      if (current.errors[i]) std::rethrow_exception(current.errors[i]);
+      fn(current.rows[i]);
       return true;
     });
+    if (pending.valid()) pending.wait();
+    return summary;
   }
 
  private:
+  static constexpr std::size_t kBlockLines = 8192;
+  struct Block {
+    std::string text;                                    // the lines, one after the other
+    std::vector<std::pair<std::size_t, std::size_t>> spans;  // offset and length in text
+    std::vector<std::size_t> numbers;                    // line numbers
+    std::vector<FapRow> rows;
+    std::vector<std::exception_ptr> errors;              // per line, or null
+    std::size_t size() const { return numbers.size(); }
+  };
+  // Reads and parses up to kBlockLines lines; false when the table had no more.
+  bool Fill(Block& b, int threads) {
+    b.text.clear();
+    b.spans.clear();
+    b.numbers.clear();
+    std::vector<std::exception_ptr> read_errors;
+    while (b.numbers.size() < kBlockLines) {
+      std::string_view line;
+      std::size_t number = 0;
+      try {
+        if (!reader_.NextLine(line, number)) break;
+        b.spans.emplace_back(b.text.size(), line.size());
+        b.text.append(line);
+        read_errors.emplace_back();
+      } catch (const InputError&) {  // a line too long, or with a NUL byte: reading goes on after it
+        b.spans.emplace_back(b.text.size(), 0);
+        read_errors.push_back(std::current_exception());
+      }
+      b.numbers.push_back(number);
+    }
+    const std::size_t n = b.size();
+    b.rows.resize(n);
+    b.errors = std::move(read_errors);
+    const std::size_t parts = n < 1024 ? 1 : ThreadCount(threads);
+    ParallelFor(parts, threads, [&](std::size_t part) {
+      for (std::size_t i = part * n / parts; i < (part + 1) * n / parts; ++i) {
+        if (b.errors[i]) continue;
+        try {
+          reader_.ParseLine(std::string_view(b.text).substr(b.spans[i].first, b.spans[i].second), b.numbers[i], b.rows[i]);
+        } catch (const InputError&) {
+          b.errors[i] = std::current_exception();
+        }
+      }
+    });
+    return n == kBlockLines;
+  }
+
   FapTableReader reader_;
 };
 

@@ -75,37 +75,63 @@ FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(pat
   if (faps_.empty()) Fail({path_, 1}, "expected at least one FAP column after gender, found none");
 }
 
-bool FapTableReader::Next(FapRow& row) {
-  std::string_view line;
+bool FapTableReader::NextLine(std::string_view& line, std::size_t& line_number) {
   while (lines_->Next(line)) {
     if (Trim(line).empty()) continue;
-    const Location at{path_, lines_->line_number()};
-    SplitCsvLine(line, at, fields_);
-    const std::vector<std::string>& f = fields_;
-    const std::size_t expected = kIdentityColumns.size() + faps_.size();
-    if (f.size() != expected) Fail(at, "expected " + std::to_string(expected) + " fields as in the header, found " + std::to_string(f.size()));
-    row.id = f[0];
-    row.subject = f[1];
-    row.emotion.reset();
-    if (!f[2].empty()) {
-      row.emotion = ParseEmotion(f[2]);
-      if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(f[2]));
-    }
-    const auto intensity = ParseIntensity(f[3]);
-    if (!intensity) Fail(at, "expected an intensity (mild, strong, unknown), found " + Quote(f[3]));
-    row.intensity = *intensity;
-    const auto gender = ParseGender(f[4]);
-    if (!gender) Fail(at, "expected a gender (female, male, unknown), found " + Quote(f[4]));
-    row.gender = *gender;
-    row.values.resize(static_cast<Eigen::Index>(faps_.size()));
-    for (std::size_t k = 0; k < faps_.size(); ++k) {
-      const std::string& cell = f[kIdentityColumns.size() + k];
-      row.values[static_cast<Eigen::Index>(k)] =
-          cell.empty() ? std::nan("") : ParseDouble(cell, at, value_names_[k]);
-    }
+    line_number = lines_->line_number();
     return true;
   }
   return false;
+}
+
+bool FapTableReader::Next(FapRow& row) {
+  std::string_view line;
+  std::size_t line_number = 0;
+  if (!NextLine(line, line_number)) return false;
+  ParseLine(line, line_number, row);
+  return true;
+}
+
+void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, FapRow& row) const {
+  const Location at{path_, line_number};
+  const std::size_t expected = kIdentityColumns.size() + faps_.size();
+  // Fields as views into the line; a line with quotes takes the general CSV splitter.
+  std::vector<std::string> quoted;
+  std::vector<std::string_view> f;
+  f.reserve(expected);
+  if (line.find('"') != std::string_view::npos) {
+    SplitCsvLine(line, at, quoted);
+    for (const auto& q : quoted) f.emplace_back(q);
+  } else {
+    const char* p = line.data();
+    const char* const end = p + line.size();
+    const char* start = p;
+    for (; p != end; ++p) {  // a plain loop: one memchr call per field cost more than the scan
+      if (*p != ',') continue;
+      f.push_back(Trim(std::string_view(start, static_cast<std::size_t>(p - start))));
+      start = p + 1;
+    }
+    f.push_back(Trim(std::string_view(start, static_cast<std::size_t>(end - start))));
+  }
+  if (f.size() != expected) Fail(at, "expected " + std::to_string(expected) + " fields as in the header, found " + std::to_string(f.size()));
+  row.id.assign(f[0]);
+  row.subject.assign(f[1]);
+  row.emotion.reset();
+  if (!f[2].empty()) {
+    row.emotion = ParseEmotion(f[2]);
+    if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(f[2]));
+  }
+  const auto intensity = ParseIntensity(f[3]);
+  if (!intensity) Fail(at, "expected an intensity (mild, strong, unknown), found " + Quote(f[3]));
+  row.intensity = *intensity;
+  const auto gender = ParseGender(f[4]);
+  if (!gender) Fail(at, "expected a gender (female, male, unknown), found " + Quote(f[4]));
+  row.gender = *gender;
+  row.values.resize(static_cast<Eigen::Index>(faps_.size()));
+  for (std::size_t k = 0; k < faps_.size(); ++k) {
+    const std::string_view cell = f[kIdentityColumns.size() + k];
+    row.values[static_cast<Eigen::Index>(k)] = cell.empty() ? std::nan("") : ParseDouble(cell, at, value_names_[k]);
+  }
 }
 
 bool LooksLikeFapTable(const std::string& path) {

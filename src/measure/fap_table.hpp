@@ -50,6 +50,12 @@ class FapTableReader {
   // False at the end; a bad row throws InputError naming the file and line,
   // and the next call goes on after it.
   bool Next(FapRow& row);
+  // The next non-blank line and its number, unparsed (false at the end).
+  // The view is valid until the next call.
+  bool NextLine(std::string_view& line, std::size_t& line_number);
+  // Parses one data line (what Next does with it). Const and thread-safe:
+  // lines may be parsed on several threads while NextLine is not running.
+  void ParseLine(std::string_view line, std::size_t line_number, FapRow& row) const;
   const std::string& path() const { return path_; }
   std::size_t line_number() const { return lines_->line_number(); }
 
@@ -59,7 +65,6 @@ class FapTableReader {
   std::unique_ptr<LineReader> lines_;
   std::vector<int> faps_;
   std::vector<std::string> value_names_;  // "a value of f3_open_jaw", ... for messages
-  std::vector<std::string> fields_;       // the current row's fields, reused
 };
 
 // True when the file starts like a FAP table (its first line names the

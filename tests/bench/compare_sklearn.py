@@ -6,9 +6,12 @@ usage: tests/bench/compare_sklearn.py [BUILD_DIR]   (default: build)
 1. `fapbayes synth --format fapcsv` writes 100,000 labelled FAP rows (33 FAPs,
    6 classes) drawn from the shipped CK+ model.
 2. In-process: fapbayes (tests/bench/fapcsv_bench) and GaussianNB fit and
-   predict on that matrix, best of 5; 10-fold CV of 10,000 rows (every 10th).
-3. Whole-process: `fapbayes train` + `fapbayes classify` on the CSV, against
-   a python3 process that reads the CSV, fits and predicts.
+   predict on that matrix, best of 5; 10-fold CV of 10,000 rows (every 10th);
+   the shared covariance against LinearDiscriminantAnalysis(solver="lsqr").
+3. Whole-process on 200,004 rows: `fapbayes train` + `fapbayes classify`
+   (posteriors written as CSV), against python3 processes that read the CSV
+   with np.loadtxt and fit LDA and write posteriors (the same work), or fit
+   GaussianNB and write labels (the issue's baseline).
 4. Files to emotions: 20,000 CK+ text pairs from `fapbayes synth`, read,
    measured, classified and written as CSV by `fapbayes classify` (second
    run, warm page cache), on every core and on one thread; and the peak
@@ -27,12 +30,13 @@ import time
 
 import numpy as np
 from sklearn.model_selection import GroupKFold, cross_val_predict
+from sklearn.discriminant_analysis import LinearDiscriminantAnalysis
 from sklearn.naive_bayes import GaussianNB
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 BUILD = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build"))
 FAPBAYES = os.path.join(BUILD, "fapbayes")
-MODEL = os.path.join(ROOT, "models", "ckplus-strong.json")
+MODEL = os.path.join(ROOT, "models", "ckplus.json")
 
 
 def run(args, **kw):
@@ -95,18 +99,41 @@ def main():
     print(f"  posteriors / predict_log_proba   {ours['classify_s']*1e3:9.2f} ms  {proba*1e3:12.2f} ms   {proba/ours['classify_s']:8.1f}x")
     print(f"  10-fold CV of 10,000 samples     {ours['cv10_s']*1e3:9.2f} ms  {cv*1e3:12.2f} ms   {cv/ours['cv10_s']:8.1f}x"
           f"   (accuracy {ours['cv10_accuracy']:.4f}, {len(set(y10))} classes, {len(set(g10))} subjects)")
+    lda = LinearDiscriminantAnalysis(solver="lsqr").fit(x, y)
+    lda_predict = best(5, lambda: lda.predict(x))
+    lda_proba = best(5, lambda: lda.predict_log_proba(x))
+    print("\nshared covariance (fapbayes default) against LinearDiscriminantAnalysis(solver='lsqr'), same matrix, best of 5")
+    print(f"  predict (labels)                 {ours['shared_predict_s']*1e3:9.2f} ms  {lda_predict*1e3:12.2f} ms   {lda_predict/ours['shared_predict_s']:8.1f}x"
+          f"   (accuracy {ours['shared_accuracy']:.4f} against {np.mean(lda.predict(x) == y):.4f})")
+    print(f"    samples per second             {n/ours['shared_predict_s']/1e6:9.2f} M   {n/lda_predict/1e6:12.2f} M")
+    print(f"  posteriors / predict_log_proba   {ours['shared_classify_s']*1e3:9.2f} ms  {lda_proba*1e3:12.2f} ms   {lda_proba/ours['shared_classify_s']:8.1f}x")
 
-    # Whole-process.
+    # Whole-process, on 200,000 rows: train, then classify with posteriors written as CSV.
+    data2 = os.path.join(tmp, "d200k")
+    run([FAPBAYES, "synth", "--model", MODEL, "--format", "fapcsv", "--per-class", "33334", "--subjects", "500", "--out", data2, "--seed", "3"])
+    csv2 = os.path.join(data2, "faps.csv")
     model_path = os.path.join(tmp, "m.json")
-    ours_whole = run([FAPBAYES, "train", csv_path, "-o", model_path]) + run(
-        [FAPBAYES, "classify", csv_path, "--model", model_path, "--variance", "ml", "--priors", "trained", "-o", os.path.join(tmp, "p.csv")])
-    script = ("import sys,csv,numpy as np\nfrom sklearn.naive_bayes import GaussianNB\n"
-              "r=list(csv.reader(open(sys.argv[1])));h=r[0];c=[i for i,n in enumerate(h) if n.startswith('f')]\n"
-              "x=np.array([[float(v[i]) for i in c] for v in r[1:]]);y=np.array([v[2] for v in r[1:]])\n"
-              "p=GaussianNB().fit(x,y).predict_proba(x);np.savetxt(sys.argv[2],p,delimiter=',')\n")
-    theirs_whole = run([sys.executable, "-c", script, csv_path, os.path.join(tmp, "sk.csv")])
-    print("\nwhole process (train + classify the CSV, write predictions)")
-    print(f"  fapbayes {ours_whole:.2f} s, python3 + scikit-learn {theirs_whole:.2f} s, ratio {theirs_whole/ours_whole:.1f}x")
+    ours_train = run([FAPBAYES, "train", csv2, "-o", model_path])
+    ours_classify = run([FAPBAYES, "classify", csv2, "--model", model_path, "-o", os.path.join(tmp, "p.csv")])
+    ours_whole = ours_train + ours_classify
+    # scikit-learn doing the same work: read the table, fit LDA (one shared covariance), posteriors written as CSV (6 digits, as fapbayes).
+    same = ("import sys,numpy as np\nfrom sklearn.discriminant_analysis import LinearDiscriminantAnalysis as L\n"
+            "p=sys.argv[1];h=open(p).readline().strip().split(',');c=[i for i,n in enumerate(h) if n.startswith('f')]\n"
+            "x=np.loadtxt(p,delimiter=',',skiprows=1,usecols=c);m=np.loadtxt(p,delimiter=',',skiprows=1,usecols=[0,2,3],dtype=str)\n"
+            "y=m[:,1];l=L(solver='lsqr').fit(x,y);q=l.predict_proba(x);k=l.classes_[q.argmax(1)]\n"
+            "f=open(sys.argv[2],'w');f.write('id,true,predicted,intensity,'+','.join('p_'+e for e in l.classes_)+'\\n')\n"
+            "for i in range(len(y)): f.write(m[i,0]+','+y[i]+','+k[i]+','+m[i,2]+','+','.join('%.6g'%v for v in q[i])+'\\n')\n")
+    theirs_same = run([sys.executable, "-c", same, csv2, os.path.join(tmp, "sk.csv")])
+    # The baseline: np.loadtxt + GaussianNB fit + predict + labels written.
+    labels = ("import sys,numpy as np\nfrom sklearn.naive_bayes import GaussianNB\n"
+              "p=sys.argv[1];h=open(p).readline().strip().split(',');c=[i for i,n in enumerate(h) if n.startswith('f')]\n"
+              "x=np.loadtxt(p,delimiter=',',skiprows=1,usecols=c);y=np.loadtxt(p,delimiter=',',skiprows=1,usecols=[2],dtype=str)\n"
+              "np.savetxt(sys.argv[2],GaussianNB().fit(x,y).predict(x),fmt='%s')\n")
+    theirs_labels = run([sys.executable, "-c", labels, csv2, os.path.join(tmp, "sk-labels.csv")])
+    print("\nwhole process on 200,004 rows (train, then classify with posteriors written as CSV)")
+    print(f"  fapbayes {ours_whole:.2f} s (train {ours_train:.2f} s + classify {ours_classify:.2f} s)")
+    print(f"  python3 + scikit-learn, the same work (loadtxt, LDA lsqr fit, predict_proba, CSV of posteriors): {theirs_same:.2f} s, ratio {theirs_same/ours_whole:.1f}x")
+    print(f"  python3 + scikit-learn, loadtxt + GaussianNB fit + predict + labels written: {theirs_labels:.2f} s, ratio {theirs_labels/ours_whole:.1f}x")
 
     # Files to emotions, and memory against the number of samples.
     pairs = os.path.join(tmp, "pairs")

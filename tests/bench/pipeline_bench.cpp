@@ -13,6 +13,7 @@
 #include <numeric>
 
 #include "classify/naive_bayes.hpp"
+#include "classify/shared_covariance.hpp"
 #include "eval/cross_validation.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "measure/measure.hpp"
@@ -104,6 +105,34 @@ void BM_PredictBatch(benchmark::State& state) {
   state.SetComplexityN(X.rows());
 }
 BENCHMARK(BM_PredictBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+// The shared covariance (the default model, models/ckplus.json): posteriors, and labels alone.
+const Model& DefaultModel() {
+  static const Model m = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/ckplus.json");
+  return m;
+}
+void BM_SharedClassifyBatch(benchmark::State& state) {
+  const SharedCovarianceBayes c(DefaultModel(), {});
+  const Eigen::MatrixXd X = Matrix(Rows(static_cast<std::size_t>(state.range(0))));
+  std::vector<Prediction> out;
+  c.ClassifyBatch(X, Gender::kUnknown, Intensity::kStrong, out);
+  for (auto _ : state) {
+    c.ClassifyBatch(X, Gender::kUnknown, Intensity::kStrong, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * X.rows());
+  state.SetComplexityN(X.rows());
+}
+BENCHMARK(BM_SharedClassifyBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
+
+void BM_SharedPredictBatch(benchmark::State& state) {
+  const SharedCovarianceBayes c(DefaultModel(), {});
+  const Eigen::MatrixXd X = Matrix(Rows(static_cast<std::size_t>(state.range(0))));
+  for (auto _ : state) benchmark::DoNotOptimize(c.PredictBatch(X, Gender::kUnknown, Intensity::kStrong).data());
+  state.SetItemsProcessed(state.iterations() * X.rows());
+  state.SetComplexityN(X.rows());
+}
+BENCHMARK(BM_SharedPredictBatch)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 
 // Scaling with the number of FAPs: a model of F features, 100,000 samples.
 struct WideProblem {
