@@ -310,10 +310,10 @@ TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
   const Model m = t.Finish({});
   ASSERT_TRUE(m.has_scatter());
   const SharedCovarianceBayes nb(m, {});
-  Eigen::MatrixXd X(2 * 1024 + 37, F);  // two whole blocks and a tail
+  Eigen::MatrixXd X(2 * 16384 + 37, F);  // two whole blocks of the threaded kernel and a tail
   for (Eigen::Index r = 0; r < X.rows(); ++r) X.row(r) = d.x[static_cast<std::size_t>(r) % d.x.size()].transpose();
   X(0, 4) = NAN;
-  X(1500, 0) = X(1500, 1) = NAN;
+  X(20000, 0) = X(20000, 1) = NAN;
   X(X.rows() - 1, 30) = NAN;
   for (Gender g : {Gender::kFemale, Gender::kMale, Gender::kUnknown}) {
     for (Intensity i : {Intensity::kMild, Intensity::kStrong, Intensity::kUnknown}) {

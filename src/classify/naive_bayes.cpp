@@ -131,14 +131,8 @@ void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Ge
     }
     for (Eigen::Index n0 = 0; n0 < tile.rows; n0 += kLanes) {
       const Eigen::Index lanes = std::min(kLanes, tile.rows - n0);
-      const double* x = X.data() + r0 + n0;
-      Eigen::Index ld = X.outerStride();
-      if (lanes < kLanes) {  // the last rows, padded with zeros
-        std::fill(tile.pad.begin(), tile.pad.end(), 0.0);
-        for (Eigen::Index f = 0; f < F; ++f) std::copy(x + f * ld, x + f * ld + lanes, tile.pad.begin() + f * kLanes);
-        x = tile.pad.data();
-        ld = kLanes;
-      }
+      Eigen::Index ld = 0;
+      const double* x = nb_kernel::Lanes(X, r0 + n0, lanes, tile.pad, ld);
       double acc[kMaxClasses][kLanes], bad[kLanes] = {};
       for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, start[static_cast<std::size_t>(c)]);
       nb_kernel::ScoreLanes(x, ld, F, t.coef.data(), acc, bad);

@@ -1,5 +1,6 @@
 #include "classify/nb_kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -17,6 +18,16 @@ inline double MulAdd(double a, double b, double c) {
 #endif
 }
 }  // namespace
+
+const double* Lanes(const Eigen::MatrixXd& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld) {
+  const double* x = X.data() + n0;
+  ld = X.outerStride();
+  if (lanes == kLanes) return x;
+  pad.assign(static_cast<std::size_t>(X.cols() * kLanes), 0.0);
+  for (Eigen::Index f = 0; f < X.cols(); ++f) std::copy(x + f * ld, x + f * ld + lanes, pad.begin() + f * kLanes);
+  ld = kLanes;
+  return pad.data();
+}
 
 void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* coef, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
   for (Eigen::Index f = 0; f < F; ++f, x += ld, coef += 2 * kMaxClasses) {

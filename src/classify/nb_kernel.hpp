@@ -4,6 +4,8 @@
 // state, safe on any thread.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "core/labels.hpp"
@@ -18,6 +20,11 @@ inline constexpr Eigen::Index kLanes = 8;
 inline Eigen::Index TileRows(Eigen::Index faps) {
   return std::max<Eigen::Index>(kLanes, 16384 / std::max<Eigen::Index>(faps, 1) / kLanes * kLanes);
 }
+
+// The kLanes rows of X from row n0 as the kernels read them: a pointer into
+// X (leading dimension X.outerStride()), or for the last, shorter group
+// (lanes < kLanes) a copy padded with zeros in `pad` (leading dimension kLanes).
+const double* Lanes(const Eigen::MatrixXd& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld);
 
 // acc[c][n] += sum_f x_nf * (lin_cf + x_nf * quad_cf) for kLanes rows of a
 // column-major block x (leading dimension ld, F columns), with

@@ -129,11 +129,54 @@ void SharedCovarianceBayes::ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0
   }
 }
 
+void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& t, const std::function<void(Eigen::Index, const double*, bool)>& emit) const {
+  using nb_kernel::kLanes;
+  using nb_kernel::kMaxClasses;
+  const auto C = static_cast<Eigen::Index>(classes().size()), F = X.cols();
+  std::array<double, kMaxClasses> bias;
+  bias.fill(kNegInf);
+  for (Eigen::Index c = 0; c < C; ++c) bias[static_cast<std::size_t>(c)] = t.bias[c] + log_prior(classes()[static_cast<std::size_t>(c)]);
+  // Blocks of rows on every core for large batches (the kernel is bound by memory bandwidth, which both cores share better than one).
+  const Eigen::Index block = 16384;
+  const auto blocks = static_cast<std::size_t>((X.rows() + block - 1) / block);
+  ParallelFor(blocks, X.rows() >= 2 * block ? 0 : 1, [&](std::size_t k) {
+    const Eigen::Index r0 = static_cast<Eigen::Index>(k) * block, r1 = std::min(X.rows(), r0 + block);
+    std::vector<double> pad;
+    for (Eigen::Index n0 = r0; n0 < r1; n0 += kLanes) {
+      const Eigen::Index lanes = std::min(kLanes, r1 - n0);
+      Eigen::Index ld = 0;
+      const double* x = nb_kernel::Lanes(X, n0, lanes, pad, ld);
+      double acc[kMaxClasses][kLanes], bad[kLanes] = {};
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
+      nb_kernel::ScoreLinearLanes(x, ld, F, t.w_slots.data(), acc, bad);
+      for (Eigen::Index n = 0; n < lanes; ++n) emit(n0 + n, &acc[0][n], !std::isnan(bad[n]));
+    }
+  });
+}
+
 void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
   CheckColumns(X.cols(), "SharedCovarianceBayes::ClassifyBatch");
   const CellGender g = ToCellGender(gender);
   const auto C = static_cast<Eigen::Index>(classes().size());
   out.resize(static_cast<std::size_t>(X.rows()));
+  if (intensity != Intensity::kUnknown) {
+    // One Gaussian per class, one covariance: the quadratic term is common to
+    // the classes and cancels in the posteriors, which need only the linear
+    // discriminants w_c x + b_c.
+    IntensitiesFor(intensity);  // throws when the model lacks it
+    LinearScores(X, TableFor(g, intensity), [&](Eigen::Index row, const double* scores, bool finite) {
+      Prediction& p = out[static_cast<std::size_t>(row)];
+      double top = scores[0];
+      for (Eigen::Index c = 1; c < C; ++c) top = std::max(top, scores[c * nb_kernel::kLanes]);
+      if (!finite || !std::isfinite(top)) {  // unavailable values: the exact marginal
+        p = Classify(X.row(row).transpose(), gender, intensity);
+        return;
+      }
+      Normalise(scores, nb_kernel::kLanes, p);
+      p.intensity = intensity;
+    });
+    return;
+  }
   std::array<Eigen::MatrixXd, 2> ll;
   std::array<bool, 2> scored{};
   Eigen::MatrixXd jll;
@@ -170,42 +213,12 @@ std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& 
     return out;
   }
   IntensitiesFor(intensity);  // throws when the model lacks it
-  const Table& t = TableFor(ToCellGender(gender), intensity);
-  using nb_kernel::kLanes;
-  using nb_kernel::kMaxClasses;
-  const auto C = static_cast<Eigen::Index>(classes().size()), F = X.cols();
-  std::array<double, kMaxClasses> bias;
-  bias.fill(kNegInf);
-  for (Eigen::Index c = 0; c < C; ++c) bias[static_cast<std::size_t>(c)] = t.bias[c] + log_prior(classes()[static_cast<std::size_t>(c)]);
-  // Blocks of rows on every core for large batches (the kernel is bound by memory bandwidth, which both cores share better than one).
-  const Eigen::Index block = 16384;
-  const auto blocks = static_cast<std::size_t>((X.rows() + block - 1) / block);
-  ParallelFor(blocks, X.rows() >= 2 * block ? 0 : 1, [&](std::size_t k) {
-    const Eigen::Index r0 = static_cast<Eigen::Index>(k) * block, r1 = std::min(X.rows(), r0 + block);
-    std::vector<double> pad(static_cast<std::size_t>(F * kLanes));
-    for (Eigen::Index n0 = r0; n0 < r1; n0 += kLanes) {
-      const Eigen::Index lanes = std::min(kLanes, r1 - n0);
-      const double* x = X.data() + n0;
-      Eigen::Index ld = X.outerStride();
-      if (lanes < kLanes) {  // the last rows, padded with zeros
-        std::fill(pad.begin(), pad.end(), 0.0);
-        for (Eigen::Index f = 0; f < F; ++f) std::copy(x + f * ld, x + f * ld + lanes, pad.begin() + f * kLanes);
-        x = pad.data();
-        ld = kLanes;
-      }
-      double acc[kMaxClasses][kLanes], bad[kLanes] = {};
-      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
-      nb_kernel::ScoreLinearLanes(x, ld, F, t.w_slots.data(), acc, bad);
-      for (Eigen::Index n = 0; n < lanes; ++n) {
-        Eigen::Index best = 0;
-        double top = acc[0][n];
-        for (Eigen::Index c = 1; c < C; ++c) {
-          if (acc[c][n] > top) top = acc[c][n], best = c;
-        }
-        out[static_cast<std::size_t>(n0 + n)] = std::isfinite(top) && !std::isnan(bad[n]) ? classes()[static_cast<std::size_t>(best)]
-                                                                                           : Classify(X.row(n0 + n).transpose(), gender, intensity).emotion;
-      }
+  LinearScores(X, TableFor(ToCellGender(gender), intensity), [&](Eigen::Index row, const double* scores, bool finite) {
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < classes().size(); ++c) {
+      if (scores[c * nb_kernel::kLanes] > scores[best * nb_kernel::kLanes]) best = c;
     }
+    out[static_cast<std::size_t>(row)] = finite && std::isfinite(scores[best * nb_kernel::kLanes]) ? classes()[best] : Classify(X.row(row).transpose(), gender, intensity).emotion;
   });
   return out;
 }

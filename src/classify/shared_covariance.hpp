@@ -24,13 +24,17 @@
 //
 // log p(x | e, i) = log N(x; m_e,i, Sigma_s,i); an unavailable value (NaN)
 // is marginalised exactly: the sub-vector and the sub-matrix of the
-// observed FAPs. Batches whiten once per block (y = L^-1 x) and score every
-// class with one matrix product; labels alone need only the linear
-// discriminants w = Sigma_s^-1 m, b = -m^T Sigma_s^-1 m / 2 + log prior.
+// observed FAPs. Batches of one intensity need only the linear
+// discriminants w = Sigma_s^-1 m, b = -m^T Sigma_s^-1 m / 2 + log prior (the
+// quadratic term is common to the classes and cancels), scored by a kernel
+// of 8 rows at a time on every core; an unknown intensity (a mixture of two
+// Gaussians per class) whitens each block (y = L^-1 x) and scores every
+// class with one matrix product.
 //
 // Thread safety: as Classifier (immutable once constructed).
 #pragma once
 
+#include <functional>
 #include <map>
 
 #include "classify/classifier.hpp"
@@ -79,6 +83,11 @@ class SharedCovarianceBayes : public Classifier {
   // [r0, r0 + rows) into ll[k] (rows x C); which intensities were scored.
   void ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
                   std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const;
+
+  // Linear discriminants (with the priors) of every row of X, 8 rows at a
+  // time on every core: emit(row, scores, finite) with scores[c * 8] for
+  // class c; finite is false for rows with a NaN or infinite value.
+  void LinearScores(const Eigen::MatrixXd& X, const Table& t, const std::function<void(Eigen::Index, const double*, bool)>& emit) const;
 
   std::map<Intensity, Gaussian> gaussians_;
   std::map<std::pair<CellGender, Intensity>, Table> tables_;
