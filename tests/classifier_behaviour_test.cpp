@@ -1,0 +1,200 @@
+// Behaviour of the statistics policy, checked against hand computations:
+// the count-weighted intensity mixture, gender grouping in batches,
+// per-row failures, the variance floor, and a cross-validation whose
+// outcome changes if the test fold leaks into training.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <sstream>
+
+#include "classify/naive_bayes.hpp"
+#include "classify/shared_covariance.hpp"
+#include "eval/cross_validation.hpp"
+#include "model/model.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+double Normal(double x, double m, double var) { return std::exp(-0.5 * (x - m) * (x - m) / var) / std::sqrt(2 * M_PI * var); }
+
+// One FAP. Anger: mild (mean 0, sd 1, 30 samples) and strong (mean 4, sd 2,
+// 10 samples). Joy: strong only (mean 2, sd 1, 20 samples). Counts recorded,
+// scatter matrices (1 x 1: m2) in every cell.
+Model MixtureModel() {
+  Model m(std::vector<int>{12});
+  const auto cell = [&](Emotion e, Intensity i, double n, double mean, double sd) {
+    const FapStats s = FapStats::FromMeanSd(n, mean, sd);
+    m.SetStats({e, CellGender::kMixt, i}, 0, s);
+    m.SetScatter({e, CellGender::kMixt, i}, Eigen::MatrixXd::Constant(1, 1, s.m2));
+    m.SetCount(e, i, n);
+  };
+  cell(Emotion::kAnger, Intensity::kMild, 30, 0.0, 1.0);
+  cell(Emotion::kAnger, Intensity::kStrong, 10, 4.0, 2.0);
+  cell(Emotion::kJoy, Intensity::kStrong, 20, 2.0, 1.0);
+  return m;
+}
+
+TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureDiagonal) {
+  ClassifierOptions o;
+  o.var_smoothing = 0;
+  const GaussianNaiveBayes nb(MixtureModel(), o);
+  for (double x : {-1.0, 0.5, 1.7, 3.0, 6.0}) {
+    // p(x | anger) = 30/40 N(x; 0, 1) + 10/40 N(x; 4, 4); p(x | joy) = N(x; 2, 1); equal priors.
+    const double anger = 0.75 * Normal(x, 0, 1) + 0.25 * Normal(x, 4, 4), joy = Normal(x, 2, 1);
+    const Prediction p = nb.Classify(Eigen::VectorXd::Constant(1, x), Gender::kUnknown, Intensity::kUnknown);
+    EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kAnger)], anger / (anger + joy), 1e-12) << x;
+    EXPECT_NEAR(p.log_posterior[static_cast<int>(Emotion::kJoy)], std::log(joy / (anger + joy)), 1e-9) << x;
+    // The predicted intensity is the likelier component of the predicted class.
+    if (p.emotion == Emotion::kAnger) EXPECT_EQ(p.intensity, 0.75 * Normal(x, 0, 1) > 0.25 * Normal(x, 4, 4) ? Intensity::kMild : Intensity::kStrong) << x;
+  }
+  // A given intensity leaves out the other component, and the classes without it.
+  const Prediction mild = nb.Classify(Eigen::VectorXd::Constant(1, 1.0), Gender::kUnknown, Intensity::kMild);
+  EXPECT_EQ(mild.posterior[static_cast<int>(Emotion::kAnger)], 1.0);
+  EXPECT_EQ(mild.posterior[static_cast<int>(Emotion::kJoy)], 0.0);
+}
+
+TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureShared) {
+  ClassifierOptions o;
+  o.var_smoothing = 0;
+  const SharedCovarianceBayes shared(MixtureModel(), o);
+  // One FAP: R = 1, so OAS leaves it as it is. Mild pools anger's mild cell
+  // alone: 29 * 1 / 29 = 1. Strong pools anger and joy: (9 * 4 + 19 * 1) / (30 - 2) = 55/28.
+  const double strong = 55.0 / 28.0;
+  EXPECT_NEAR(shared.SharedCovarianceOf(Intensity::kStrong)(0, 0), strong, 2e-12);  // + the 1e-12 minimum floor
+  EXPECT_NEAR(shared.SharedCovarianceOf(Intensity::kMild)(0, 0), 1.0, 2e-12);
+  for (double x : {-1.0, 0.5, 1.7, 3.0, 6.0}) {
+    const double anger = 0.75 * Normal(x, 0, 1) + 0.25 * Normal(x, 4, strong), joy = Normal(x, 2, strong);
+    const Prediction p = shared.Classify(Eigen::VectorXd::Constant(1, x), Gender::kUnknown, Intensity::kUnknown);
+    EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kAnger)], anger / (anger + joy), 1e-12) << x;
+  }
+}
+
+TEST(ClassifierPolicy, BatchesGroupRowsByGenderAndIntensity) {
+  // Female and male joy cells far apart, one mixt cell in between; anger the same for everyone.
+  Model m(std::vector<int>{12});
+  m.SetStats({Emotion::kJoy, CellGender::kFemale, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 10, 1));
+  m.SetStats({Emotion::kJoy, CellGender::kMale, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, -10, 1));
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 0, 10));
+  m.SetStats({Emotion::kAnger, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 3, 2));
+  m.SetStats({Emotion::kAnger, CellGender::kMixt, Intensity::kMild}, 0, FapStats::FromMeanSd(0, 3, 2));
+  const GaussianNaiveBayes nb(m, {});
+  // x = 10 is joy for a woman, anger for a man (joy's male cell is at -10).
+  const Eigen::VectorXd ten = Eigen::VectorXd::Constant(1, 10.0);
+  EXPECT_EQ(nb.Classify(ten, Gender::kFemale, Intensity::kStrong).emotion, Emotion::kJoy);
+  EXPECT_EQ(nb.Classify(ten, Gender::kMale, Intensity::kStrong).emotion, Emotion::kAnger);
+  std::vector<ClassifierInput> samples;
+  const std::vector<Gender> genders = {Gender::kFemale, Gender::kMale, Gender::kUnknown, Gender::kMale, Gender::kFemale};
+  const std::vector<Intensity> intensities = {Intensity::kStrong, Intensity::kStrong, Intensity::kStrong, Intensity::kMild, Intensity::kMild};
+  for (std::size_t k = 0; k < genders.size(); ++k) samples.push_back({&ten, genders[k], intensities[k]});
+  const RowPredictions r = ClassifyMany(nb, samples);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    ASSERT_TRUE(r.ok(k)) << k;
+    const Prediction one = nb.Classify(ten, genders[k], intensities[k]);
+    EXPECT_EQ(r.prediction(k).emotion, one.emotion) << k;
+    for (std::size_t e = 0; e < kNumEmotions; ++e) EXPECT_NEAR(r.prediction(k).posterior[e], one.posterior[e], 1e-12) << k;
+  }
+  EXPECT_EQ(r.prediction(0).emotion, Emotion::kJoy);
+  EXPECT_EQ(r.prediction(1).emotion, Emotion::kAnger);
+}
+
+TEST(ClassifierPolicy, RowsTheModelCannotClassifyFailOneByOneAndSayWhy) {
+  Model m(std::vector<int>{12});
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, 10, 1));
+  m.SetStats({Emotion::kAnger, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(0, -10, 1));
+  const GaussianNaiveBayes nb(m, {}, "strong.json");
+  const Eigen::VectorXd x = Eigen::VectorXd::Constant(1, 9.0);
+  const RowPredictions r = ClassifyMany(nb, {{&x, Gender::kUnknown, Intensity::kStrong}, {&x, Gender::kUnknown, Intensity::kMild},
+                                             {&x, Gender::kFemale, Intensity::kUnknown}});
+  EXPECT_TRUE(r.ok(0));
+  EXPECT_FALSE(r.ok(1));
+  EXPECT_TRUE(r.ok(2));
+  EXPECT_EQ(r.failed(), 1u);
+  EXPECT_NE(r.error(1).find("strong.json: the model has no mild cells"), std::string::npos) << r.error(1);
+  EXPECT_THROW(r.prediction(1), std::logic_error);  // a failed row has no emotion to read
+  EXPECT_EQ(r.prediction(0).emotion, Emotion::kJoy);
+}
+
+TEST(ClassifierPolicy, TheVarianceFloorIsVarSmoothingTimesTheLargestPooledVariance) {
+  // FAP 31 does not vary within either class (sd 0 from 5 samples each).
+  // Pooled data of the cells in use, per FAP: f12: two cells of 5 samples,
+  // means 0 and 10, m2 4 * 4 each: total m2 = 16 + 16 + (5 * 5 / 10) * 100 = 282,
+  // variance 282 / 10 = 28.2; f31: means 1 and 3, m2 0: 0 + 0 + 2.5 * 4 = 10, variance 1.
+  Model m(std::vector<int>{12, 31});
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(5, 0, 2));
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 1, FapStats::FromMeanSd(5, 1, 0));
+  m.SetStats({Emotion::kFear, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(5, 10, 2));
+  m.SetStats({Emotion::kFear, CellGender::kMixt, Intensity::kStrong}, 1, FapStats::FromMeanSd(5, 3, 0));
+  ClassifierOptions o;
+  o.var_smoothing = 1e-3;
+  const GaussianNaiveBayes nb(m, o);
+  const auto g = nb.ClassGaussians(Emotion::kJoy, Gender::kUnknown, Intensity::kStrong);
+  EXPECT_NEAR(g.variance[1], 1e-3 * 28.2, 1e-12);       // 0 + the floor
+  EXPECT_NEAR(g.variance[0], 4.0 + 1e-3 * 28.2, 1e-12);  // sd^2 + the floor
+  // A sample off both constant values still gets finite, normalised posteriors.
+  const Prediction p = nb.Classify(Eigen::Vector2d(5, 2.5), Gender::kUnknown, Intensity::kStrong);
+  EXPECT_TRUE(std::isfinite(p.log_posterior[static_cast<int>(Emotion::kJoy)]));
+  EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kJoy)] + p.posterior[static_cast<int>(Emotion::kFear)], 1.0, 1e-12);
+  EXPECT_EQ(p.emotion, Emotion::kFear);  // 2.5 is 0.5 from fear's 3, 1.5 from joy's 1: the floor's scale decides
+  // Without the var-smoothing part, the floor is 1e-12 FAPU^2.
+  o.var_smoothing = 0;
+  EXPECT_NEAR(GaussianNaiveBayes(m, o).ClassGaussians(Emotion::kJoy, Gender::kUnknown, Intensity::kStrong).variance[1], 1e-12, 1e-24);
+}
+
+// Leave-one-subject-out where one subject holds every fear sample: a fold
+// that tests that subject has no fear in training, so fear is never
+// predicted for it. Training on the test fold too would predict fear (the
+// samples sit far from the others).
+TEST(ClassifierPolicy, CrossValidationNeverTrainsOnTheTestFold) {
+  std::vector<FapRow> rows;
+  for (int s = 0; s < 8; ++s) {
+    for (int k = 0; k < 4; ++k) {
+      const Emotion e = k % 2 ? Emotion::kJoy : Emotion::kSadness;
+      rows.push_back({"s" + std::to_string(s) + "_" + std::to_string(k), "s" + std::to_string(s), e, Intensity::kStrong, Gender::kUnknown,
+                      Eigen::Vector2d(e == Emotion::kJoy ? 10.0 + k + s : -10.0 - k - s, 0.5 * k - s)});
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    rows.push_back({"f" + std::to_string(k), "fearful", Emotion::kFear, Intensity::kStrong, Gender::kUnknown, Eigen::Vector2d(500.0 + k, 400.0 - k)});
+  }
+  for (const auto covariance : {Covariance::kDiagonal, Covariance::kShared}) {
+    CvOptions o;
+    o.leave_one_subject_out = true;
+    o.classifier.covariance = covariance;
+    const EvalResult r = CrossValidate(rows, {12, 31}, o);
+    int fear_rows = 0;
+    for (const auto& p : r.predictions) {
+      if (rows[p.row].subject != "fearful") continue;
+      ++fear_rows;
+      EXPECT_NE(p.prediction.emotion, Emotion::kFear) << Name(covariance);
+      EXPECT_EQ(p.prediction.posterior[static_cast<int>(Emotion::kFear)], 0.0) << Name(covariance);
+    }
+    EXPECT_EQ(fear_rows, 3);
+    // The other subjects are classified from the others' data: all right (the classes are far apart).
+    EXPECT_EQ(r.confusion.correct(), 32) << Name(covariance);
+  }
+}
+
+TEST(ClassifierPolicy, TheCliSummaryCountsRowsThatFailedClassification) {
+  test::TempDir dir;
+  std::ostringstream table;
+  table << "id,subject,emotion,intensity,gender,f12_raise_l_cornerlip,f31_raise_l_i_eyebrow\n"
+        << "a,s1,joy,strong,,10,0\nb,s1,joy,mild,,10,0\nc,s2,anger,strong,,-10,0\nd,s2,anger,mild,,-10,0\ne,s3,anger,strong,,-9,1\n";
+  test::WriteText(dir / "t.csv", table.str());
+  // A strong-only model of the two FAPs.
+  test::WriteText(dir / "train.csv", "id,subject,emotion,intensity,gender,f12_raise_l_cornerlip,f31_raise_l_i_eyebrow\n"
+                                     "1,x,joy,strong,,10,0\n2,x,joy,strong,,11,1\n3,y,joy,strong,,9,-1\n"
+                                     "4,x,anger,strong,,-10,0\n5,y,anger,strong,,-11,1\n6,y,anger,strong,,-9,-1\n");
+  ASSERT_EQ(test::RunCli({"train", dir / "train.csv", "-o", dir / "m.json"}).status, 0);
+  const auto r = test::RunCli({"classify", dir / "t.csv", "--model", dir / "m.json", "--format", "csv"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("sample b: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sample d: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 of 5 samples failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 of 3 labelled samples correct"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 3) << r.out;
+}
+
+}  // namespace
+}  // namespace fapbayes
