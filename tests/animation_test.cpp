@@ -15,6 +15,20 @@ using test::TempDir;
 
 const std::string kRepo = FAPBAYES_SOURCE_DIR;
 
+// The fixture copy in tests/data: no ../shared needed.
+TEST(FapFile, ReadsTheShippedXfaceJoyFixture) {
+  const FapAnimation joy = ReadFapFile(kRepo + "/tests/data/xface-fap/joy.fap");
+  EXPECT_EQ(joy.version, "2.1");
+  EXPECT_EQ(joy.fps, 25);
+  ASSERT_EQ(joy.frames.size(), 108u);
+  // The apex (frame 75), as mpeg4-facts.md section 6 lists it.
+  const FapFrame& f = joy.frames[75];
+  EXPECT_EQ(std::count(f.mask.begin(), f.mask.end(), true), 42);
+  EXPECT_EQ(f.values[3 - 1], 227);
+  EXPECT_EQ(f.values[12 - 1], 150);
+  EXPECT_EQ(f.values[59 - 1], 150);
+}
+
 TEST(FapFile, ReadsTheFourXfaceFiles) {
   FAPBAYES_REQUIRE_SHARED(shared);
   for (const auto& [name, frames] : std::vector<std::pair<std::string, std::size_t>>{{"anger", 108}, {"disgust", 107}, {"fear", 107}, {"joy", 108}}) {

@@ -71,6 +71,25 @@ TEST(Detect, FindsEveryAnnotatedFaceWithLandmarksAsAnnotated) {
   EXPECT_LE(worst, 0.08);
 }
 
+// The fixture copy in tests/data (one photograph, two annotated faces): no ../shared needed.
+TEST(Detect, FindsTheAnnotatedFacesOfTheShippedFixture) {
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const std::string dir = std::string(FAPBAYES_SOURCE_DIR) + "/tests/data/dlib-faces/";
+  const LandmarkFile annotated = ReadLandmarkFile(dir + "2008_001009_with_face_landmarks.xml");
+  ASSERT_EQ(annotated.sets.size(), 2u);
+  const ImageFaces detected = FaceLandmarker(DetectOptions{}).Detect(dir + "2008_001009.jpg");
+  ASSERT_EQ(detected.faces.size(), 2u);
+  for (const LandmarkSet& a : annotated.sets) {
+    const LandmarkSet* best = nullptr;
+    for (const auto& f : detected.faces) {
+      if (!best || IoU(*a.box, *f.box) > IoU(*a.box, *best->box)) best = &f;
+    }
+    EXPECT_GT(IoU(*a.box, *best->box), 0.5);
+    const double iod = (a.points.col(36) - a.points.col(45)).norm();
+    EXPECT_LT((best->points - a.points).colwise().norm().mean() / iod, 0.05);
+  }
+}
+
 TEST(Detect, MissingPredictorNamesThePathAndThePackage) {
   DetectOptions o;
   o.predictor = "/nonexistent/sp.dat";
