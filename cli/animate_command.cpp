@@ -66,6 +66,8 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   AnimationOptions o;
   o.fps = vm["fps"].as<double>();
   o.sigmoid = {vm["slope"].as<double>(), vm["delay"].as<double>()};
+  RequireFlag(o.fps > 0 && o.fps <= 1000, "--fps", "in (0, 1000]");
+  RequireFlag(o.sigmoid.slope > 0, "--slope", "> 0");
   const auto gender = ParseGender(vm["gender"].as<std::string>());
   if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
   o.gender = *gender;

@@ -52,7 +52,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string model_path = vm["model"].as<std::string>();
   const std::string output_path = vm["output"].as<std::string>();
   const bool terminal = output_path == "-" && &out == &std::cout && ::isatty(1) == 1;
-  const PredictionFormat format = ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv");
+  const PredictionFormat format = ForFlag("--format", [&] { return ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv"); });
   const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const Model model = ReadModel(model_path);

@@ -159,6 +159,7 @@ void EnableImages(const po::variables_map& vm) {
   DetectOptions o;
   o.predictor = vm["predictor"].as<std::string>();
   o.upsample = vm["upsample"].as<int>();
+  RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
   auto landmarker = std::make_shared<std::unique_ptr<FaceLandmarker>>();
   auto once = std::make_shared<std::once_flag>();
   SetImageLandmarker([o, landmarker, once](const std::string& path) {
@@ -203,7 +204,6 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
   ref.gender = *gender;
   ref.neutral = PairPath(vm, "neutral", "neutral-image");
   ref.expressive = PairPath(vm, "expressive", "image");
-  ref.origin = "command line";
   return DatasetReader::FromPair(ref);
 }
 

@@ -52,6 +52,21 @@ std::vector<Covariance> CovariancesFrom(const po::variables_map& vm);
 // A --gender or --intensity that the model has no cells for is an error naming the model.
 void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where);
 
+// Runs f; a UsageError of the library (which names no flags) is reported
+// with the flag whose value it concerns: "--format: unknown ...".
+template <typename F>
+auto ForFlag(const std::string& flag, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const UsageError& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
+// A flag's value outside its range is a usage error naming the flag.
+inline void RequireFlag(bool ok, const std::string& flag, const std::string& expected) {
+  if (!ok) throw UsageError(flag + " must be " + expected);
+}
+
 // Today's date (UTC), ISO 8601, for provenance.
 std::string Today();
 

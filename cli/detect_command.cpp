@@ -59,6 +59,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   DetectOptions o;
   o.predictor = vm["predictor"].as<std::string>();
   o.upsample = vm["upsample"].as<int>();
+  RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
   o.threshold = vm["threshold"].as<double>();
   const FaceLandmarker landmarker(o);
   const fs::path dir(vm["output"].as<std::string>());

@@ -27,6 +27,9 @@ Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, s
   o.subjects = vm["subjects"].as<int>();
   o.seed = vm["seed"].as<std::uint64_t>();
   o.noise = vm["noise"].as<double>();
+  RequireFlag(o.per_class >= 1, "--per-class", "at least 1");
+  RequireFlag(o.subjects >= 1, "--subjects", "at least 1");
+  RequireFlag(o.noise >= 0, "--noise", ">= 0 pixels");
   o.pose = vm.count("pose") > 0;
   Rows r;
   r.faps = measure.faps;
@@ -88,6 +91,8 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   const bool fixed = vm.count("no-train") > 0;
   if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
+  RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
+  RequireFlag(vm["repeats"].as<int>() >= 1, "--repeats", "at least 1");
   if (fixed && vm.count("folds-out")) throw UsageError("--folds-out is for cross-validation; --no-train makes no folds");
   if (vm.count("folds-in") && (vm.count("loso") || vm["repeats"].as<int>() != 1)) {
     throw UsageError("--folds-in fixes the folds: it goes with neither --loso nor --repeats");

@@ -23,7 +23,7 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
     return 0;
   }
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
-  const TableFormat format = ParseTableFormat(vm["format"].as<std::string>());
+  const TableFormat format = ForFlag("--format", [&] { return ParseTableFormat(vm["format"].as<std::string>()); });
   auto source = FapSource::FromDataset(OpenDataset(vm), measure);
   AtomicOutput output(vm["output"].as<std::string>(), &out);
   FapTableWriter writer(output.stream(), measure.faps, format);

@@ -1,4 +1,6 @@
 // fapbayes synth: labelled synthetic datasets drawn from a model.
+#include <filesystem>
+
 #include "common.hpp"
 #include "model/model_io.hpp"
 #include "synth/dataset_synth.hpp"
@@ -48,12 +50,15 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   }
   if (!vm.count("out")) throw UsageError("synth needs --out DIR");
   SynthOptions o;
-  o.format = ParseSynthFormat(vm["format"].as<std::string>());
+  o.format = ForFlag("--format", [&] { return ParseSynthFormat(vm["format"].as<std::string>()); });
   o.per_class = vm["per-class"].as<int>();
   o.subjects = vm["subjects"].as<int>();
   o.gender = GenderOption(vm["gender"].as<std::string>());
   o.intensity = IntensityOption(vm["intensity"].as<std::string>());
   o.noise = vm["noise"].as<double>();
+  RequireFlag(o.per_class >= 1, "--per-class", "at least 1");
+  RequireFlag(o.subjects >= 1, "--subjects", "at least 1");
+  RequireFlag(o.noise >= 0, "--noise", ">= 0 pixels");
   o.pose = vm.count("pose") > 0;
   o.within_range = vm.count("range") > 0;
   o.seed = vm["seed"].as<std::uint64_t>();
@@ -62,6 +67,11 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string model_path = vm["model"].as<std::string>();
   const Model model = ReadModel(model_path);
   const NeutralFace face = ReadNeutralFace(vm["face"].as<std::string>());
+  const std::string out_dir = vm["out"].as<std::string>();
+  std::error_code ec;
+  if (!vm.count("force") && std::filesystem::exists(out_dir, ec) && !(std::filesystem::is_directory(out_dir, ec) && std::filesystem::is_empty(out_dir, ec))) {
+    throw UsageError(out_dir + " exists and is not an empty folder: choose another --out, or --force to replace it");
+  }
   const std::size_t n = WriteSyntheticDataset(model, face, o, model_path, vm["out"].as<std::string>(), vm.count("force") > 0);
   err << "fapbayes synth: wrote " << n << " synthetic samples to " << vm["out"].as<std::string>() << "\n";
   return 0;

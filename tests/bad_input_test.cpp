@@ -133,7 +133,7 @@ TEST(BadInputCorpus, ImpossibleOptions) {
       {"fps", {"animate", "neutral@0", "joy@1", "--fps", "-3", "-o", "OUT"}, 2, {"--fps"}},
       {"slope", {"animate", "neutral@0", "joy@1", "--slope", "0", "-o", "OUT"}, 2, {"--slope"}},
       {"upsample", {"detect", data, "--upsample", "9", "-o", "OUT"}, 2, {"--upsample"}},
-      {"format", {"extract", data, "--format", "xml", "-o", "OUT"}, 2, {"unknown --format \"xml\""}},
+      {"format", {"extract", data, "--format", "xml", "-o", "OUT"}, 2, {"--format: unknown FAP table format \"xml\""}},
       {"measurement", {"extract", data, "--measurement", "magic", "-o", "OUT"}, 2, {"unknown measurement \"magic\""}},
       {"not a number", {"evaluate", data, "--folds", "ten"}, 2, {"folds"}},
       {"pair and dataset", {"extract", data, "--neutral", data, "-o", "OUT"}, 2, {"not both"}},

@@ -71,6 +71,35 @@ TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureShared) {
   }
 }
 
+// Two FAPs with a NaN for the second: the exact marginal of the first, whose
+// variance differs between the intensities (so its log-determinant matters
+// in the mixture): the same hand formula as with one FAP.
+TEST(ClassifierPolicy, AnUnavailableFapIsMarginalisedInTheSharedMixture) {
+  Model m(std::vector<int>{12, 31});
+  const auto cell = [&](Emotion e, Intensity i, double n, double mean, double sd) {
+    const CellKey key{e, CellGender::kMixt, i};
+    const FapStats a = FapStats::FromMeanSd(n, mean, sd), b = FapStats::FromMeanSd(n, -mean, 3.0);
+    m.SetStats(key, 0, a);
+    m.SetStats(key, 1, b);
+    Eigen::Matrix2d scatter;
+    scatter << a.m2, 0.5 * std::sqrt(a.m2 * b.m2), 0.5 * std::sqrt(a.m2 * b.m2), b.m2;  // correlation 0.5 within the cell
+    m.SetScatter(key, scatter);
+    m.SetCount(e, i, n);
+  };
+  cell(Emotion::kAnger, Intensity::kMild, 30, 0.0, 1.0);
+  cell(Emotion::kAnger, Intensity::kStrong, 10, 4.0, 2.0);
+  cell(Emotion::kJoy, Intensity::kStrong, 20, 2.0, 1.0);
+  ClassifierOptions o;
+  o.var_smoothing = 0;
+  const SharedCovarianceBayes shared(m, o);
+  const double strong = 55.0 / 28.0;  // the pooled variance of FAP 12, as above; shrinkage leaves variances alone
+  for (double x : {-1.0, 0.5, 1.7, 3.0, 6.0}) {
+    const double anger = 0.75 * Normal(x, 0, 1) + 0.25 * Normal(x, 4, strong), joy = Normal(x, 2, strong);
+    const Prediction p = shared.Classify(Eigen::Vector2d(x, NAN), Gender::kUnknown, Intensity::kUnknown);
+    EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kAnger)], anger / (anger + joy), 1e-9) << x;
+  }
+}
+
 TEST(ClassifierPolicy, BatchesGroupRowsByGenderAndIntensity) {
   // Female and male joy cells far apart, one mixt cell in between; anger the same for everyone.
   Model m(std::vector<int>{12});

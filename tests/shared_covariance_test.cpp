@@ -249,6 +249,29 @@ TEST(SharedCovariance, LogDensitiesEqualScipyWithTheSameShrunkCovariance) {
   }
 }
 
+// Training accumulates scatter in blocks of 64 rows: with many blocks per
+// cell, the result equals the two-pass sum of (x - mean)(x - mean)^T computed here.
+TEST(SharedCovariance, TrainedScatterEqualsTheTwoPassSum) {
+  const int F = 5;
+  const Eigen::MatrixXd means = RandomMeans(1, F, 50.0, 21);
+  const Drawn d = Draw(means, PairMix(F, 0.7), 333, 22);  // 333 rows of one class: 5 full blocks and a part
+  Drawn shifted = d;
+  for (std::size_t s = 0; s < d.x.size(); ++s) shifted.x[s] += Eigen::VectorXd::Constant(F, s < 150 ? 40.0 : -25.0);  // block means differ
+  const Model m = Train(shifted, F);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(F);
+  for (const auto& x : shifted.x) mean += x;
+  mean /= static_cast<double>(shifted.x.size());
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(F, F);
+  for (const auto& x : shifted.x) expected += (x - mean) * (x - mean).transpose();
+  const CellKey key{Emotion::kAnger, CellGender::kMixt, Intensity::kStrong};
+  ASSERT_NE(m.FindScatter(key), nullptr);
+  EXPECT_LT((*m.FindScatter(key) - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff());
+  for (int f = 0; f < F; ++f) {
+    EXPECT_NEAR((*m.FindCell(key))[static_cast<std::size_t>(f)]->mean, mean[f], 1e-9 * std::abs(mean[f]) + 1e-9);
+    EXPECT_NEAR((*m.FindCell(key))[static_cast<std::size_t>(f)]->m2, expected(f, f), 1e-9 * expected(f, f));
+  }
+}
+
 TEST(SharedCovariance, MergingTwoHalvesEqualsTrainingOnAll) {
   const int F = 12;
   const Eigen::MatrixXd means = RandomMeans(6, F, 2.0, 4);

@@ -272,7 +272,9 @@ TEST(CliSynth, WritesADatasetThatClassifyReads) {
   r = test::RunCli({"classify", dir / "d/synthetic-manifest.csv", "--model", kRepo + "/models/paper-table2.json"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("of 8 labelled samples"), std::string::npos) << r.err;
-  EXPECT_EQ(test::RunCli({"synth", "--out", dir / "d"}).status, 1);  // exists
+  const auto exists = test::RunCli({"synth", "--out", dir / "d"});
+  EXPECT_EQ(exists.status, 2);  // a usage error: the folder exists
+  EXPECT_NE(exists.err.find("--force"), std::string::npos) << exists.err;
   EXPECT_EQ(test::RunCli({"synth", "--out", dir / "e", "--format", "svg"}).status, 2);
   EXPECT_EQ(test::RunCli({"synth", "--out", dir / "e", "--intensity", "mild", "--model", kRepo + "/models/ckplus-strong.json"}).status, 1);  // no mild cells
   EXPECT_FALSE(test::fs::exists(dir / "e"));

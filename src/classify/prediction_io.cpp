@@ -13,7 +13,7 @@ PredictionFormat ParsePredictionFormat(const std::string& name) {
   if (name == "table") return PredictionFormat::kTable;
   if (name == "csv") return PredictionFormat::kCsv;
   if (name == "jsonl") return PredictionFormat::kJsonl;
-  throw UsageError("unknown --format \"" + name + "\": expected table, csv or jsonl");
+  throw UsageError("unknown prediction format \"" + name + "\": expected table, csv or jsonl");
 }
 
 namespace {

@@ -20,7 +20,7 @@ struct FaceLandmarker::Impl {
 };
 
 FaceLandmarker::FaceLandmarker(DetectOptions options) : options_(std::move(options)), impl_(std::make_unique<Impl>()) {
-  if (options_.upsample < 0 || options_.upsample > 3) throw UsageError("--upsample must be 0, 1, 2 or 3");
+  if (options_.upsample < 0 || options_.upsample > 3) throw UsageError("the upsampling must be 0, 1, 2 or 3, found " + std::to_string(options_.upsample));
   const std::string hint = options_.predictor == kDefaultPredictorPath ? " (installed by Debian's libdlib-data: apt-get install libdlib-data)"
                                                                        : " (Debian's libdlib-data provides one at " + std::string(kDefaultPredictorPath) + ")";
   std::error_code ec;

@@ -42,7 +42,7 @@ void ClassifyInto(const Classifier& classifier, const std::vector<FapRow>& rows,
 
 EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>& faps, const CvOptions& options,
                          const std::function<void(int, int)>& progress) {
-  if (options.repeats < 1) throw UsageError("--repeats must be at least 1");
+  if (options.repeats < 1) throw UsageError("the number of repeats must be at least 1, found " + std::to_string(options.repeats));
   std::vector<std::string> subjects;
   std::vector<Emotion> labels;
   for (const FapRow& r : rows) {

@@ -23,7 +23,7 @@ FoldPlan LeaveOneSubjectOut(const std::vector<std::string>& subjects) {
 
 FoldPlan StratifiedGroupFolds(const std::vector<std::string>& subjects, const std::vector<Emotion>& labels, int k, std::uint64_t seed) {
   if (subjects.size() != labels.size()) throw std::invalid_argument("StratifiedGroupFolds: subjects and labels differ in size");
-  if (k < 2) throw UsageError("--folds must be at least 2");
+  if (k < 2) throw UsageError("the number of folds must be at least 2, found " + std::to_string(k));
   // Subjects in order of first appearance, with their class counts.
   std::vector<std::string> names;
   std::unordered_map<std::string, int> index;

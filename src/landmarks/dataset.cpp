@@ -217,7 +217,7 @@ Sample LoadListedSample(const SampleRef& ref) {
   try {
     return LoadSample(ref);
   } catch (const InputError& e) {
-    if (ref.origin.empty() || ref.origin == "command line") throw;
+    if (ref.origin.empty()) throw;
     throw InputError(e.where(), e.line(), e.message() + " (sample " + ref.id + ", listed at " + ref.origin + ")");
   }
 }

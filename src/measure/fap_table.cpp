@@ -15,7 +15,7 @@ const std::vector<std::string> kIdentityColumns = {"id", "subject", "emotion", "
 TableFormat ParseTableFormat(const std::string& name) {
   if (name == "csv") return TableFormat::kCsv;
   if (name == "jsonl") return TableFormat::kJsonl;
-  throw UsageError("unknown --format \"" + name + "\": expected csv or jsonl");
+  throw UsageError("unknown FAP table format \"" + name + "\": expected csv or jsonl");
 }
 
 FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format)

@@ -59,8 +59,8 @@ double Sigmoid::operator()(double u) const {
 }
 
 Animation Animate(const Model& model, const std::vector<KeyFrame>& keys, const AnimationOptions& options, const std::string& model_name) {
-  if (!(options.fps > 0 && options.fps <= 1000)) throw UsageError("--fps must be in (0, 1000]");
-  if (!(options.sigmoid.slope > 0)) throw UsageError("--slope must be > 0");
+  if (!(options.fps > 0 && options.fps <= 1000)) throw UsageError("the frame rate must be in (0, 1000] frames per second");
+  if (!(options.sigmoid.slope > 0)) throw UsageError("the sigmoid slope must be > 0");
   if (keys.size() < 2) throw UsageError("an animation needs at least 2 key frames");
   Animation a;
   a.faps = model.faps();

@@ -33,7 +33,7 @@ struct KeyFrame {
   std::string text; // as written, for messages
 };
 
-// `where` names the script in errors (a file, or "--script"); each token is
+// `where` names the script in errors (a file, or "key frames"); each token is
 // located by its line (for files) and its position.
 std::vector<KeyFrame> ParseScript(const std::string& text, const std::string& where);
 

@@ -25,7 +25,7 @@ SynthFormat ParseSynthFormat(const std::string& name) {
   if (name == "pts") return SynthFormat::kPts;
   if (name == "fp") return SynthFormat::kFp;
   if (name == "fapcsv") return SynthFormat::kFapCsv;
-  throw UsageError("unknown --format \"" + name + "\": expected ckplus, pts, fp or fapcsv");
+  throw UsageError("unknown dataset format \"" + name + "\": expected ckplus, pts, fp or fapcsv");
 }
 
 namespace {
@@ -45,9 +45,9 @@ std::string Padded(int k, int width) {
 
 void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
                      const std::function<void(const SynthSample&)>& fn) {
-  if (options.per_class < 1) throw UsageError("--per-class must be at least 1");
-  if (options.subjects < 1) throw UsageError("--subjects must be at least 1");
-  if (!(options.noise >= 0)) throw UsageError("--noise must be >= 0 pixels");
+  if (options.per_class < 1) throw UsageError("the samples per class must be at least 1");
+  if (options.subjects < 1) throw UsageError("the number of subjects must be at least 1");
+  if (!(options.noise >= 0)) throw UsageError("the landmark noise must be >= 0 pixels");
   std::vector<Intensity> intensities;
   if (options.intensity && *options.intensity != Intensity::kUnknown) {
     if (!model.HasIntensity(*options.intensity)) {
@@ -111,7 +111,7 @@ std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, c
   const fs::path target(out_dir);
   std::error_code ec;
   if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)) && !replace) {
-    throw InputError(out_dir, "the output folder exists and is not empty (use --force to replace it)");
+    throw InputError(out_dir, "the output folder exists and is not empty (it is not replaced unless asked)");
   }
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
