@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.18)
 project(fapbayes VERSION 0.1.0 LANGUAGES CXX)
 
 # fapbayes: recognition and synthesis of facial expressions of emotion through
-# MPEG-4 Facial Animation Parameters. One library holds all logic; the CLI
-# (cli/) and the tests (tests/) link it.
+# MPEG-4 Facial Animation Parameters. One library per pipeline stage holds
+# the logic (below); the CLI (cli/) and the tests (tests/) link them.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -44,29 +44,53 @@ if(FAPBAYES_SANITIZE)
   target_link_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# One static library per pipeline stage (src/<stage>/), linking only what
+# the stage needs. A stage sees the headers of the stages it links and no
+# others: each target exports an include folder holding only a link to its
+# own src/<stage>, so `#include "detect/detect.hpp"` in a stage that does not
+# link fapbayes_detect fails to compile. The direction of the house
+# (core <- mpeg4 <- landmarks <- measure, model <- classify, ... <- eval) is
+# checked by the compiler.
+function(fapbayes_stage stage)
+  cmake_parse_arguments(S "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
+  add_library(fapbayes_${stage} STATIC ${sources})
+  set(include_dir ${CMAKE_CURRENT_BINARY_DIR}/stage-include/${stage})
+  file(MAKE_DIRECTORY ${include_dir})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage} ${include_dir}/${stage} SYMBOLIC)
+  target_include_directories(fapbayes_${stage} PUBLIC ${include_dir})
+  target_link_libraries(fapbayes_${stage} PUBLIC ${S_PUBLIC} PRIVATE fapbayes_warnings ${S_PRIVATE})
+endfunction()
+
+fapbayes_stage(core PRIVATE Threads::Threads)
+fapbayes_stage(mpeg4 PUBLIC fapbayes_core)
+fapbayes_stage(landmarks PUBLIC fapbayes_mpeg4 fapbayes_core Eigen3::Eigen PRIVATE pugixml::pugixml Threads::Threads)
+fapbayes_stage(measure PUBLIC fapbayes_landmarks fapbayes_mpeg4 fapbayes_core Eigen3::Eigen)
+fapbayes_stage(model PUBLIC fapbayes_mpeg4 fapbayes_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+fapbayes_stage(classify PUBLIC fapbayes_model fapbayes_core Eigen3::Eigen)
+fapbayes_stage(synth PUBLIC fapbayes_measure fapbayes_landmarks fapbayes_model fapbayes_mpeg4 fapbayes_core Eigen3::Eigen)
 # OpenCV's imgcodecs lives in a module loaded on first use (src/codec/codec.hpp
-# says why): the library and the CLI link only core and imgproc.
+# says why): the stages and the CLI link only core and imgproc.
+fapbayes_stage(codec PUBLIC fapbayes_core opencv_core PRIVATE ${CMAKE_DL_LIBS})
+target_include_directories(fapbayes_codec SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+fapbayes_stage(plot PUBLIC fapbayes_core Eigen3::Eigen PRIVATE fapbayes_codec opencv_core opencv_imgproc)
+target_include_directories(fapbayes_plot SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+fapbayes_stage(eval PUBLIC fapbayes_classify fapbayes_measure fapbayes_model fapbayes_plot fapbayes_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+# Where the shipped data (data/neutral-face.csv), models and the codec module are found by default.
+target_compile_definitions(fapbayes_synth PRIVATE FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(fapbayes_model PRIVATE FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+
 add_library(fapbayes_codecs MODULE src/codec/module/codec_module.cpp)
-target_include_directories(fapbayes_codecs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(fapbayes_codecs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/stage-include/codec)
 target_include_directories(fapbayes_codecs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(fapbayes_codecs PRIVATE fapbayes_warnings opencv_core opencv_imgcodecs)
+target_compile_definitions(fapbayes_codec PRIVATE FAPBAYES_CODECS_MODULE="$<TARGET_FILE:fapbayes_codecs>")
+add_dependencies(fapbayes_codec fapbayes_codecs)
 
-file(GLOB FAPBAYES_CORE_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/codec/*.cpp src/mpeg4/*.cpp src/landmarks/*.cpp src/measure/*.cpp
-  src/model/*.cpp src/classify/*.cpp src/synth/*.cpp src/eval/*.cpp src/plot/*.cpp)
-add_library(fapbayes_lib STATIC ${FAPBAYES_CORE_SOURCES})
-target_include_directories(fapbayes_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fapbayes_lib
-  PUBLIC Eigen3::Eigen
-  PRIVATE fapbayes_warnings nlohmann_json::nlohmann_json pugixml::pugixml opencv_core opencv_imgproc Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(fapbayes_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-add_dependencies(fapbayes_lib fapbayes_codecs)
-# Where the shipped data (data/neutral-face.csv) and models are found by default.
-target_compile_definitions(fapbayes_lib PRIVATE
-  FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models"
-  FAPBAYES_CODECS_MODULE="$<TARGET_FILE:fapbayes_codecs>")
-target_compile_options(fapbayes_lib PUBLIC $<$<BOOL:${FAPBAYES_NATIVE}>:-march=native -mno-avx512f>)
+# Every stage but detection, for the fuzz targets, benchmarks and tests that use several.
+add_library(fapbayes_lib INTERFACE)
+target_link_libraries(fapbayes_lib INTERFACE fapbayes_eval fapbayes_synth fapbayes_classify fapbayes_measure fapbayes_landmarks fapbayes_model
+                                             fapbayes_plot fapbayes_codec fapbayes_mpeg4 fapbayes_core)
 
 if(FAPBAYES_FUZZ)
   add_subdirectory(tests/fuzz)
@@ -75,14 +99,12 @@ endif()
 
 # The detection stage: the only code that includes dlib.
 find_package(dlib REQUIRED)
-file(GLOB FAPBAYES_DETECT_SOURCES CONFIGURE_DEPENDS src/detect/*.cpp)
-add_library(fapbayes_detect STATIC ${FAPBAYES_DETECT_SOURCES})
-target_link_libraries(fapbayes_detect PUBLIC fapbayes_lib opencv_core opencv_imgproc PRIVATE fapbayes_warnings dlib::dlib Threads::Threads)
-target_include_directories(fapbayes_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+fapbayes_stage(detect PUBLIC fapbayes_landmarks fapbayes_codec fapbayes_mpeg4 fapbayes_core opencv_core PRIVATE opencv_imgproc dlib::dlib Threads::Threads)
 
 file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fapbayes ${FAPBAYES_CLI_SOURCES})
 target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options)
+target_include_directories(fapbayes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 
 if(FAPBAYES_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,24 @@ if(NOT FAPBAYES_PYTHON)
 endif()
 include(GoogleTest)
 
-file(GLOB FAPBAYES_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp test_util.cpp)
+# The tests of the stages that need neither OpenCV nor dlib nor Boost
+# (classifier, model, measurement, specification, text): their own
+# executable, linking only those stages, so they build and run on their own.
+set(FAPBAYES_CORE_TESTS model_test.cpp naive_bayes_test.cpp shared_covariance_test.cpp measure_test.cpp spec_test.cpp labels_test.cpp
+    classifier_behaviour_test.cpp text_test.cpp)
+add_executable(fapbayes_core_tests ${FAPBAYES_CORE_TESTS} test_util.cpp)
+target_include_directories(fapbayes_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fapbayes_core_tests PRIVATE fapbayes_classify fapbayes_synth fapbayes_measure fapbayes_model fapbayes_warnings nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(fapbayes_core_tests PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+gtest_discover_tests(fapbayes_core_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+# ... and the build says so: the executable links no OpenCV, dlib or Boost library.
+add_test(NAME Layout.CoreTestsLinkNoOpenCvDlibOrBoost
+         COMMAND sh -c "ldd \"$<TARGET_FILE:fapbayes_core_tests>\" | grep -E 'opencv|dlib|boost' && exit 1 || exit 0")
+
+file(GLOB FAPBAYES_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
+list(TRANSFORM FAPBAYES_CORE_TESTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM FAPBAYES_TEST_SOURCES ${FAPBAYES_CORE_TESTS})
+list(APPEND FAPBAYES_TEST_SOURCES test_util.cpp test_cli_util.cpp)
 # The CLI's command files are compiled into the tests too, so that the CLI
 # runs in-process with string streams.
 file(GLOB FAPBAYES_CLI_COMMANDS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)

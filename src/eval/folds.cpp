@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/text.hpp"
-#include "synth/random.hpp"
+#include "core/random.hpp"
 
 namespace fapbayes {
 

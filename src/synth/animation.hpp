@@ -22,7 +22,7 @@
 #include "core/labels.hpp"
 #include "model/model.hpp"
 #include "synth/fap_file.hpp"
-#include "synth/random.hpp"
+#include "core/random.hpp"
 
 namespace fapbayes {
 

@@ -17,7 +17,7 @@
 #include "landmarks/landmark_set.hpp"
 #include "measure/measure.hpp"
 #include "synth/neutral_face.hpp"
-#include "synth/random.hpp"
+#include "core/random.hpp"
 
 namespace fapbayes {
 

@@ -14,7 +14,7 @@ FapDistribution DistributionFor(const Model& model, Emotion emotion, Gender gend
     throw InputError(where, "the model has no cell for " + std::string(Name(emotion)) + " at intensity " + std::string(Name(intensity)));
   }
   const Eigen::Index F = model.num_faps();
-  FapDistribution d{Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F)};
+  FapDistribution d{Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F), Eigen::VectorXd::Zero(F), Eigen::MatrixXd()};
   for (Eigen::Index f = 0; f < F; ++f) {
     const std::optional<FapStats>* s = nullptr;
     if (own && (*own)[static_cast<std::size_t>(f)]) s = &(*own)[static_cast<std::size_t>(f)];

@@ -17,7 +17,7 @@
 #include <Eigen/Core>
 
 #include "model/model.hpp"
-#include "synth/random.hpp"
+#include "core/random.hpp"
 
 namespace fapbayes {
 
