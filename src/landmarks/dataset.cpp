@@ -194,21 +194,6 @@ class PairReader : public DatasetReader {
 
 std::unique_ptr<DatasetReader> DatasetReader::FromPair(SampleRef ref) { return std::make_unique<PairReader>(std::move(ref)); }
 
-BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step) {
-  BatchSummary summary;
-  while (true) {
-    try {
-      if (!step()) break;
-      ++summary.processed;
-    } catch (const InputError& e) {
-      if (options.strict) throw;
-      ++summary.failed;
-      if (options.on_error) options.on_error(e);
-    }
-    if (options.on_progress) options.on_progress(summary.processed + summary.failed);
-  }
-  return summary;
-}
 
 namespace {
 // Loads a sample; a file that cannot be read is named with the place that

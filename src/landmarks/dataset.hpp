@@ -13,6 +13,12 @@
 //    intensity or gender is unknown; an empty emotion is an unlabelled sample.
 // Datasets are read as a stream, one sample at a time, so memory does not
 // grow with their size.
+//
+// Thread safety: a DatasetReader is used by one thread at a time (Next
+// moves its position). ForEachSample loads the files of the samples ahead
+// on worker threads (ReadLandmarkFile is safe on any thread; photographs go
+// through the registered image landmarker on the calling thread) and calls
+// fn on the calling thread, in the dataset's order.
 #pragma once
 
 #include <fstream>
@@ -22,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "core/batch.hpp"
 #include "core/error.hpp"
 #include "core/labels.hpp"
 #include "core/text.hpp"
@@ -74,26 +81,6 @@ class DatasetReader {
   std::vector<std::string> skip_reasons_;  // the first few, for messages
 };
 
-// Batch processing: goes on past bad samples, each reported to on_error;
-// with `strict`, the first bad sample's InputError is rethrown instead.
-struct BatchOptions {
-  bool strict = false;
-  // ForEachSample reads the landmark files of up to kLoadAhead samples at
-  // once on this many threads (0 = every core); samples still reach fn one
-  // at a time, in the dataset's order, on the calling thread.
-  int threads = 1;
-  std::function<void(const InputError&)> on_error;     // a bad sample
-  std::function<void(std::size_t done)> on_progress;   // after each sample
-};
-struct BatchSummary {
-  std::size_t processed = 0;
-  std::size_t failed = 0;
-  std::size_t skipped = 0;  // left out on purpose by the reader (see skip_reasons)
-  std::vector<std::string> skip_reasons;
-};
-// Calls step until it returns false; an InputError from a step counts as a
-// failed item and the batch goes on (unless strict).
-BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step);
 // Calls fn for every sample that loads; an InputError thrown by the reader,
 // by loading or by fn counts as a failed sample. A file that cannot be read
 // is named with the place that listed it ("... (sample S1, listed at m.csv:3)").
@@ -102,7 +89,7 @@ BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& 
 BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);
 inline constexpr std::size_t kLoadAhead = 256;
 
-// True when `path` names a manifest (a file) rather than a directory.
+// True when `path` names a directory (a CK+ root) rather than a file (a manifest).
 bool IsDirectory(const std::string& path);
 
 }  // namespace fapbayes

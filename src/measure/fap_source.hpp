@@ -1,6 +1,11 @@
 // Where FAP rows come from: a FAP table written by `extract` (read as is),
 // or a dataset of landmark pairs (CK+ root, manifest, one pair) measured on
 // the fly. Either way rows stream one at a time.
+//
+// Thread safety: a FapSource is used by one thread at a time. ForEach calls
+// fn on the calling thread, row by row in the source's order; meanwhile a
+// FAP table's next lines are parsed, and a dataset's next files are read,
+// on background threads (BatchOptions::threads).
 #pragma once
 
 #include <functional>

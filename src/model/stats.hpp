@@ -20,13 +20,6 @@ struct FapStats {
   double sd = 0;    // FAPU, sample standard deviation
 
   static FapStats FromMeanSd(double n, double mean, double sd) { return {n, mean, n >= 1 ? sd * sd * (n - 1) : 0.0, sd}; }
-  void Add(double x) {
-    n += 1;
-    const double delta = x - mean;
-    mean += delta / n;
-    m2 += delta * (x - mean);
-    sd = n >= 2 ? std::sqrt(m2 / (n - 1)) : 0.0;
-  }
   bool has_counts() const { return n >= 1; }
   // Population (maximum-likelihood) variance m2 / n, as scikit-learn's GaussianNB uses.
   double MlVariance() const { return n >= 1 ? m2 / n : sd * sd; }
@@ -46,7 +39,10 @@ inline Range VariationRange(double mean, double sd, bool unidirectional) {
   return {mean - sd, std::min(0.0, mean + sd)};
 }
 
-// Exact merge of statistics of disjoint samples; both must have counts.
+// Exact merge of statistics of disjoint samples. A side with n = 0 (no
+// samples, or imported without counts) gives the other side unchanged, so
+// callers that must not drop statistics check has_counts() first
+// (MergeModels does).
 inline FapStats Merge(const FapStats& a, const FapStats& b) {
   if (a.n == 0) return b;
   if (b.n == 0) return a;

@@ -102,13 +102,6 @@ std::string_view Name(FapUnit u) {
   return "-";
 }
 
-std::optional<FapUnit> ParseFapUnit(std::string_view text) {
-  for (FapUnit u : {U::kES, U::kIRISD, U::kENS, U::kMNS, U::kMW, U::kAU}) {
-    if (ToLower(text) == ToLower(Name(u))) return u;
-  }
-  return std::nullopt;
-}
-
 std::string ToString(FpId fp) { return std::to_string(fp.group) + "." + std::to_string(fp.index); }
 
 bool IsDefinedFp(FpId fp) {
@@ -120,14 +113,6 @@ const std::array<FapInfo, kNumFaps>& Faps() { return kFaps; }
 const FapInfo& Fap(int number) {
   if (number < 1 || number > kNumFaps) throw std::out_of_range("FAP number " + std::to_string(number) + " is not in 1..68");
   return kFaps[static_cast<std::size_t>(number - 1)];
-}
-
-std::optional<int> FapNumberByName(std::string_view name) {
-  const std::string lower = ToLower(name);
-  for (const auto& fap : kFaps) {
-    if (fap.name == lower) return fap.number;
-  }
-  return std::nullopt;
 }
 
 std::optional<ImageAxis> ImageAxisOf(const FapInfo& fap) {

@@ -22,7 +22,6 @@ namespace fapbayes {
 enum class FapUnit { kES, kIRISD, kENS, kMNS, kMW, kAU, kNone };
 inline constexpr int kNumLengthUnits = 5;  // ES, IRISD, ENS, MNS, MW: the ones measured on a face
 std::string_view Name(FapUnit u);          // "ES", "IRISD", ... "AU", "-"
-std::optional<FapUnit> ParseFapUnit(std::string_view text);
 
 // Positive direction of a FAP, in MPEG-4 terms.
 enum class FapDirection { kLeft, kRight, kUp, kDown, kForward, kGrowing, kConcaveUp, kNone };
@@ -54,7 +53,6 @@ inline constexpr int kNumFaps = 68;
 const std::array<FapInfo, kNumFaps>& Faps();
 // Throws std::out_of_range for numbers outside 1..68.
 const FapInfo& Fap(int number);
-std::optional<int> FapNumberByName(std::string_view name);  // case-insensitive
 
 // The FAP's displacement axis and sign in image coordinates, for FAPs that
 // move an FP in the image plane (left/right/up/down): value * unit =
