@@ -155,27 +155,25 @@ void AddDatasetOptions(po::options_description& options) {
 namespace {
 // Photographs named in a pair or a manifest are read through dlib's detector
 // and predictor, loaded on first use.
-void EnableImages(const po::variables_map& vm) {
+ImageLandmarker ImagesFrom(const po::variables_map& vm) {
   DetectOptions o;
   o.predictor = vm["predictor"].as<std::string>();
   o.upsample = vm["upsample"].as<int>();
   RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
   auto landmarker = std::make_shared<std::unique_ptr<FaceLandmarker>>();
   auto once = std::make_shared<std::once_flag>();
-  SetImageLandmarker([o, landmarker, once](const std::string& path) {
+  return [o, landmarker, once](const std::string& path) {
     std::call_once(*once, [&] { *landmarker = std::make_unique<FaceLandmarker>(o); });
     return (*landmarker)->LargestFace(path);
-  });
+  };
 }
 
 std::string PairPath(const po::variables_map& vm, const char* landmarks, const char* image) {
   if (vm.count(landmarks) && vm.count(image)) throw UsageError(std::string("give --") + landmarks + " or --" + image + ", not both");
   return vm.count(landmarks) ? vm[landmarks].as<std::string>() : vm[image].as<std::string>();
 }
-}  // namespace
 
-std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
-  EnableImages(vm);
+std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
   if (vm.count("neutral-image") || vm.count("image")) {
     if (!vm.count("neutral-image") || !vm.count("image")) throw UsageError("photographs of a pair need both --neutral-image and --image");
   }
@@ -206,14 +204,20 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
   ref.expressive = PairPath(vm, "expressive", "image");
   return DatasetReader::FromPair(ref);
 }
+}  // namespace
+
+std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
+  auto reader = OpenDatasetReader(vm);
+  reader->SetImageLandmarker(ImagesFrom(vm));
+  return reader;
+}
 
 std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement) {
   if (vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image") || vm.count("image")) {
     return FapSource::FromDataset(OpenDataset(vm), measurement);
   }
-  EnableImages(vm);
   if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
-  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement);
+  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement, ImagesFrom(vm));
   std::optional<Gender> gender;
   std::optional<Intensity> intensity;
   if (!vm["gender"].as<std::string>().empty()) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "landmarks/dataset.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "mpeg4/ibug68.hpp"
 #include "test_util.hpp"
@@ -174,6 +175,38 @@ TEST(LandmarkIo, ReadOneLandmarkSetSelectsASetOfAMultiSetFile) {
   ExpectInputError([&] { ReadOneLandmarkSet(dir / "of.csv"); }, {"expected one landmark set, found 3", "#k"});
   EXPECT_DOUBLE_EQ(ReadOneLandmarkSet(dir / "of.csv#3").points(0, 0), face.points(0, 0) + 2.0);
   ExpectInputError([&] { ReadOneLandmarkSet(dir / "of.csv#4"); }, {"from 1 to 3"});
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// Photographs go through the landmarker the caller passes in; there is no
+// process-wide one: without it, reading a photograph says so.
+TEST(LandmarkIo, PhotographsGoThroughTheLandmarkerPassedIn) {
+  test::ExpectInputError([] { ReadOneLandmarkSet("face.jpg"); }, {"face.jpg", "photograph", "detection stage"});
+  LandmarkSet made;
+  made.points = Eigen::Matrix2Xd::Constant(2, 68, 7.0);
+  std::vector<std::string> asked;
+  const ImageLandmarker images = [&](const std::string& path) {
+    asked.push_back(path);
+    return made;
+  };
+  EXPECT_EQ(ReadOneLandmarkSet("face.PNG", images).points(0, 3), 7.0);
+  EXPECT_EQ(asked, std::vector<std::string>{"face.PNG"});
+  // A dataset reader hands its own landmarker to the samples it loads.
+  SampleRef ref;
+  ref.id = "p";
+  ref.neutral = "n.jpg";
+  ref.expressive = "e.bmp";
+  auto reader = DatasetReader::FromPair(ref);
+  reader->SetImageLandmarker(images);
+  std::size_t seen = 0;
+  ForEachSample(*reader, BatchOptions{}, [&](const Sample& s) { seen += s.neutral.size() == 68 && s.expressive.size() == 68; });
+  EXPECT_EQ(seen, 1u);
+  EXPECT_EQ(asked.size(), 3u);
 }
 
 }  // namespace

@@ -14,7 +14,9 @@ namespace fapbayes {
 
 namespace fs = std::filesystem;
 
-Sample LoadSample(const SampleRef& ref) { return Sample{ref, ReadOneLandmarkSet(ref.neutral), ReadOneLandmarkSet(ref.expressive)}; }
+Sample LoadSample(const SampleRef& ref, const ImageLandmarker& images) {
+  return Sample{ref, ReadOneLandmarkSet(ref.neutral, images), ReadOneLandmarkSet(ref.expressive, images)};
+}
 
 void DatasetReader::Skip(std::string reason) {
   ++skipped_;
@@ -198,9 +200,9 @@ std::unique_ptr<DatasetReader> DatasetReader::FromPair(SampleRef ref) { return s
 namespace {
 // Loads a sample; a file that cannot be read is named with the place that
 // listed it ("... (sample S1, listed at m.csv:3)").
-Sample LoadListedSample(const SampleRef& ref) {
+Sample LoadListedSample(const SampleRef& ref, const ImageLandmarker& images = {}) {
   try {
-    return LoadSample(ref);
+    return LoadSample(ref, images);
   } catch (const InputError& e) {
     if (ref.origin.empty()) throw;
     throw InputError(e.where(), e.line(), e.message() + " (sample " + ref.id + ", listed at " + ref.origin + ")");
@@ -277,7 +279,7 @@ BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, c
     }
     Slot& slot = current[next++];
     if (slot.error) std::rethrow_exception(slot.error);
-    if (slot.deferred) slot.sample = LoadListedSample(slot.ref);
+    if (slot.deferred) slot.sample = LoadListedSample(slot.ref, reader.image_landmarker());
     fn(*slot.sample);
     slot.sample.reset();
     return true;

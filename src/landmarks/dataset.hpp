@@ -32,6 +32,7 @@
 #include "core/error.hpp"
 #include "core/labels.hpp"
 #include "core/text.hpp"
+#include "landmarks/landmark_io.hpp"
 #include "landmarks/landmark_set.hpp"
 
 namespace fapbayes {
@@ -55,7 +56,7 @@ struct Sample {
 };
 
 // Reads both landmark files of a sample.
-Sample LoadSample(const SampleRef& ref);
+Sample LoadSample(const SampleRef& ref, const ImageLandmarker& images = {});
 
 class DatasetReader {
  public:
@@ -72,6 +73,9 @@ class DatasetReader {
   // Entries left out on purpose (contempt, no emotion label), with why.
   int skipped() const { return skipped_; }
   const std::vector<std::string>& skip_reasons() const { return skip_reasons_; }
+  // How samples that name photographs get their landmarks (none: such samples fail, saying so).
+  void SetImageLandmarker(ImageLandmarker images) { images_ = std::move(images); }
+  const ImageLandmarker& image_landmarker() const { return images_; }
 
  protected:
   void Skip(std::string reason);
@@ -79,6 +83,7 @@ class DatasetReader {
  private:
   int skipped_ = 0;
   std::vector<std::string> skip_reasons_;  // the first few, for messages
+  ImageLandmarker images_;
 };
 
 // Calls fn for every sample that loads; an InputError thrown by the reader,

@@ -249,14 +249,6 @@ LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
 
 LandmarkFile ReadLandmarkFile(const std::string& path) { return ParseLandmarks(ReadTextFile(path), path); }
 
-namespace {
-ImageLandmarker& RegisteredLandmarker() {
-  static ImageLandmarker landmarker;
-  return landmarker;
-}
-}  // namespace
-
-void SetImageLandmarker(ImageLandmarker landmarker) { RegisteredLandmarker() = std::move(landmarker); }
 
 bool IsImagePath(const std::string& path) {
   const auto dot = path.rfind('.');
@@ -265,10 +257,10 @@ bool IsImagePath(const std::string& path) {
   return ext == "jpg" || ext == "jpeg" || ext == "png" || ext == "bmp";
 }
 
-LandmarkSet ReadOneLandmarkSet(const std::string& spec) {
+LandmarkSet ReadOneLandmarkSet(const std::string& spec, const ImageLandmarker& images) {
   if (IsImagePath(spec)) {
-    if (!RegisteredLandmarker()) throw InputError(spec, "a photograph: landmarks from images need the detection stage (fapbayes detect, classify)");
-    return RegisteredLandmarker()(spec);
+    if (!images) throw InputError(spec, "a photograph: landmarks from images need the detection stage, and none was given here");
+    return images(spec);
   }
   std::string path = spec;
   long long index = 0;

@@ -47,17 +47,17 @@ LandmarkFile ParseLandmarks(std::string_view text, const std::string& where);
 LandmarkFile ReadLandmarkFile(const std::string& path);
 
 // Photographs instead of landmark files: paths ending in .jpg, .jpeg, .png
-// or .bmp are handed to the image landmarker that the detection stage
-// registers (the largest face of the photograph). Without one, reading an
-// image is an InputError that says so.
+// or .bmp are handed to an image landmarker that the caller passes in (the
+// detection stage makes one: the largest face of the photograph). Without
+// one, reading an image is an InputError that says so.
 using ImageLandmarker = std::function<LandmarkSet(const std::string& image_path)>;
-void SetImageLandmarker(ImageLandmarker landmarker);
 bool IsImagePath(const std::string& path);
 
 // Reads exactly one landmark set. `spec` is a path, or "path#k" for the
 // k-th set (1-based) of a file that holds several (OpenFace rows, imglab
-// boxes). A file with several sets and no "#k" is an error.
-LandmarkSet ReadOneLandmarkSet(const std::string& spec);
+// boxes). A file with several sets and no "#k" is an error. A photograph
+// goes through `images`.
+LandmarkSet ReadOneLandmarkSet(const std::string& spec, const ImageLandmarker& images = {});
 
 // Writers; each output parses back with its reader to the same points.
 // Numbers are written in the shortest form that reads back exactly.

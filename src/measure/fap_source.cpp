@@ -127,9 +127,11 @@ BatchSummary FapSource::ForEach(const BatchOptions& options, const std::function
   });
 }
 
-std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement) {
+std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images) {
   if (!IsDirectory(path) && LooksLikeFapTable(path)) return std::make_unique<TableSource>(path);
-  return FromDataset(DatasetReader::Open(path), measurement);
+  auto dataset = DatasetReader::Open(path);
+  dataset->SetImageLandmarker(std::move(images));
+  return FromDataset(std::move(dataset), measurement);
 }
 
 std::unique_ptr<FapSource> FapSource::FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement) {

@@ -22,7 +22,8 @@ namespace fapbayes {
 class FapSource {
  public:
   // A FAP table when the file starts like one, else a dataset.
-  static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement);
+  // `images` gives the landmarks of samples that name photographs.
+  static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images = {});
   static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement);
 
   virtual ~FapSource() = default;
