@@ -101,10 +101,14 @@ endif()
 find_package(dlib REQUIRED)
 fapbayes_stage(detect PUBLIC fapbayes_landmarks fapbayes_codec fapbayes_mpeg4 fapbayes_core opencv_core PRIVATE opencv_imgproc dlib::dlib Threads::Threads)
 
+# The subcommands, compiled once: the executable and the tests (which run the CLI in process) link them.
 file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
-add_executable(fapbayes ${FAPBAYES_CLI_SOURCES})
-target_link_libraries(fapbayes PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options)
-target_include_directories(fapbayes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+list(FILTER FAPBAYES_CLI_SOURCES EXCLUDE REGEX "/main\\.cpp$")
+add_library(fapbayes_cli STATIC ${FAPBAYES_CLI_SOURCES})
+target_include_directories(fapbayes_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(fapbayes_cli PUBLIC fapbayes_lib fapbayes_detect Boost::program_options PRIVATE fapbayes_warnings)
+add_executable(fapbayes cli/main.cpp)
+target_link_libraries(fapbayes PRIVATE fapbayes_cli fapbayes_warnings)
 
 if(FAPBAYES_BUILD_TESTS)
   enable_testing()

@@ -25,13 +25,11 @@ file(GLOB FAPBAYES_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
 list(TRANSFORM FAPBAYES_CORE_TESTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM FAPBAYES_TEST_SOURCES ${FAPBAYES_CORE_TESTS})
 list(APPEND FAPBAYES_TEST_SOURCES test_util.cpp test_cli_util.cpp)
-# The CLI's command files are compiled into the tests too, so that the CLI
+# The tests link the CLI's commands (the fapbayes_cli library), so that the CLI
 # runs in-process with string streams.
-file(GLOB FAPBAYES_CLI_COMMANDS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
-list(FILTER FAPBAYES_CLI_COMMANDS EXCLUDE REGEX "/main\\.cpp$")
-add_executable(fapbayes_tests ${FAPBAYES_TEST_SOURCES} ${FAPBAYES_CLI_COMMANDS})
-target_include_directories(fapbayes_tests PRIVATE ${PROJECT_SOURCE_DIR}/cli ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fapbayes_tests PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings Boost::program_options nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs GTest::gtest_main)
+add_executable(fapbayes_tests ${FAPBAYES_TEST_SOURCES})
+target_include_directories(fapbayes_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fapbayes_tests PRIVATE fapbayes_cli fapbayes_warnings nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs GTest::gtest_main)
 target_include_directories(fapbayes_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(fapbayes_tests PRIVATE
   FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
