@@ -32,9 +32,6 @@ find_package(Threads REQUIRED)
 
 add_library(fapbayes_warnings INTERFACE)
 target_compile_options(fapbayes_warnings INTERFACE -Wall -Wextra)
-if(FAPBAYES_NATIVE)
-  target_compile_options(fapbayes_warnings INTERFACE -march=native -mno-avx512f)
-endif()
 if(FAPBAYES_FUZZ)
   target_compile_options(fapbayes_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   target_link_options(fapbayes_warnings INTERFACE -fsanitize=address,undefined)
@@ -63,6 +60,13 @@ function(fapbayes_stage stage)
 endfunction()
 
 fapbayes_stage(core PRIVATE Threads::Threads)
+# The CPU flags, set once and PUBLIC: every stage links core, and every
+# translation unit that uses Eigen types must agree on them (Eigen's
+# alignment depends on AVX: a matrix allocated in a -march=native library
+# and freed in code built without it is a bad free, seen in the fuzz build).
+if(FAPBAYES_NATIVE)
+  target_compile_options(fapbayes_core PUBLIC -march=native -mno-avx512f)
+endif()
 fapbayes_stage(mpeg4 PUBLIC fapbayes_core)
 fapbayes_stage(landmarks PUBLIC fapbayes_mpeg4 fapbayes_core Eigen3::Eigen PRIVATE pugixml::pugixml Threads::Threads)
 fapbayes_stage(measure PUBLIC fapbayes_landmarks fapbayes_mpeg4 fapbayes_core Eigen3::Eigen)
