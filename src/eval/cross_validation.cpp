@@ -67,7 +67,8 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
     result.folds_per_repeat = plan.folds;
     result.folds.push_back(plan.fold);
     const int k = plan.folds;
-    std::vector<Trainer> trainers(static_cast<std::size_t>(k), Trainer(faps));
+    // Scatter matrices only when the classifier may use them.
+    std::vector<Trainer> trainers(static_cast<std::size_t>(k), Trainer(faps, options.classifier.covariance != Covariance::kDiagonal));
     std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(k));
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto f = static_cast<std::size_t>(plan.fold[i]);

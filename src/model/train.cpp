@@ -53,13 +53,15 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
   }
   const bool complete = !values.hasNaN();
   const auto add = [&](const CellKey& key) {
-    Scatter& sc = ScatterFor(key);
-    if (!complete) {
-      sc.complete = false;
-      sc.block.resize(0, 0);
-    } else if (sc.complete) {
-      sc.block.row(sc.filled++) = values.transpose();
-      if (sc.filled == kBlock) sc.Flush();
+    if (with_scatter_) {
+      Scatter& sc = ScatterFor(key);
+      if (!complete) {
+        sc.complete = false;
+        sc.block.resize(0, 0);
+      } else if (sc.complete) {
+        sc.block.row(sc.filled++) = values.transpose();
+        if (sc.filled == kBlock) sc.Flush();
+      }
     }
     Sums& s = SumsFor(key);
     if (complete && s.every_shift) {  // the same sums as below, a whole row at a time, with no temporary

@@ -31,7 +31,9 @@ namespace fapbayes {
 
 class Trainer {
  public:
-  explicit Trainer(std::vector<int> faps) : faps_(std::move(faps)) {}
+  // with_scatter = false: per-FAP statistics only (a model for the diagonal
+  // covariance, trained faster).
+  explicit Trainer(std::vector<int> faps, bool with_scatter = true) : faps_(std::move(faps)), with_scatter_(with_scatter) {}
   // values: one per FAP column (NaN = unavailable). Returns false (and adds
   // nothing) when the sample has no emotion or no intensity.
   bool Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values);
@@ -61,6 +63,7 @@ class Trainer {
   Sums& SumsFor(const CellKey& key);
   Scatter& ScatterFor(const CellKey& key);
   std::vector<int> faps_;
+  bool with_scatter_ = true;
   std::map<CellKey, Sums> sums_;
   std::map<CellKey, Scatter> scatters_;
   std::size_t incomplete_ = 0;
