@@ -129,7 +129,8 @@ void SharedCovarianceBayes::ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0
   }
 }
 
-void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& t, const std::function<void(Eigen::Index, const double*, bool)>& emit) const {
+template <typename Emit>
+void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& t, Emit&& emit) const {
   using nb_kernel::kLanes;
   using nb_kernel::kMaxClasses;
   const auto C = static_cast<Eigen::Index>(classes().size()), F = X.cols();

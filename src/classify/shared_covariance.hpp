@@ -34,7 +34,6 @@
 // Thread safety: as Classifier (immutable once constructed).
 #pragma once
 
-#include <functional>
 #include <map>
 
 #include "classify/classifier.hpp"
@@ -87,7 +86,9 @@ class SharedCovarianceBayes : public Classifier {
   // Linear discriminants (with the priors) of every row of X, 8 rows at a
   // time on every core: emit(row, scores, finite) with scores[c * 8] for
   // class c; finite is false for rows with a NaN or infinite value.
-  void LinearScores(const Eigen::MatrixXd& X, const Table& t, const std::function<void(Eigen::Index, const double*, bool)>& emit) const;
+  // (A template defined in the .cpp, its only user: emit is inlined in the row loop.)
+  template <typename Emit>
+  void LinearScores(const Eigen::MatrixXd& X, const Table& t, Emit&& emit) const;
 
   std::map<Intensity, Gaussian> gaussians_;
   std::map<std::pair<CellGender, Intensity>, Table> tables_;
