@@ -81,7 +81,7 @@ fapbayes_stage(plot PUBLIC fapbayes_core Eigen3::Eigen PRIVATE fapbayes_codec op
 target_include_directories(fapbayes_plot SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 fapbayes_stage(eval PUBLIC fapbayes_classify fapbayes_measure fapbayes_model fapbayes_plot fapbayes_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 # Where the shipped data (data/neutral-face.csv), models and the codec module are found by default.
-target_compile_definitions(fapbayes_synth PRIVATE FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(fapbayes_measure PRIVATE FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_compile_definitions(fapbayes_model PRIVATE FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 
 add_library(fapbayes_codecs MODULE src/codec/module/codec_module.cpp)

@@ -1,17 +1,25 @@
-// fapbayes classify: FAPs (or landmark pairs) -> emotions with posteriors.
+// fapbayes classify: FAPs (or landmark pairs, single frames, photographs) -> emotions with posteriors.
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <mutex>
 
 #include "classify/prediction_io.hpp"
+#include "codec/codec.hpp"
 #include "common.hpp"
 #include "core/output.hpp"
+#include "core/parallel.hpp"
+#include "detect/detect.hpp"
+#include "detect/image_io.hpp"
 #include "eval/classify_rows.hpp"
 #include "eval/confusion.hpp"
 #include "model/model_io.hpp"
 
 namespace fapbayes::cli {
+
+namespace fs = std::filesystem;
 
 std::string AccuracyLine(const ConfusionMatrix& cm) {
   const Interval ci = WilsonInterval(cm.correct(), cm.total());
@@ -29,12 +37,143 @@ std::string AccuracyLine(const ConfusionMatrix& cm) {
   return line;
 }
 
+namespace {
+bool HasNeutralClass(const std::map<Reference, std::unique_ptr<Classifier>>& classifiers) {
+  for (const auto& [r, c] : classifiers) {
+    if (std::find(c->classes().begin(), c->classes().end(), Emotion::kNeutral) != c->classes().end()) return true;
+  }
+  return false;
+}
+
+// Every face of every photograph, against the mean neutral face.
+int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, const MeasureOptions& measure, PredictionWriter& writer,
+                   AtomicOutput& output, std::ostream& err) {
+  const std::vector<std::string> images = ImageList(vm["images"].as<std::vector<std::string>>(), std::cin);
+  if (images.empty()) throw UsageError("--images: no photographs given");
+  const std::string draw = vm.count("draw") ? vm["draw"].as<std::string>() : "";
+  if (!draw.empty()) {
+    std::error_code ec;
+    fs::create_directories(draw, ec);
+    if (!fs::is_directory(draw)) throw UsageError("--draw: cannot create the folder " + draw);
+  }
+  DetectOptions o;
+  o.predictor = vm["predictor"].as<std::string>();
+  o.upsample = vm["upsample"].as<int>();
+  RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
+  const FaceLandmarker landmarker(o);  // the shape predictor, loaded once
+  const LandmarkSet mean_face = MeanFaceReference().landmarks();
+  struct Result {
+    std::vector<LandmarkSet> faces;
+    RowPredictions predictions;
+    std::vector<std::string> face_errors;
+    std::string error;
+  };
+  std::vector<Result> results(images.size());
+  Progress progress(err, "classify");
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  const std::vector<std::string> stems = UniqueStems(images);
+  const ColumnSelection columns(measure.faps, classifier.model().faps(), "the measurement");
+  ParallelFor(images.size(), vm["threads"].as<int>(), [&](std::size_t i) {
+    Result& r = results[i];
+    try {
+      const cv::Mat bgr = ReadImage(images[i]);
+      r.faces = landmarker.DetectImage(bgr, images[i]).faces;
+      std::vector<Eigen::VectorXd> values(r.faces.size());
+      std::vector<ClassifierInput> inputs;
+      r.face_errors.assign(r.faces.size(), "");
+      std::vector<std::size_t> measured;
+      for (std::size_t k = 0; k < r.faces.size(); ++k) {
+        try {
+          values[k] = columns.Select(MeasureFaps(mean_face, r.faces[k], measure, images[i] + " face " + std::to_string(k + 1)).values);
+          measured.push_back(k);
+        } catch (const InputError& e) {
+          r.face_errors[k] = e.what();
+        }
+      }
+      for (std::size_t k : measured) inputs.push_back({&values[k], Gender::kUnknown, Intensity::kUnknown});
+      const RowPredictions p = ClassifyMany(classifier, inputs);
+      r.predictions.Reset(r.faces.size());
+      for (std::size_t j = 0; j < measured.size(); ++j) {
+        if (p.ok(j)) {
+          r.predictions.mutable_predictions()[measured[j]] = p.prediction(j);
+        } else {
+          r.face_errors[measured[j]] = p.error(j);
+        }
+      }
+      for (std::size_t k = 0; k < r.faces.size(); ++k) {
+        if (!r.face_errors[k].empty()) r.predictions.SetError(k, r.face_errors[k]);
+      }
+      if (!draw.empty() && !r.faces.empty()) {
+        std::vector<cv::Rect> boxes;
+        std::vector<std::string> labels;
+        for (std::size_t k = 0; k < r.faces.size(); ++k) {
+          const FaceBox& b = *r.faces[k].box;
+          boxes.emplace_back(static_cast<int>(b.left), static_cast<int>(b.top), static_cast<int>(b.width), static_cast<int>(b.height));
+          char label[64];
+          if (r.predictions.ok(k)) {
+            const Prediction& pk = r.predictions.prediction(k);
+            std::snprintf(label, sizeof label, "%zu %s %.2f", k + 1, std::string(Name(pk.emotion)).c_str(), pk.posterior[static_cast<std::size_t>(pk.emotion)]);
+          } else {
+            std::snprintf(label, sizeof label, "%zu ?", k + 1);
+          }
+          labels.emplace_back(label);
+        }
+        const std::string path = (fs::path(draw) / (stems[i] + "_emotions.png")).string();
+        const std::vector<unsigned char> png = EncodePng(DrawLabelledFaces(bgr, boxes, labels), path);
+        WriteFileAtomically(path, std::string(png.begin(), png.end()));
+      }
+    } catch (const InputError& e) {
+      r.error = e.what();
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.Update(++done);
+  });
+  std::size_t faces = 0, without = 0, failed_images = 0, failed_faces = 0, photos = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const Result& r = results[i];
+    if (!r.error.empty()) {
+      ++failed_images;
+      err << "fapbayes classify: " << r.error << "\n";
+      continue;
+    }
+    ++photos;
+    if (r.faces.empty()) {
+      ++without;
+      err << "fapbayes classify: " << images[i] << ": no face found (try --upsample 2 for small faces)\n";
+      continue;
+    }
+    for (std::size_t k = 0; k < r.faces.size(); ++k) {
+      if (!r.predictions.ok(k)) {
+        ++failed_faces;
+        err << "fapbayes classify: " << images[i] << " face " << k + 1 << ": " << r.predictions.error(k) << "\n";
+        continue;
+      }
+      const FaceBox& b = *r.faces[k].box;
+      writer.WriteFace({images[i], static_cast<int>(k + 1), b.left, b.top, b.width, b.height, b.score.value_or(0.0)}, Reference::kMeanNeutral,
+                       r.predictions.prediction(k));
+      ++faces;
+    }
+  }
+  writer.Close();
+  output.Commit();
+  err << "fapbayes classify: " << faces << " faces classified in " << photos << " of " << images.size() << " photographs; " << without
+      << " photographs without a face";
+  if (failed_images + failed_faces > 0) err << "; " << failed_images << " photographs and " << failed_faces << " faces failed";
+  err << "\n";
+  return failed_images + failed_faces > 0 ? 1 : 0;
+}
+}  // namespace
+
 int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("classify options", 110, 50);
   options.add_options()("help,h", "show this help");
   AddDatasetOptions(options);
   options.add_options()
-      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model (default: the shipped CK+ model)")
+      ("images", po::value<std::vector<std::string>>()->multitoken(), "photographs (files, folders, - for paths on stdin): every face, against the mean neutral face")
+      ("draw", po::value<std::string>(), "with --images: write <image>_emotions.png with each face's box and label into this folder")
+      ("model", po::value<std::vector<std::string>>(), "the model; give one per reference for data with and without neutral frames (default: models/ckplus.json for samples with a neutral frame, models/ckplus-mean-neutral.json for those without)")
+      ("classes", po::value<std::string>()->default_value("all"), "all, or six: leave the neutral class out (to compare with six-class results)")
       ("format", po::value<std::string>(), "table (default on a terminal), csv (default otherwise) or jsonl")
       ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
       ("precision", po::value<int>()->default_value(6), "significant digits of the posteriors in csv and jsonl (1-17; 0 = enough to read back the same double)");
@@ -42,36 +181,64 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
-                "       fapbayes classify --neutral A --expressive B [--model M]\n\n"
-                "Classifies each sample as one of the six emotions with the Gaussian Bayes classifier (--covariance) and writes\n"
-                "id, true emotion (if known), predicted emotion and intensity, and the posterior of each emotion. When\n"
-                "labels are known, a last line gives the accuracy (on stdout for the table, on stderr for csv/jsonl).\n"
-                "Exit status: 0 all good, 1 some samples failed (each reported on stderr), 2 usage error.")) {
+                "       fapbayes classify --neutral A --expressive B [--model M]\n"
+                "       fapbayes classify --expressive B | --image P          (no neutral frame: against the mean neutral face)\n"
+                "       fapbayes classify --images A.jpg B.jpg DIR ... [--draw DIR]   (every face of every photo)\n\n"
+                "Classifies each sample as one of the six emotions, or neutral with a mean-neutral model, with the Gaussian\n"
+                "Bayes classifier (--covariance) and writes id, true emotion (if known), predicted emotion and intensity, the\n"
+                "reference the FAPs were measured against (own-neutral: the person's neutral frame; mean-neutral: the mean\n"
+                "neutral face, for samples without one) and the posteriors. When labels are known, a last line gives the\n"
+                "accuracy (on stdout for the table, on stderr for csv/jsonl). Exit status: 0 all good, 1 some samples failed\n"
+                "(each reported on stderr), 2 usage error.")) {
     return 0;
   }
-  const std::string model_path = vm["model"].as<std::string>();
   const std::string output_path = vm["output"].as<std::string>();
   const bool terminal = output_path == "-" && &out == &std::cout && ::isatty(1) == 1;
   const PredictionFormat format = ForFlag("--format", [&] { return ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv"); });
-  const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
-  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
-  const Model model = ReadModel(model_path);
-  CheckRequestedLabels(vm, model, model_path);
-  const auto classifier = MakeClassifier(model, classifier_options, model_path);
-  auto source = OpenFapSource(vm, measure);
-  const ColumnSelection columns(source->faps(), model.faps(), vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
-
-  AtomicOutput output(output_path, &out);
+  const std::string classes = vm["classes"].as<std::string>();
+  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
   const int precision = vm["precision"].as<int>();
   if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
-  PredictionWriter writer(output.stream(), format, precision);
+  const bool images = vm.count("images") > 0;
+  if (vm.count("draw") && !images) throw UsageError("--draw goes with --images");
+  if (images && (vm.count("dataset") || vm.count("expressive") || vm.count("image") || vm.count("neutral") || vm.count("neutral-image"))) {
+    throw UsageError("--images classifies photographs on its own: give no dataset or pair with it");
+  }
+  // Which references the input has, when that is known before reading it.
+  std::vector<Reference> defaults = {Reference::kOwnNeutral, Reference::kMeanNeutral}, needed;
+  if (images || ((vm.count("expressive") || vm.count("image")) && !vm.count("neutral") && !vm.count("neutral-image"))) {
+    defaults = needed = {Reference::kMeanNeutral};
+  } else if (vm.count("neutral") || vm.count("neutral-image")) {
+    defaults = needed = {Reference::kOwnNeutral};
+  } else if (vm.count("dataset") && IsDirectory(vm["dataset"].as<std::string>())) {
+    defaults = {Reference::kOwnNeutral};  // a CK+ tree: every sample has its neutral frame
+  }
+  const ModelsByReference models = LoadModels(vm, defaults, needed, classes == "six");
+  const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
+  std::map<Reference, std::unique_ptr<Classifier>> classifiers;
+  for (const auto& [r, model] : models.models) {
+    CheckRequestedLabels(vm, model, models.names.at(r));
+    classifiers.emplace(r, MakeClassifier(model, classifier_options, models.names.at(r)));
+  }
+  const MeasureOptions measure = ForFlag("--measurement", [&] { return MeasureOptionsByName(models.measurement); });
+
+  AtomicOutput output(output_path, &out);
+  PredictionWriter writer(output.stream(), format, HasNeutralClass(classifiers), precision);
+  if (images) {
+    writer.StartFaces();
+    return ClassifyImages(vm, *classifiers.at(Reference::kMeanNeutral), measure, writer, output, err);
+  }
+  auto source = OpenFapSource(vm, measure);
+  const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
+  std::map<Reference, ColumnSelection> columns;
+  for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));
   ConfusionMatrix cm;
   Progress progress(err, "classify");
   // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.
   std::vector<FapRow> block;
   std::size_t block_failed = 0;
   const auto flush = [&] {
-    const RowPredictions predictions = ClassifyFapRows(*classifier, block, nullptr, &columns);
+    const RowPredictions predictions = ClassifyByReference(classifiers, models.names, columns, block);
     for (std::size_t k = 0; k < block.size(); ++k) {
       if (!predictions.ok(k) && vm.count("strict")) throw InputError("sample " + block[k].id, predictions.error(k));
       if (!predictions.ok(k)) {
@@ -79,7 +246,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
         ++block_failed;
         continue;
       }
-      writer.Write(block[k].id, block[k].emotion, predictions.prediction(k));
+      writer.Write(block[k].id, block[k].emotion, block[k].reference, predictions.prediction(k));
       if (block[k].emotion) cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
     }
     block.clear();
@@ -91,8 +258,10 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   flush();
   summary.failed += block_failed;
   summary.processed -= block_failed;
+  writer.Close();
   if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
-  output.Commit();
+  // Nothing classified and something failed: no output at all rather than a header alone.
+  if (summary.processed > 0 || summary.failed == 0) output.Commit();
   return FinishBatch("classify", summary, err);
 }
 

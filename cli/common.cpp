@@ -8,11 +8,14 @@
 
 #include <memory>
 #include <mutex>
+#include <set>
 
 #include "core/labels.hpp"
 #include "core/text.hpp"
 #include "detect/detect.hpp"
 #include "landmarks/landmark_io.hpp"
+#include "model/model_io.hpp"
+#include <filesystem>
 
 namespace fapbayes::cli {
 
@@ -137,15 +140,15 @@ void AddDatasetOptions(po::options_description& options) {
   options.add_options()
       ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract")
       ("neutral", po::value<std::string>(), "neutral landmark file of a single pair (path, or path#k for the k-th set of a file)")
-      ("expressive", po::value<std::string>(), "expressive landmark file of the pair")
+      ("expressive", po::value<std::string>(), "expressive landmark file of the pair; alone (no neutral), measured against the mean neutral face")
       ("neutral-image", po::value<std::string>(), "a photograph of the neutral face (instead of --neutral; its largest face is used)")
-      ("image", po::value<std::string>(), "a photograph of the expression (instead of --expressive)")
+      ("image", po::value<std::string>(), "a photograph of the expression (instead of --expressive; alone: against the mean neutral face)")
       ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "with photographs: dlib's 68-point shape predictor")
       ("upsample", po::value<int>()->default_value(1), "with photographs: upsample this many times to find small faces")
       ("id", po::value<std::string>()->default_value("pair"), "with a pair: its id")
       ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
       ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
-      ("intensity", po::value<std::string>()->default_value(""), "mild or strong: of the pair, or of every sample (replaces the dataset's labels)")
+      ("intensity", po::value<std::string>()->default_value(""), "mild, strong or none (neutral): of the pair, or of every sample (replaces the dataset's labels)")
       ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")
       ("strict", "stop at the first bad sample")
@@ -174,18 +177,14 @@ std::string PairPath(const po::variables_map& vm, const char* landmarks, const c
 }
 
 std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
-  if (vm.count("neutral-image") || vm.count("image")) {
-    if (!vm.count("neutral-image") || !vm.count("image")) throw UsageError("photographs of a pair need both --neutral-image and --image");
-  }
-  const bool pair = vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image");
-  if (pair && vm.count("dataset")) throw UsageError("give either a dataset or --neutral and --expressive, not both");
+  const bool pair = vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image") || vm.count("image");
+  if (pair && vm.count("dataset")) throw UsageError("give either a dataset or --neutral and --expressive (or --expressive alone), not both");
   if (!pair) {
-    if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest) or --neutral A --expressive B");
+    if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest), --neutral A --expressive B, or --expressive B alone");
     return DatasetReader::Open(vm["dataset"].as<std::string>());
   }
-  if ((!vm.count("neutral") && !vm.count("neutral-image")) || (!vm.count("expressive") && !vm.count("image"))) {
-    throw UsageError("a pair needs both --neutral and --expressive");
-  }
+  // A neutral frame alone is not a sample; an expressive one alone is (measured against the mean face).
+  if (!vm.count("expressive") && !vm.count("image")) throw UsageError("--neutral (or --neutral-image) needs --expressive (or --image)");
   SampleRef ref;
   ref.id = vm["id"].as<std::string>();
   ref.subject = vm["subject"].as<std::string>();
@@ -195,12 +194,12 @@ std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
     if (!ref.emotion) throw UsageError("unknown --emotion \"" + emotion + "\": expected one of " + EmotionNameList());
   }
   const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
-  if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild or strong");
+  if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild, strong or none");
   ref.intensity = *intensity;
   const auto gender = ParseGender(vm["gender"].as<std::string>());
   if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
   ref.gender = *gender;
-  ref.neutral = PairPath(vm, "neutral", "neutral-image");
+  if (vm.count("neutral") || vm.count("neutral-image")) ref.neutral = PairPath(vm, "neutral", "neutral-image");
   ref.expressive = PairPath(vm, "expressive", "image");
   return DatasetReader::FromPair(ref);
 }
@@ -226,10 +225,95 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
   }
   if (!vm["intensity"].as<std::string>().empty()) {
     intensity = ParseIntensity(vm["intensity"].as<std::string>());
-    if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild, strong or unknown");
+    if (!intensity) throw UsageError("unknown --intensity \"" + vm["intensity"].as<std::string>() + "\": expected mild, strong, none or unknown");
   }
   source->OverrideLabels(gender, intensity);
   return source;
+}
+
+std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in) {
+  std::vector<std::string> images;
+  const auto add = [&](const std::string& path) {
+    if (!IsDirectory(path)) {
+      images.push_back(path);
+      return;
+    }
+    std::vector<std::string> found;  // the folder's photographs, in name order (not its subfolders)
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->is_regular_file(ec) && IsImagePath(it->path().string())) found.push_back(it->path().string());
+    }
+    std::sort(found.begin(), found.end());
+    if (found.empty()) throw InputError(path, "expected photographs (.jpg, .jpeg, .png, .bmp) in this folder, found none");
+    images.insert(images.end(), found.begin(), found.end());
+  };
+  for (const auto& a : args) {
+    if (a != "-") {
+      add(a);
+      continue;
+    }
+    std::string line;
+    while (std::getline(in, line)) {
+      if (!Trim(line).empty()) add(std::string(Trim(line)));
+    }
+  }
+  return images;
+}
+
+std::vector<std::string> UniqueStems(const std::vector<std::string>& images) {
+  std::vector<std::string> stems(images.size());
+  std::set<std::string> used;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const std::string stem = std::filesystem::path(images[i]).stem().string();
+    std::string name = stem;
+    for (int k = 2; !used.insert(name).second; ++k) name = stem + "-" + std::to_string(k);
+    stems[i] = name;
+  }
+  return stems;
+}
+
+ModelsByReference LoadModels(const po::variables_map& vm, const std::vector<Reference>& defaults, const std::vector<Reference>& needed, bool six_classes) {
+  ModelsByReference out;
+  std::vector<std::string> paths;
+  if (vm.count("model")) paths = vm["model"].as<std::vector<std::string>>();
+  const bool given = !paths.empty();
+  if (!given) {
+    for (Reference r : defaults) paths.push_back(DefaultModelPath(r));
+  }
+  for (const std::string& path : paths) {
+    Model model = ReadModel(path);
+    const Reference r = model.provenance.reference;
+    if (out.models.count(r)) {
+      throw UsageError("--model: " + path + " and " + out.names.at(r) + " are both of the " + std::string(Name(r)) +
+                       " reference; give at most one model per reference");
+    }
+    if (six_classes) model = WithoutEmotion(model, Emotion::kNeutral);
+    out.names[r] = path;
+    out.models.emplace(r, std::move(model));
+  }
+  // A sample kind that no given model was measured for: an error naming both, before any work.
+  for (Reference r : needed) {
+    if (!out.models.count(r)) {
+      const auto& [other, name] = *out.names.begin();
+      throw InputError(name, "the model's statistics were measured against the " + std::string(Name(other)) + " reference, but these samples " +
+                                 (r == Reference::kMeanNeutral ? "have no neutral frame (mean-neutral reference)" : "have a neutral frame (own-neutral reference)") +
+                                 "; give a model of the " + std::string(Name(r)) + " reference");
+    }
+  }
+  // The measurement: the models' (they must agree), unless asked for explicitly, which must then be theirs.
+  const bool explicit_measurement = !vm["measurement"].defaulted();
+  const std::string asked = vm["measurement"].as<std::string>();
+  for (const auto& [r, model] : out.models) {
+    const std::string& m = model.provenance.measurement;
+    if (explicit_measurement) {
+      CheckSameMeasurement(m, r, out.names.at(r), asked, r, "--measurement " + asked);
+    } else if (!out.measurement.empty()) {
+      CheckSameMeasurement(out.measurement, r, out.names.begin()->second, m, r, out.names.at(r));
+    }
+    if (out.measurement.empty()) out.measurement = m;
+  }
+  if (explicit_measurement || out.measurement.empty()) out.measurement = asked;
+  return out;
 }
 
 }  // namespace fapbayes::cli

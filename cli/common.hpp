@@ -5,6 +5,8 @@
 #include <boost/program_options.hpp>
 
 #include <chrono>
+#include <istream>
+#include <map>
 #include <ostream>
 #include <string>
 
@@ -13,6 +15,7 @@
 #include "core/error.hpp"
 #include "landmarks/dataset.hpp"
 #include "measure/fap_source.hpp"
+#include "model/model.hpp"
 
 namespace fapbayes::cli {
 
@@ -80,5 +83,26 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // The rows to work on: the pair, the dataset or the FAP table named in vm,
 // with --gender and --intensity (when given) replacing every row's labels.
 std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement);
+
+// The photographs named by args: files, folders (their photographs, in name
+// order) and "-" (one path per line of `in`). InputError for a folder without photographs.
+std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in);
+
+// Output names from the images' stems; images of the same stem (in other
+// folders) get -2, -3, ... in the order given, so none overwrites another.
+std::vector<std::string> UniqueStems(const std::vector<std::string>& images);
+
+// The models of a batch, one per reference, and the measurement to use.
+struct ModelsByReference {
+  std::map<Reference, Model> models;
+  std::map<Reference, std::string> names;  // the file each came from
+  std::string measurement;                  // the models' measurement, or the explicit --measurement
+};
+// --model (up to one per reference; default: the shipped model of each
+// reference in `defaults`). With `six_classes`, neutral is left out. Errors
+// before any work: a reference in `needed` without a model (naming the
+// model and both references), two models of one reference, models measured
+// differently, an explicit --measurement other than the models'.
+ModelsByReference LoadModels(const po::variables_map& vm, const std::vector<Reference>& defaults, const std::vector<Reference>& needed, bool six_classes);
 
 }  // namespace fapbayes::cli

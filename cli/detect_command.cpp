@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("detect options", 110, 50);
   options.add_options()("help,h", "show this help")
-      ("images", po::value<std::vector<std::string>>()->multitoken(), "images (JPEG, PNG, BMP); - reads a list of paths from stdin")
+      ("images", po::value<std::vector<std::string>>()->multitoken(), "images (JPEG, PNG, BMP) or folders of them; - reads a list of paths from stdin")
       ("output,o", po::value<std::string>(), "the folder for the landmark files and detections.csv")
       ("format", po::value<std::string>()->default_value("pts"), "pts, ckplus or openface-csv")
       ("largest", "keep only the largest face of each image")
@@ -45,17 +45,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   if (!vm.count("images")) throw UsageError("expected images (or - for a list on stdin)");
   const std::string format = vm["format"].as<std::string>();
   if (format != "pts" && format != "ckplus" && format != "openface-csv") throw UsageError("unknown --format \"" + format + "\": expected pts, ckplus or openface-csv");
-  std::vector<std::string> images;
-  for (const auto& a : vm["images"].as<std::vector<std::string>>()) {
-    if (a != "-") {
-      images.push_back(a);
-      continue;
-    }
-    std::string line;
-    while (std::getline(std::cin, line)) {
-      if (!Trim(line).empty()) images.emplace_back(Trim(line));
-    }
-  }
+  const std::vector<std::string> images = ImageList(vm["images"].as<std::vector<std::string>>(), std::cin);
   DetectOptions o;
   o.predictor = vm["predictor"].as<std::string>();
   o.upsample = vm["upsample"].as<int>();
@@ -71,16 +61,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
   std::vector<std::string> summary(images.size()), errors(images.size());
   std::vector<std::size_t> face_counts(images.size(), 0);
-  // Output names from the image stems; images of the same stem (in other
-  // folders) get -2, -3, ... in the order given, so none overwrites another.
-  std::vector<std::string> stems(images.size());
-  std::set<std::string> used;
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    const std::string stem = fs::path(images[i]).stem().string();
-    std::string name = stem;
-    for (int k = 2; !used.insert(name).second; ++k) name = stem + "-" + std::to_string(k);
-    stems[i] = name;
-  }
+  const std::vector<std::string> stems = UniqueStems(images);
   Progress progress(err, "detect");
   std::mutex progress_mutex;
   std::size_t done = 0;

@@ -31,11 +31,15 @@ Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, s
   RequireFlag(o.subjects >= 1, "--subjects", "at least 1");
   RequireFlag(o.noise >= 0, "--noise", ">= 0 pixels");
   o.pose = vm.count("pose") > 0;
+  o.reference = model.provenance.reference;  // single frames for a mean-neutral model
   Rows r;
   r.faps = measure.faps;
-  GenerateSamples(model, ReadNeutralFace(DefaultNeutralFacePath()), o, model_path, [&](const SynthSample& s) {
+  const NeutralFace face = ReadNeutralFace(DefaultNeutralFacePath());
+  const LandmarkSet mean_face = MeanFaceLandmarks(face, DefaultNeutralFacePath());
+  GenerateSamples(model, face, o, model_path, [&](const SynthSample& s) {
     try {
-      r.rows.push_back({s.id, s.subject, s.emotion, s.intensity, s.gender, MeasureFaps(s.neutral, s.expressive, measure, s.id).values});
+      const LandmarkSet& neutral = s.reference == Reference::kMeanNeutral ? mean_face : s.neutral;
+      r.rows.push_back({s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, MeasureFaps(neutral, s.expressive, measure, s.id).values});
     } catch (const InputError& e) {  // heavy noise can make a face degenerate
       ++r.failed;
       err << "fapbayes evaluate: " << e.what() << "\n";

@@ -4,7 +4,7 @@
 #include "common.hpp"
 #include "core/output.hpp"
 #include "core/text.hpp"
-#include "synth/neutral_face.hpp"
+#include "measure/neutral_face.hpp"
 
 namespace fapbayes::cli {
 

@@ -21,12 +21,12 @@ TEST(ClassifierPolicy, CrossValidationNeverTrainsOnTheTestFold) {
   for (int s = 0; s < 8; ++s) {
     for (int k = 0; k < 4; ++k) {
       const Emotion e = k % 2 ? Emotion::kJoy : Emotion::kSadness;
-      rows.push_back({"s" + std::to_string(s) + "_" + std::to_string(k), "s" + std::to_string(s), e, Intensity::kStrong, Gender::kUnknown,
+      rows.push_back({"s" + std::to_string(s) + "_" + std::to_string(k), "s" + std::to_string(s), e, Intensity::kStrong, Gender::kUnknown, Reference::kOwnNeutral,
                       Eigen::Vector2d(e == Emotion::kJoy ? 10.0 + k + s : -10.0 - k - s, 0.5 * k - s)});
     }
   }
   for (int k = 0; k < 3; ++k) {
-    rows.push_back({"f" + std::to_string(k), "fearful", Emotion::kFear, Intensity::kStrong, Gender::kUnknown, Eigen::Vector2d(500.0 + k, 400.0 - k)});
+    rows.push_back({"f" + std::to_string(k), "fearful", Emotion::kFear, Intensity::kStrong, Gender::kUnknown, Reference::kOwnNeutral, Eigen::Vector2d(500.0 + k, 400.0 - k)});
   }
   for (const auto covariance : {Covariance::kDiagonal, Covariance::kShared}) {
     CvOptions o;

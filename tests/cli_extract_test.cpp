@@ -53,7 +53,7 @@ TEST(CliExtract, WritesOneRowPerSampleWithThe33FapColumns) {
   EXPECT_FALSE(row.emotion.has_value());
   EXPECT_FALSE(table.Next(row));
   const std::string header = test::ReadAll(f.dir / "out.csv").substr(0, 120);
-  EXPECT_EQ(header.rfind("id,subject,emotion,intensity,gender,f3_open_jaw,f4_lower_t_midlip,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("id,subject,emotion,intensity,gender,reference,f3_open_jaw,f4_lower_t_midlip,", 0), 0u) << header;
 }
 
 TEST(CliExtract, StrictStopsAtTheFirstBadSampleAndLeavesNoOutputFile) {

@@ -28,7 +28,7 @@ void WriteFapTable(const std::string& path, int n, unsigned seed, int first_id =
     const auto e = static_cast<Emotion>(s % 6);
     const auto& cell = *m.FindCell({e, CellGender::kMixt, Intensity::kStrong});
     FapRow row{"id" + std::to_string(first_id + s), "subj" + std::to_string(s % 7), e, Intensity::kStrong,
-               (s / 6) % 2 ? Gender::kFemale : Gender::kMale, Eigen::VectorXd(m.num_faps())};
+               (s / 6) % 2 ? Gender::kFemale : Gender::kMale, Reference::kOwnNeutral, Eigen::VectorXd(m.num_faps())};
     for (int f = 0; f < m.num_faps(); ++f) row.values[f] = cell[static_cast<std::size_t>(f)]->mean + 0.5 * cell[static_cast<std::size_t>(f)]->sd * d(rng);
     w.Write(row);
   }
@@ -82,7 +82,10 @@ TEST(CliClassify, ClassifiesAFapTableAndReportsAccuracy) {
   const auto r = RunCli({"classify", dir / "t.csv", "-o", dir / "p.csv"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string p = test::ReadAll(dir / "p.csv");
-  EXPECT_EQ(p.rfind("id,true,predicted,intensity,p_anger,p_disgust,p_fear,p_joy,p_sadness,p_surprise\n", 0), 0u);
+  // Both shipped models by default (a table may hold rows without a neutral frame): a p_neutral column, 0 for own-neutral rows.
+  EXPECT_EQ(p.rfind("id,true,predicted,intensity,reference,p_anger,p_disgust,p_fear,p_joy,p_sadness,p_surprise,p_neutral\n", 0), 0u);
+  EXPECT_NE(p.find(",own-neutral,"), std::string::npos);
+  EXPECT_EQ(p.find(",mean-neutral,"), std::string::npos);
   EXPECT_EQ(std::count(p.begin(), p.end(), '\n'), 121);
   EXPECT_NE(r.err.find("accuracy: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("of 120 labelled samples correct"), std::string::npos) << r.err;
@@ -146,7 +149,7 @@ TEST(CliClassify, BadRowsAreReportedAndTheOthersClassified) {
   WriteText(dir / "t.csv", text);
   const auto r = RunCli({"classify", dir / "t.csv", "--format", "csv"});
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(dir / "t.csv:4: expected 38 fields"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dir / "t.csv:4: expected 39 fields"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 good rows
 }
 

@@ -248,7 +248,7 @@ TEST(CliClassify, FromTwoPhotographs) {
   ASSERT_EQ(same.status, 0) << same.err;
   // The same photograph twice: no movement at all.
   const std::string row = same.out.substr(same.out.find('\n') + 1);
-  EXPECT_EQ(row.rfind("pair,unknown,,unknown,unknown,0,0,0,", 0), 0u) << row;
+  EXPECT_EQ(row.rfind("pair,unknown,,unknown,unknown,own-neutral,0,0,0,", 0), 0u) << row;
   const auto r = test::RunCli({"classify", "--neutral-image", tom, "--image", tom, "--format", "csv"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2);

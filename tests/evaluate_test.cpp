@@ -113,7 +113,7 @@ TEST(Metrics, AHandMadeTwoClassConfusionMatrix) {
 std::vector<FapRow> TwoClassRows() {
   std::vector<FapRow> rows;
   const auto add = [&](Emotion e, double v, int subject) {
-    rows.push_back({"r" + std::to_string(rows.size()), "s" + std::to_string(subject), e, Intensity::kStrong, Gender::kUnknown, Eigen::VectorXd::Constant(1, v)});
+    rows.push_back({"r" + std::to_string(rows.size()), "s" + std::to_string(subject), e, Intensity::kStrong, Gender::kUnknown, Reference::kOwnNeutral, Eigen::VectorXd::Constant(1, v)});
   };
   for (int s = 0; s < 10; ++s) {
     add(Emotion::kJoy, -0.5 + 0.1 * s, s);

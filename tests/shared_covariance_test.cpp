@@ -289,7 +289,7 @@ TEST(SharedCovariance, MergingTwoHalvesEqualsTrainingOnAll) {
   for (std::size_t s = 0; s < d.x.size(); s += 7) {
     const Prediction p = x.Classify(d.x[s], Gender::kUnknown, Intensity::kStrong), q = y.Classify(d.x[s], Gender::kUnknown, Intensity::kStrong);
     EXPECT_EQ(p.emotion, q.emotion);
-    for (std::size_t e = 0; e < kNumEmotions; ++e) EXPECT_NEAR(p.log_posterior[e], q.log_posterior[e], 1e-9 * std::max(1.0, std::abs(q.log_posterior[e])));
+    for (std::size_t e = 0; e < kNumExpressions; ++e) EXPECT_NEAR(p.log_posterior[e], q.log_posterior[e], 1e-9 * std::max(1.0, std::abs(q.log_posterior[e])));
   }
   // A cell only one side has a scatter for loses it; the model is then diagonal only.
   Model no_scatter = b;

@@ -24,7 +24,7 @@ std::vector<FapRow> RandomRows(unsigned seed, int n) {
   std::vector<FapRow> rows;
   for (int s = 0; s < n; ++s) {
     const auto e = static_cast<Emotion>(s % 6);
-    FapRow row{"r" + std::to_string(s), "s" + std::to_string(s % 17), e, Intensity::kStrong, Gender::kFemale, Eigen::VectorXd(33)};
+    FapRow row{"r" + std::to_string(s), "s" + std::to_string(s % 17), e, Intensity::kStrong, Gender::kFemale, Reference::kOwnNeutral, Eigen::VectorXd(33)};
     for (int f = 0; f < 33; ++f) row.values[f] = (20.0 + 5 * f) * d(rng) + 40.0 * static_cast<int>(e) * ((f + static_cast<int>(e)) % 3 == 0);
     rows.push_back(row);
   }

@@ -1,7 +1,7 @@
 #include "test_util.hpp"
 
 
-#include "synth/neutral_face.hpp"
+#include "measure/neutral_face.hpp"
 
 namespace fapbayes::test {
 

@@ -57,14 +57,22 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     for (Emotion e : classes_) log_prior_[static_cast<std::size_t>(e)] = -std::log(static_cast<double>(classes_.size()));
   }
   log_intensity_weight_.resize(classes_.size());
+  intensityless_.assign(classes_.size(), false);
   for (std::size_t c = 0; c < classes_.size(); ++c) {
+    bool with_intensity = false;
+    for (CellGender g : kCellGenders) {
+      for (Intensity i : kCellIntensities) with_intensity = with_intensity || model_.FindCell({classes_[c], g, i}) != nullptr;
+    }
+    intensityless_[c] = !with_intensity;
     std::array<double, 2> w{};
     for (Intensity i : kCellIntensities) {
       bool has = false;
-      for (CellGender g : kCellGenders) has = has || model_.FindCell({classes_[c], g, i}) != nullptr;
+      for (CellGender g : kCellGenders) has = has || ClassCell(classes_[c], g, i) != nullptr;
       w[IntensityIndex(i)] = has ? 1.0 : 0.0;
     }
-    if (model_.has_counts()) {
+    // Trained weights for a class with intensities; a class without (its
+    // one cell serves both) weighs them equally.
+    if (model_.has_counts() && with_intensity) {
       for (Intensity i : kCellIntensities) {
         const auto it = model_.counts().find({classes_[c], i});
         const std::size_t k = IntensityIndex(i);
@@ -74,6 +82,11 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     const double sum = w[0] + w[1];
     for (std::size_t k = 0; k < 2; ++k) log_intensity_weight_[c][k] = sum > 0 && w[k] > 0 ? std::log(w[k] / sum) : kNegInf;
   }
+}
+
+const Model::Cell* Classifier::ClassCell(Emotion e, CellGender g, Intensity i) const {
+  if (const Model::Cell* cell = model_.FindCell({e, g, i})) return cell;
+  return model_.FindCell({e, g, Intensity::kNone});
 }
 
 std::string Classifier::Description() const {
@@ -91,8 +104,8 @@ Classifier::Moments Classifier::ClassMoments(CellGender g, Intensity i) const {
   std::vector<FapStats> pooled(static_cast<std::size_t>(F));
   for (int c = 0; c < C; ++c) {
     const Emotion e = classes_[static_cast<std::size_t>(c)];
-    const Model::Cell* own = g == CellGender::kMixt ? nullptr : model_.FindCell({e, g, i});
-    const Model::Cell* mixt = model_.FindCell({e, CellGender::kMixt, i});
+    const Model::Cell* own = g == CellGender::kMixt ? nullptr : ClassCell(e, g, i);
+    const Model::Cell* mixt = ClassCell(e, CellGender::kMixt, i);
     m.has_class[static_cast<std::size_t>(c)] = own || mixt;
     for (int f = 0; f < F; ++f) {
       const std::optional<FapStats>* s = nullptr;
@@ -189,7 +202,8 @@ std::size_t Classifier::Normalise(const double* jll, std::ptrdiff_t stride, Pred
   return best;
 }
 
-Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensity intensity) const {
+Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensity given) const {
+  const Intensity intensity = AsGiven(given);
   CheckColumns(x.size(), "Classifier::Classify");
   const CellGender g = ToCellGender(gender);
   const std::size_t C = classes_.size();
@@ -209,7 +223,7 @@ Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensi
   for (std::size_t c = 0; c < C; ++c) jll[c] += log_prior_[static_cast<std::size_t>(classes_[c])];
   Prediction p;
   const std::size_t best = Normalise(jll.data(), 1, p);
-  p.intensity = PredictedIntensity(intensity, by_intensity[best][0], by_intensity[best][1]);
+  p.intensity = PredictedIntensity(best, intensity, by_intensity[best][0], by_intensity[best][1]);
   return p;
 }
 

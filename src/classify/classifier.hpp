@@ -1,4 +1,5 @@
-// Gaussian Bayes classification of the six emotions over FAP values (FAPU),
+// Gaussian Bayes classification of the six emotions (and the neutral class
+// where the model has it) over FAP values (FAPU),
 // with the model's cells as observation model (paper, section 5): one
 // interface, two observation models.
 //
@@ -13,6 +14,8 @@
 //    a FAP when the model has it, else the (e, mixt, i) cell's (unknown
 //    gender: mixt directly). Every command follows this rule;
 //  - statistics from fewer than 2 samples are left out (as if absent);
+//  - a class without intensity (neutral: cells of intensity none) uses its
+//    cells at every intensity, and its predicted intensity is none;
 //  - when no cell of class e has FAP f but another class's does (the "*"
 //    of the paper's Table 2), class e uses a background for f shared by
 //    every class that lacks it: the mean and variance of the equal-weight
@@ -81,7 +84,9 @@ class Classifier {
 
   // x: one value per model FAP column (NaN = unavailable), in FAPU.
   // Throws std::invalid_argument when x has the wrong size, InputError
-  // when the model has no cells at the requested intensity.
+  // when the model has no cells at the requested intensity. Intensity none
+  // (a sample labelled neutral) is scored as unknown: a label that only
+  // the neutral class has must not tell the classifier the answer.
   Prediction Classify(const Eigen::VectorXd& x, Gender gender, Intensity intensity) const;
 
   // Many samples at once (rows of X, one column per model FAP), all of one
@@ -124,11 +129,18 @@ class Classifier {
   // and emotion; returns the best class. Throws InputError when no class
   // can score the sample. The caller sets p.intensity (PredictedIntensity).
   std::size_t Normalise(const double* jll, std::ptrdiff_t stride, Prediction& p) const;
-  // The given intensity, or (unknown) the one under which the best class's
-  // weighted log-likelihood is higher.
-  static Intensity PredictedIntensity(Intensity given, double mild, double strong) {
+  // The intensity to score at: none counts as unknown (see Classify).
+  static Intensity AsGiven(Intensity i) { return i == Intensity::kNone ? Intensity::kUnknown : i; }
+  // The intensity predicted with class `best`: none for a class without
+  // intensity (neutral), else the given intensity, or (unknown) the one
+  // under which the class's weighted log-likelihood is higher.
+  Intensity PredictedIntensity(std::size_t best, Intensity given, double mild, double strong) const {
+    if (intensityless_[best]) return Intensity::kNone;
     return given != Intensity::kUnknown ? given : mild > strong ? Intensity::kMild : Intensity::kStrong;
   }
+  // The cell of class e at gender g that serves intensity i: (e, g, i), or
+  // (e, g, none) for the neutral class; nullptr when the model has neither.
+  const Model::Cell* ClassCell(Emotion e, CellGender g, Intensity i) const;
   // The intensities to score for a requested one (unknown: the model's);
   // throws InputError when the model has none of them.
   std::vector<Intensity> IntensitiesFor(Intensity intensity) const;
@@ -144,6 +156,7 @@ class Classifier {
   std::vector<Emotion> classes_;
   std::array<double, kNumEmotions> log_prior_{};
   std::vector<std::array<double, 2>> log_intensity_weight_;  // [class][mild, strong]
+  std::vector<bool> intensityless_;                          // [class]: cells of intensity none only
 };
 
 // The classifier that `options.covariance` names (or the model's default).

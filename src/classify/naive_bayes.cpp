@@ -152,7 +152,8 @@ void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Ge
   }
 }
 
-std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
+std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given) const {
+  const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "GaussianNaiveBayes::PredictBatch");
   const Eigen::Index C = static_cast<Eigen::Index>(classes().size());
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
@@ -169,7 +170,8 @@ std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, 
   return out;
 }
 
-void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
+  const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "GaussianNaiveBayes::ClassifyBatch");
   out.resize(static_cast<std::size_t>(X.rows()));
   Tile tile(X.cols());
@@ -186,7 +188,7 @@ void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, 
       const auto best = static_cast<Eigen::Index>(Normalise(&tile.at(tile.jll, 0, n), tile.capacity, p));
       const double mild = tile.scored[0] ? tile.at(tile.by_intensity[0], best, n) : kNegInf;
       const double strong = tile.scored[1] ? tile.at(tile.by_intensity[1], best, n) : kNegInf;
-      p.intensity = PredictedIntensity(intensity, mild, strong);
+      p.intensity = PredictedIntensity(static_cast<std::size_t>(best), intensity, mild, strong);
     }
   }
 }

@@ -42,39 +42,64 @@ void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* 
   }
 }
 
-void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* w, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
-  static_assert(kLanes == 8 && kMaxClasses == 6, "the AVX path holds 6 classes x 8 lanes in 12 registers");
 #if defined(__AVX2__) && defined(__FMA__)
-  // GCC vectorises the plain loops below across the classes, with shuffles
-  // and spills (5x slower); here each class keeps two registers of 4 lanes.
-  __m256d a[kMaxClasses][2];
-  for (int c = 0; c < kMaxClasses; ++c) {
-    a[c][0] = _mm256_loadu_pd(acc[c]);
-    a[c][1] = _mm256_loadu_pd(acc[c] + 4);
+namespace {
+// Classes [C0, C0 + NC) of ScoreLinearLanes, each in two registers of 4
+// lanes (GCC vectorises the plain loop across the classes instead, with
+// shuffles and spills: 5x slower). With the row values, the broadcast
+// weight and (WithBad) the two NaN detectors, at most 4 classes fit in
+// AVX2's 16 registers, so seven classes take two passes over the lanes
+// (the second reads them from L1).
+template <int C0, int NC, bool WithBad>
+void LinearPass(const double* x, Eigen::Index ld, Eigen::Index F, const double* w, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
+  static_assert(kLanes == 8 && C0 + NC <= kMaxClasses && NC <= 4, "two registers per class, 16 in all");
+  __m256d a[NC][2];
+  for (int c = 0; c < NC; ++c) {
+    a[c][0] = _mm256_loadu_pd(acc[C0 + c]);
+    a[c][1] = _mm256_loadu_pd(acc[C0 + c] + 4);
   }
   __m256d b0 = _mm256_loadu_pd(bad), b1 = _mm256_loadu_pd(bad + 4);
   const __m256d zero = _mm256_setzero_pd();
+  w += C0;
   for (Eigen::Index f = 0; f < F; ++f, x += ld, w += kMaxClasses) {
     __builtin_prefetch(x + 8 * kLanes);
     const __m256d x0 = _mm256_loadu_pd(x), x1 = _mm256_loadu_pd(x + 4);
-    b0 = _mm256_fmadd_pd(x0, zero, b0);
-    b1 = _mm256_fmadd_pd(x1, zero, b1);
-    for (int c = 0; c < kMaxClasses; ++c) {
+    if (WithBad) {
+      b0 = _mm256_fmadd_pd(x0, zero, b0);
+      b1 = _mm256_fmadd_pd(x1, zero, b1);
+    }
+    for (int c = 0; c < NC; ++c) {
       const __m256d l = _mm256_broadcast_sd(w + c);
       a[c][0] = _mm256_fmadd_pd(x0, l, a[c][0]);
       a[c][1] = _mm256_fmadd_pd(x1, l, a[c][1]);
     }
   }
-  for (int c = 0; c < kMaxClasses; ++c) {
-    _mm256_storeu_pd(acc[c], a[c][0]);
-    _mm256_storeu_pd(acc[c] + 4, a[c][1]);
+  for (int c = 0; c < NC; ++c) {
+    _mm256_storeu_pd(acc[C0 + c], a[c][0]);
+    _mm256_storeu_pd(acc[C0 + c] + 4, a[c][1]);
   }
-  _mm256_storeu_pd(bad, b0);
-  _mm256_storeu_pd(bad + 4, b1);
+  if (WithBad) {
+    _mm256_storeu_pd(bad, b0);
+    _mm256_storeu_pd(bad + 4, b1);
+  }
+}
+}  // namespace
+#endif
+
+void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::Index classes, const double* w, double (&acc)[kMaxClasses][kLanes],
+                      double (&bad)[kLanes]) {
+#if defined(__AVX2__) && defined(__FMA__)
+  static_assert(kMaxClasses == 7, "the passes below cover classes 0-3 and 4-6 (4-5 for six)");
+  LinearPass<0, 4, true>(x, ld, F, w, acc, bad);
+  if (classes > 6) {
+    LinearPass<4, 3, false>(x, ld, F, w, acc, bad);
+  } else if (classes > 4) {
+    LinearPass<4, 2, false>(x, ld, F, w, acc, bad);
+  }
 #else
   for (Eigen::Index f = 0; f < F; ++f, x += ld, w += kMaxClasses) {
     for (Eigen::Index n = 0; n < kLanes; ++n) bad[n] += x[n] * 0.0;
-    for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+    for (Eigen::Index c = 0; c < std::min(classes, kMaxClasses); ++c) {
       for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] = MulAdd(x[n], w[c], acc[c][n]);
     }
   }

@@ -1,5 +1,5 @@
 // The batch kernels: per-FAP quadratic (naive Bayes) or linear (shared
-// covariance, labels only) scores of 8 rows at a time for up to six class
+// covariance, labels only) scores of 8 rows at a time for up to seven class
 // slots, straight from a column-major matrix. Internal to classify/; no
 // state, safe on any thread.
 #pragma once
@@ -12,7 +12,7 @@
 
 namespace fapbayes::nb_kernel {
 
-// Class slots of the kernel (a model has at most six classes).
+// Class slots of the kernel (a model has at most seven classes: the six and neutral).
 inline constexpr Eigen::Index kMaxClasses = kNumEmotions;
 // Rows scored together: eight doubles, two AVX registers, per class slot.
 inline constexpr Eigen::Index kLanes = 8;
@@ -32,7 +32,9 @@ const double* Lanes(const Eigen::MatrixXd& X, Eigen::Index n0, Eigen::Index lane
 // bad[n] turns NaN when a value of row n is NaN or infinite (x * 0 is NaN exactly then).
 void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* coef, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
 // The linear part only: acc[c][n] += sum_f x_nf * w[f * kMaxClasses + c]
-// (linear discriminants of the shared-covariance model); bad as above.
-void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* w, double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
+// for the first `classes` slots at least (linear discriminants of the
+// shared-covariance model; slots past them may be left as they were); bad as above.
+void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::Index classes, const double* w, double (&acc)[kMaxClasses][kLanes],
+                      double (&bad)[kLanes]);
 
 }  // namespace fapbayes::nb_kernel

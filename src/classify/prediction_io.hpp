@@ -1,6 +1,8 @@
 // Writing predictions: one row per sample with its id, true emotion (empty
-// when unknown), predicted emotion and intensity, and the posterior of each
-// of the six emotions. Formats: an aligned text table, CSV, JSON Lines.
+// when unknown), predicted emotion and intensity, the reference its FAPs
+// were measured against, and the posterior of each of the six emotions
+// (and of neutral, for classifiers that have it: PosteriorColumns).
+// Formats: an aligned text table, CSV, JSON Lines.
 #pragma once
 
 #include <optional>
@@ -19,14 +21,37 @@ PredictionFormat ParsePredictionFormat(const std::string& name);  // table, csv,
 // that reads back as the same double. The table shows 3 decimals.
 class PredictionWriter {
  public:
-  PredictionWriter(std::ostream& out, PredictionFormat format, int precision = 6);
-  void Write(const std::string& id, std::optional<Emotion> truth, const Prediction& p);
+  // `with_neutral`: a p_neutral column after the six.
+  PredictionWriter(std::ostream& out, PredictionFormat format, bool with_neutral, int precision = 6);
+  void Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p);
+
+  // Faces found in photographs instead of samples: one row per face with the
+  // image, the face's index in it (1 = largest), its box (pixels) and the
+  // detector's score instead of id and true emotion. Call before any Write.
+  void StartFaces();
+  struct Face {
+    std::string image;
+    int index = 0;
+    double left = 0, top = 0, width = 0, height = 0, score = 0;
+  };
+  void WriteFace(const Face& face, Reference reference, const Prediction& p);
+  // Writes the header when no row was written (an output of no rows still has its columns).
+  void Close() {
+    out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));
+    header_.clear();
+  }
 
  private:
   void AppendNumber(double v);
+  void Header(const std::vector<std::pair<std::string, std::size_t>>& keys);
+  // The predicted emotion, intensity, reference and posteriors after the key fields in line_, then the line.
+  void Finish(const std::vector<std::pair<std::string, std::size_t>>& keys, bool wrong, Reference reference, const Prediction& p);
   std::ostream& out_;
   PredictionFormat format_;
   int precision_;
+  std::vector<Emotion> columns_;
+  std::string header_;  // written before the first row (or by Close for an empty output)
+  bool faces_ = false;
   std::string line_;  // reused for every row
 };
 

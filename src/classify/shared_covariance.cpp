@@ -149,13 +149,14 @@ void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& 
       const double* x = nb_kernel::Lanes(X, n0, lanes, pad, ld);
       double acc[kMaxClasses][kLanes], bad[kLanes] = {};
       for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
-      nb_kernel::ScoreLinearLanes(x, ld, F, t.w_slots.data(), acc, bad);
+      nb_kernel::ScoreLinearLanes(x, ld, F, C, t.w_slots.data(), acc, bad);
       for (Eigen::Index n = 0; n < lanes; ++n) emit(n0 + n, &acc[0][n], !std::isnan(bad[n]));
     }
   });
 }
 
-void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const {
+void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
+  const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "SharedCovarianceBayes::ClassifyBatch");
   const CellGender g = ToCellGender(gender);
   const auto C = static_cast<Eigen::Index>(classes().size());
@@ -173,8 +174,7 @@ void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gende
         p = Classify(X.row(row).transpose(), gender, intensity);
         return;
       }
-      Normalise(scores, nb_kernel::kLanes, p);
-      p.intensity = intensity;
+      p.intensity = PredictedIntensity(Normalise(scores, nb_kernel::kLanes, p), intensity, 0, 0);
     });
     return;
   }
@@ -199,12 +199,13 @@ void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gende
         continue;
       }
       const auto best = static_cast<Eigen::Index>(Normalise(&jll(n, 0), jll.outerStride(), p));
-      p.intensity = PredictedIntensity(intensity, scored[0] ? ll[0](n, best) : kNegInf, scored[1] ? ll[1](n, best) : kNegInf);
+      p.intensity = PredictedIntensity(static_cast<std::size_t>(best), intensity, scored[0] ? ll[0](n, best) : kNegInf, scored[1] ? ll[1](n, best) : kNegInf);
     }
   }
 }
 
-std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const {
+std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given) const {
+  const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "SharedCovarianceBayes::PredictBatch");
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
   if (intensity == Intensity::kUnknown) {  // a mixture of two Gaussians per class: not linear

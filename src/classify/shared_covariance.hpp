@@ -6,8 +6,9 @@
 // intensity mixture and floor: classify/classifier.hpp.
 //
 // For intensity i (mild or strong), with the model's mixt cells of that
-// intensity that have a scatter matrix and n >= 2 (every sample counted
-// once, whatever its gender):
+// intensity, and of intensity none (the neutral class, which is compared
+// with the others at every intensity), that have a scatter matrix and
+// n >= 2 (every sample counted once, whatever its gender):
 //   Sigma   = sum of their scatter matrices / (sum of n - number of cells)
 //             (sample; VarianceEstimate::kMaximumLikelihood: / sum of n),
 //   + the variance floor epsilon of the policy on the diagonal,

@@ -22,6 +22,7 @@ const std::array<EmotionInfo, kNumEmotions>& Emotions() {
       {Emotion::kJoy, "joy", 5},
       {Emotion::kSadness, "sadness", 6},
       {Emotion::kSurprise, "surprise", 7},
+      {Emotion::kNeutral, "neutral", -1},
   }};
   return table;
 }
@@ -39,9 +40,17 @@ std::optional<Emotion> ParseEmotion(std::string_view text) {
 
 std::optional<Emotion> EmotionFromCkplusCode(int code) {
   for (const auto& info : Emotions()) {
-    if (info.ckplus_code == code) return info.emotion;
+    if (code >= 0 && info.ckplus_code == code) return info.emotion;
   }
   return std::nullopt;
+}
+
+std::vector<Emotion> PosteriorColumns(bool with_neutral) {
+  std::vector<Emotion> out;
+  for (const auto& info : Emotions()) {
+    if (IsExpression(info.emotion) || with_neutral) out.push_back(info.emotion);
+  }
+  return out;
 }
 
 std::string EmotionNameList() {
@@ -98,6 +107,7 @@ std::string_view Name(Intensity i) {
   switch (i) {
     case Intensity::kMild: return "mild";
     case Intensity::kStrong: return "strong";
+    case Intensity::kNone: return "none";
     case Intensity::kUnknown: break;
   }
   return "unknown";
@@ -106,7 +116,16 @@ std::string_view Name(Intensity i) {
 std::optional<Intensity> ParseIntensity(std::string_view text) {
   if (EqualsIgnoreCase(text, "mild")) return Intensity::kMild;
   if (EqualsIgnoreCase(text, "strong")) return Intensity::kStrong;
+  if (EqualsIgnoreCase(text, "none")) return Intensity::kNone;
   if (text.empty() || EqualsIgnoreCase(text, "unknown")) return Intensity::kUnknown;
+  return std::nullopt;
+}
+
+std::string_view Name(Reference r) { return r == Reference::kMeanNeutral ? "mean-neutral" : "own-neutral"; }
+
+std::optional<Reference> ParseReference(std::string_view text) {
+  if (EqualsIgnoreCase(text, "own-neutral")) return Reference::kOwnNeutral;
+  if (EqualsIgnoreCase(text, "mean-neutral")) return Reference::kMeanNeutral;
   return std::nullopt;
 }
 

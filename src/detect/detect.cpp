@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
@@ -110,6 +111,72 @@ cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces) {
       cv::circle(out, at, static_cast<int>(std::max(1.0, 1.5 * scale)), cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
       if (!small) cv::putText(out, ToString(source.fp), at + cv::Point(3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.3 * scale, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
     }
+  }
+  return out;
+}
+
+std::vector<cv::Rect> PlaceLabels(const std::vector<cv::Rect>& boxes, const std::vector<cv::Size>& sizes, cv::Size image) {
+  std::vector<cv::Rect> placed;
+  const cv::Rect frame(0, 0, image.width, image.height);
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    const cv::Rect& b = boxes[k];
+    const cv::Size z = sizes[k];
+    const auto clamp_x = [&](int x) { return std::max(0, std::min(x, image.width - z.width)); };
+    std::vector<cv::Rect> candidates = {cv::Rect(clamp_x(b.x), b.y - z.height - 2, z.width, z.height),
+                                        cv::Rect(clamp_x(b.x), b.y + b.height + 2, z.width, z.height),
+                                        cv::Rect(clamp_x(b.x), b.y + 2, z.width, z.height)};
+    for (int step = 1; step <= 2 * static_cast<int>(boxes.size()) + 2; ++step) {
+      candidates.emplace_back(clamp_x(b.x), b.y - z.height - 2 - step * (z.height + 2), z.width, z.height);
+      candidates.emplace_back(clamp_x(b.x), b.y + b.height + 2 + step * (z.height + 2), z.width, z.height);
+    }
+    const auto free = [&](const cv::Rect& r, bool inside) {
+      if (inside && (r & frame) != r) return false;
+      for (const cv::Rect& p : placed) {
+        if ((r & p).area() > 0) return false;
+      }
+      return true;
+    };
+    std::optional<cv::Rect> chosen;
+    for (bool inside : {true, false}) {  // inside the image if at all possible
+      for (const cv::Rect& c : candidates) {
+        if (!chosen && free(c, inside)) chosen = c;
+      }
+    }
+    if (!chosen) {  // below everything placed so far
+      int bottom = 0;
+      for (const cv::Rect& p : placed) bottom = std::max(bottom, p.y + p.height + 2);
+      chosen = cv::Rect(clamp_x(b.x), bottom, z.width, z.height);
+    }
+    placed.push_back(*chosen);
+  }
+  return placed;
+}
+
+cv::Mat DrawLabelledFaces(const cv::Mat& bgr, const std::vector<cv::Rect>& boxes, const std::vector<std::string>& labels) {
+  cv::Mat out = bgr.clone();
+  const double scale = std::max(1.0, std::min(out.cols, out.rows) / 600.0);
+  const double font = 0.45 * scale;
+  const int thickness = static_cast<int>(std::lround(scale));
+  std::vector<cv::Size> sizes;
+  std::vector<int> baselines;
+  for (const std::string& label : labels) {
+    int baseline = 0;
+    const cv::Size t = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, font, thickness, &baseline);
+    sizes.emplace_back(t.width + 6, t.height + baseline + 6);
+    baselines.push_back(baseline);
+  }
+  const std::vector<cv::Rect> at = PlaceLabels(boxes, sizes, out.size());
+  for (std::size_t k = 0; k < boxes.size(); ++k) {
+    cv::rectangle(out, boxes[k], cv::Scalar(0, 200, 0), std::max(1, thickness));
+    const cv::Rect& r = at[k];
+    // A leader line from the label to its box when the label is not next to it.
+    const cv::Point label_mid(r.x + r.width / 2, r.y + r.height / 2), box_top(boxes[k].x + boxes[k].width / 2, boxes[k].y);
+    if (std::abs(label_mid.y - box_top.y) > r.height * 2 && std::abs(label_mid.y - (boxes[k].y + boxes[k].height)) > r.height * 2) {
+      cv::line(out, label_mid, box_top, cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+    }
+    cv::rectangle(out, r, cv::Scalar(0, 0, 0), cv::FILLED);
+    cv::putText(out, labels[k], cv::Point(r.x + 3, r.y + r.height - 3 - baselines[k]), cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(255, 255, 255), thickness,
+                cv::LINE_AA);
   }
   return out;
 }

@@ -91,6 +91,7 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
       const auto classifier = MakeClassifier(train, options.classifier, "fold " + std::to_string(f + 1) + " model");
       result.classifier = classifier->Description();
       result.covariance = classifier->covariance();
+      result.with_neutral = result.with_neutral || train.FindCell({Emotion::kNeutral, CellGender::kMixt, Intensity::kNone}) != nullptr;
       std::size_t correct = 0, total = 0;
       ClassifyInto(*classifier, rows, members[static_cast<std::size_t>(f)], rep, f, nullptr, result, correct, total);
       if (total > 0) result.fold_accuracies.push_back(static_cast<double>(correct) / static_cast<double>(total));
@@ -110,6 +111,7 @@ EvalResult EvaluateModel(const Model& model, const std::string& model_name, cons
   const auto nb = MakeClassifier(model, classifier, model_name);
   result.classifier = nb->Description();
   result.covariance = nb->covariance();
+  result.with_neutral = std::find(nb->classes().begin(), nb->classes().end(), Emotion::kNeutral) != nb->classes().end();
   std::vector<std::size_t> all(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) all[i] = i;
   std::size_t correct = 0, total = 0;

@@ -39,6 +39,7 @@ struct EvalResult {
   // The classifier that produced the predictions (Classifier::Description) and its covariance.
   std::string classifier;
   Covariance covariance = Covariance::kDiagonal;
+  bool with_neutral = false;  // the classifier has the neutral class (posterior columns)
 };
 
 struct CvOptions {

@@ -170,7 +170,7 @@ nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const s
   for (const auto& p : result.predictions) {
     const FapRow& row = rows[p.row];
     nlohmann::json posterior;
-    for (const auto& info : Emotions()) posterior[std::string(info.name)] = p.prediction.posterior[static_cast<std::size_t>(info.emotion)];
+    for (Emotion e : PosteriorColumns(result.with_neutral)) posterior[std::string(Name(e))] = p.prediction.posterior[static_cast<std::size_t>(e)];
     predictions.push_back({{"id", row.id}, {"subject", row.subject}, {"repeat", p.repeat + 1}, {"fold", p.fold + 1},
                            {"true", Name(*row.emotion)}, {"predicted", Name(p.prediction.emotion)},
                            {"intensity", Name(p.prediction.intensity)}, {"posterior", posterior}});
@@ -201,9 +201,12 @@ std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::
 std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
                             const std::vector<Comparison>& comparisons) {
   std::string out = "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity";
-  for (const auto& info : Emotions()) out += ",p_" + std::string(info.name);
+  bool with_neutral = false;
+  for (const auto& result : results) with_neutral = with_neutral || result.with_neutral;
+  const std::vector<Emotion> columns = PosteriorColumns(with_neutral);
+  for (Emotion e : columns) out += ",p_" + std::string(Name(e));
   out += ",covariance\n";
-  const std::string empty_prediction(static_cast<std::size_t>(7 + kNumEmotions), ',');
+  const std::string empty_prediction(7 + columns.size(), ',');
   for (std::size_t k = 0; k < reports.size(); ++k) {
     const EvalReport& r = reports[k];
     const std::string covariance(Name(r.covariance));
@@ -214,7 +217,7 @@ std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::v
       const FapRow& row = rows[p.row];
       out += "prediction,,,," + std::to_string(p.repeat + 1) + "," + std::to_string(p.fold + 1) + "," + CsvField(row.id) + "," + CsvField(row.subject) +
              "," + std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity));
-      for (double v : p.prediction.posterior) out += "," + FormatNumber(v);
+      for (Emotion e : columns) out += "," + FormatNumber(p.prediction.posterior[static_cast<std::size_t>(e)]);
       out += "," + covariance + "\n";
     }
   }

@@ -15,7 +15,9 @@ namespace fapbayes {
 namespace fs = std::filesystem;
 
 Sample LoadSample(const SampleRef& ref, const ImageLandmarker& images) {
-  return Sample{ref, ReadOneLandmarkSet(ref.neutral, images), ReadOneLandmarkSet(ref.expressive, images)};
+  Sample s{ref, {}, ReadOneLandmarkSet(ref.expressive, images)};
+  if (!ref.neutral.empty()) s.neutral = ReadOneLandmarkSet(ref.neutral, images);
+  return s;
 }
 
 void DatasetReader::Skip(std::string reason) {
@@ -146,12 +148,13 @@ class ManifestReader : public DatasetReader {
         if (!ref.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(field(emotion_)));
       }
       const auto intensity = ParseIntensity(field(intensity_));
-      if (!intensity) Fail(at, "expected an intensity (mild, strong or empty), found " + Quote(field(intensity_)));
+      if (!intensity) Fail(at, "expected an intensity (mild, strong, none or empty), found " + Quote(field(intensity_)));
       ref.intensity = *intensity;
       const auto gender = ParseGender(field(gender_));
       if (!gender) Fail(at, "expected a gender (female, male or empty), found " + Quote(field(gender_)));
       ref.gender = *gender;
-      ref.neutral = Resolve(field(neutral_), "neutral", at);
+      // An empty neutral: a face without a neutral frame (measured against the mean face).
+      ref.neutral = field(neutral_).empty() ? std::string() : Resolve(field(neutral_), "neutral", at);
       ref.expressive = Resolve(field(expressive_), "expressive", at);
       ref.id = id_ >= 0 && !field(id_).empty() ? field(id_) : fs::path(field(expressive_)).stem().string();
       out = std::move(ref);

@@ -10,7 +10,10 @@
 //  - a manifest CSV whose header names subject, emotion, intensity, gender,
 //    neutral, expressive (any order; an `id` column is optional; other
 //    columns are ignored). Paths are relative to the manifest. An empty
-//    intensity or gender is unknown; an empty emotion is an unlabelled sample.
+//    intensity or gender is unknown; an empty emotion is an unlabelled sample;
+//    an empty neutral is a face without a neutral frame (the measurement then
+//    uses the mean neutral face: measure/fap_source.hpp). Rows with and
+//    without a neutral frame may be mixed.
 // Datasets are read as a stream, one sample at a time, so memory does not
 // grow with their size.
 //
@@ -44,18 +47,19 @@ struct SampleRef {
   std::optional<Emotion> emotion;  // nullopt: unlabelled
   Intensity intensity = Intensity::kUnknown;
   Gender gender = Gender::kUnknown;
-  std::string neutral;     // landmark file (see ReadOneLandmarkSet for "#k")
+  std::string neutral;     // landmark file (see ReadOneLandmarkSet for "#k"); empty: no neutral frame
   std::string expressive;
   std::string origin;      // where the sample was listed: "manifest.csv:12", "ckplus/Landmarks/S005/001"
 };
 
 struct Sample {
   SampleRef ref;
-  LandmarkSet neutral;
+  LandmarkSet neutral;     // no points when the sample has no neutral frame
   LandmarkSet expressive;
+  bool has_neutral() const { return !ref.neutral.empty(); }
 };
 
-// Reads both landmark files of a sample.
+// Reads the landmark files of a sample (the neutral one when it has one).
 Sample LoadSample(const SampleRef& ref, const ImageLandmarker& images = {});
 
 class DatasetReader {

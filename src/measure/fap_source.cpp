@@ -95,8 +95,8 @@ class TableSource : public FapSource {
 
 class DatasetSource : public FapSource {
  public:
-  DatasetSource(std::unique_ptr<DatasetReader> dataset, MeasureOptions measurement)
-      : dataset_(std::move(dataset)), measurement_(std::move(measurement)) {}
+  DatasetSource(std::unique_ptr<DatasetReader> dataset, MeasureOptions measurement, MeanFaceReference mean_face)
+      : dataset_(std::move(dataset)), measurement_(std::move(measurement)), mean_face_(std::move(mean_face)) {}
   const std::vector<int>& faps() const override { return measurement_.faps; }
   std::string measurement() const override { return measurement_.name; }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
@@ -107,7 +107,8 @@ class DatasetSource : public FapSource {
       row.emotion = s.ref.emotion;
       row.intensity = s.ref.intensity;
       row.gender = s.ref.gender;
-      row.values = MeasureFaps(s.neutral, s.expressive, measurement_, s.ref.id).values;
+      row.reference = s.has_neutral() ? Reference::kOwnNeutral : Reference::kMeanNeutral;
+      row.values = MeasureFaps(s.has_neutral() ? s.neutral : mean_face_.landmarks(), s.expressive, measurement_, s.ref.id).values;
       fn(row);
     });
   }
@@ -115,6 +116,7 @@ class DatasetSource : public FapSource {
  private:
   std::unique_ptr<DatasetReader> dataset_;
   MeasureOptions measurement_;
+  MeanFaceReference mean_face_;
 };
 
 }  // namespace
@@ -127,15 +129,17 @@ BatchSummary FapSource::ForEach(const BatchOptions& options, const std::function
   });
 }
 
-std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images) {
+std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images,
+                                           MeanFaceReference mean_face) {
   if (!IsDirectory(path) && LooksLikeFapTable(path)) return std::make_unique<TableSource>(path);
   auto dataset = DatasetReader::Open(path);
   dataset->SetImageLandmarker(std::move(images));
-  return FromDataset(std::move(dataset), measurement);
+  return FromDataset(std::move(dataset), measurement, std::move(mean_face));
 }
 
-std::unique_ptr<FapSource> FapSource::FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement) {
-  return std::make_unique<DatasetSource>(std::move(dataset), measurement);
+std::unique_ptr<FapSource> FapSource::FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement,
+                                                  MeanFaceReference mean_face) {
+  return std::make_unique<DatasetSource>(std::move(dataset), measurement, std::move(mean_face));
 }
 
 ColumnSelection::ColumnSelection(const std::vector<int>& have, const std::vector<int>& wanted, const std::string& where) {

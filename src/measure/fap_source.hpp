@@ -2,6 +2,11 @@
 // or a dataset of landmark pairs (CK+ root, manifest, one pair) measured on
 // the fly. Either way rows stream one at a time.
 //
+// A sample with a neutral frame is measured against it (reference
+// own-neutral); a sample without one against the mean neutral face
+// (mean-neutral; measure/neutral_face.hpp), with the same measurement
+// otherwise. Each row says which (FapRow::reference).
+//
 // Thread safety: a FapSource is used by one thread at a time. ForEach calls
 // fn on the calling thread, row by row in the source's order; meanwhile a
 // FAP table's next lines are parsed, and a dataset's next files are read,
@@ -16,6 +21,7 @@
 #include "landmarks/dataset.hpp"
 #include "measure/fap_table.hpp"
 #include "measure/measure.hpp"
+#include "measure/neutral_face.hpp"
 
 namespace fapbayes {
 
@@ -23,8 +29,11 @@ class FapSource {
  public:
   // A FAP table when the file starts like one, else a dataset.
   // `images` gives the landmarks of samples that name photographs.
-  static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images = {});
-  static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement);
+  // `mean_face`: what samples without a neutral frame are measured against.
+  static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images = {},
+                                         MeanFaceReference mean_face = MeanFaceReference());
+  static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement,
+                                                MeanFaceReference mean_face = MeanFaceReference());
 
   virtual ~FapSource() = default;
   virtual const std::vector<int>& faps() const = 0;

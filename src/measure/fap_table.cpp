@@ -22,6 +22,7 @@ FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFo
     : out_(out), faps_(std::move(faps)), format_(format) {
   if (format_ != TableFormat::kCsv) return;
   for (const auto& c : kIdentityColumns) out_ << c << ',';
+  out_ << "reference,";
   for (std::size_t k = 0; k < faps_.size(); ++k) out_ << FapColumnName(faps_[k]) << (k + 1 < faps_.size() ? "," : "\n");
 }
 
@@ -29,7 +30,7 @@ void FapTableWriter::Write(const FapRow& row) {
   const std::string emotion = row.emotion ? std::string(Name(*row.emotion)) : "";
   if (format_ == TableFormat::kCsv) {
     out_ << CsvField(row.id) << ',' << CsvField(row.subject) << ',' << emotion << ',' << Name(row.intensity) << ','
-         << Name(row.gender);
+         << Name(row.gender) << ',' << Name(row.reference);
     for (Eigen::Index k = 0; k < row.values.size(); ++k) {
       out_ << ',';
       if (!std::isnan(row.values[k])) out_ << FormatNumber(row.values[k]);
@@ -43,7 +44,7 @@ void FapTableWriter::Write(const FapRow& row) {
   } else {
     out_ << "null";
   }
-  out_ << ",\"intensity\":\"" << Name(row.intensity) << "\",\"gender\":\"" << Name(row.gender) << '"';
+  out_ << ",\"intensity\":\"" << Name(row.intensity) << "\",\"gender\":\"" << Name(row.gender) << "\",\"reference\":\"" << Name(row.reference) << '"';
   for (std::size_t k = 0; k < faps_.size(); ++k) {
     const double v = row.values[static_cast<Eigen::Index>(k)];
     out_ << ",\"" << FapColumnName(faps_[k]) << "\":" << (std::isnan(v) ? std::string("null") : FormatNumber(v));
@@ -63,7 +64,8 @@ FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(pat
                            Quote(c < names.size() ? names[c] : std::string("end of line")) + " as column " + std::to_string(c + 1));
     }
   }
-  for (std::size_t c = kIdentityColumns.size(); c < names.size(); ++c) {
+  first_fap_ = kIdentityColumns.size() + (names.size() > kIdentityColumns.size() && names[kIdentityColumns.size()] == "reference");
+  for (std::size_t c = first_fap_; c < names.size(); ++c) {
     const auto fap = ParseFapColumnName(names[c]);
     if (!fap) Fail({path_, 1}, "expected a FAP column such as f31_raise_l_i_eyebrow, found " + Quote(names[c]));
     for (int seen : faps_) {
@@ -72,7 +74,7 @@ FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(pat
     faps_.push_back(*fap);
     value_names_.push_back("a value of " + FapColumnName(*fap));
   }
-  if (faps_.empty()) Fail({path_, 1}, "expected at least one FAP column after gender, found none");
+  if (faps_.empty()) Fail({path_, 1}, "expected at least one FAP column after gender and reference, found none");
 }
 
 bool FapTableReader::NextLine(std::string_view& line, std::size_t& line_number) {
@@ -94,7 +96,7 @@ bool FapTableReader::Next(FapRow& row) {
 
 void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, FapRow& row) const {
   const Location at{path_, line_number};
-  const std::size_t expected = kIdentityColumns.size() + faps_.size();
+  const std::size_t expected = first_fap_ + faps_.size();
   // Fields as views into the line; a line with quotes takes the general CSV splitter.
   std::vector<std::string> quoted;
   std::vector<std::string_view> f;
@@ -122,14 +124,20 @@ void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, F
     if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(f[2]));
   }
   const auto intensity = ParseIntensity(f[3]);
-  if (!intensity) Fail(at, "expected an intensity (mild, strong, unknown), found " + Quote(f[3]));
+  if (!intensity) Fail(at, "expected an intensity (mild, strong, none, unknown), found " + Quote(f[3]));
   row.intensity = *intensity;
   const auto gender = ParseGender(f[4]);
   if (!gender) Fail(at, "expected a gender (female, male, unknown), found " + Quote(f[4]));
   row.gender = *gender;
+  row.reference = Reference::kOwnNeutral;
+  if (first_fap_ > kIdentityColumns.size()) {
+    const auto reference = ParseReference(f[kIdentityColumns.size()]);
+    if (!reference) Fail(at, "expected a reference (own-neutral, mean-neutral), found " + Quote(f[kIdentityColumns.size()]));
+    row.reference = *reference;
+  }
   row.values.resize(static_cast<Eigen::Index>(faps_.size()));
   for (std::size_t k = 0; k < faps_.size(); ++k) {
-    const std::string_view cell = f[kIdentityColumns.size() + k];
+    const std::string_view cell = f[first_fap_ + k];
     row.values[static_cast<Eigen::Index>(k)] = cell.empty() ? std::nan("") : ParseDouble(cell, at, value_names_[k]);
   }
 }
@@ -139,7 +147,7 @@ bool LooksLikeFapTable(const std::string& path) {
   std::string first(256, '\0');
   in.read(first.data(), static_cast<std::streamsize>(first.size()));
   first.resize(static_cast<std::size_t>(in.gcount()));
-  return StartsWith(first, "id,subject,emotion,intensity,gender,f");
+  return StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f");
 }
 
 }  // namespace fapbayes

@@ -1,7 +1,10 @@
 // FAP tables: one row per sample (id, subject, emotion, intensity, gender,
-// then one column per FAP named f<number>_<name>), as `extract` writes them
-// and `train`, `classify` and `evaluate` read them. Values are FAPU counts;
-// an empty cell (CSV) or null (JSON Lines) is a FAP that was not available.
+// reference, then one column per FAP named f<number>_<name>), as `extract`
+// writes them and `train`, `classify` and `evaluate` read them. Values are
+// FAPU counts; an empty cell (CSV) or null (JSON Lines) is a FAP that was
+// not available. `reference` (own-neutral or mean-neutral: what the FAPs
+// were measured against) may be absent in tables written before there were
+// two references: their rows are own-neutral.
 #pragma once
 
 #include <fstream>
@@ -24,6 +27,7 @@ struct FapRow {
   std::optional<Emotion> emotion;
   Intensity intensity = Intensity::kUnknown;
   Gender gender = Gender::kUnknown;
+  Reference reference = Reference::kOwnNeutral;
   Eigen::VectorXd values;  // NaN = unavailable
 };
 
@@ -42,7 +46,8 @@ class FapTableWriter {
 };
 
 // Streams a FAP CSV. The header must start with id, subject, emotion,
-// intensity, gender; the other columns must all be FAP columns.
+// intensity, gender (and may have reference next); the other columns must
+// all be FAP columns.
 class FapTableReader {
  public:
   explicit FapTableReader(const std::string& path);
@@ -65,6 +70,7 @@ class FapTableReader {
   std::unique_ptr<LineReader> lines_;
   std::vector<int> faps_;
   std::vector<std::string> value_names_;  // "a value of f3_open_jaw", ... for messages
+  std::size_t first_fap_ = 5;              // column of the first FAP (6 with a reference column)
 };
 
 // True when the file starts like a FAP table (its first line names the

@@ -14,7 +14,7 @@ PooledCovariance PoolCovariance(const Model& model, Intensity i, VarianceEstimat
   for (const auto& [key, cell] : model.cells()) {
     const Eigen::MatrixXd* S = model.FindScatter(key);
     const double n = model.CellCount(key);
-    if (!S || key.intensity != i || key.gender != CellGender::kMixt || n < 2) continue;
+    if (!S || !PooledAt(key, i) || n < 2) continue;
     p.covariance += *S;
     p.samples += n;
     p.dof += n - 1;

@@ -16,7 +16,10 @@ namespace fapbayes {
 
 enum class VarianceEstimate { kSample, kMaximumLikelihood };
 
-// The pooled within-cell covariance of one intensity, before floor and shrinkage.
+// The pooled within-cell covariance of one intensity, before floor and
+// shrinkage: the mixt cells of that intensity and of intensity none (the
+// neutral class, scored at every intensity), so that one covariance serves
+// all the classes compared.
 struct PooledCovariance {
   Eigen::MatrixXd covariance;  // F x F, FAPU^2
   double samples = 0;          // sum of the cells' n

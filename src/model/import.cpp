@@ -24,7 +24,11 @@ Labels ParseLabels(const std::string& e, const std::string& g, const std::string
   const auto gender = ParseCellGender(g);
   if (!gender) Fail(at, "expected a gender (female, male, mixt), found " + Quote(g));
   const auto intensity = ParseIntensity(i);
-  if (!intensity || *intensity == Intensity::kUnknown) Fail(at, "expected an intensity (mild, strong), found " + Quote(i));
+  if (*emotion == Emotion::kNeutral) {
+    if (intensity != Intensity::kNone) Fail(at, "expected the intensity none for the neutral class, found " + Quote(i));
+  } else if (!intensity || *intensity == Intensity::kUnknown || *intensity == Intensity::kNone) {
+    Fail(at, "expected an intensity (mild, strong), found " + Quote(i));
+  }
   return {*emotion, *gender, *intensity};
 }
 
@@ -100,6 +104,7 @@ Model ImportCkplus2(const std::string& folder, const std::string& reference, con
   const std::string cells_path = folder + "/cells.csv", scatter_path = folder + "/scatter.csv";
   Model model(Table1Faps());
   model.provenance = provenance;
+  model.provenance.reference = *ParseReference(reference);
   {
     const std::string text = ReadTextFile(cells_path);
     const auto lines = SplitLines(text);
@@ -113,7 +118,6 @@ Model ImportCkplus2(const std::string& folder, const std::string& reference, con
       const auto f = SplitCsvLine(lines[r], at);
       if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
       if (f[0] != reference) continue;
-      if (f[1] == "neutral") Fail(at, "the neutral class (intensity none) is not supported by this fapbayes; import the own-neutral reference");
       const Labels labels = ParseLabels(f[1], f[3], f[2], at);
       const long long number = ParseInteger(f[4], at, "a FAP number");
       const int column = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;

@@ -18,6 +18,8 @@
 // taken from the scatter diagonal and its sd from that m2 (the scatter has
 // 10 significant digits, cells.csv's sd only 4 decimals); a diagonal that
 // disagrees with cells.csv's sd by more than 1e-4 relative is an error.
+// The model records the reference; mean-neutral has the neutral class
+// (intensity none) besides the six emotions' mild and strong cells.
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 #include "model/model.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -74,9 +75,10 @@ bool Model::HasIntensity(Intensity i) const {
 
 Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b) {
   if (a.faps() != b.faps()) throw InputError(where_b, "cannot merge: its FAP columns differ from those of " + where_a);
-  if (a.provenance.measurement != b.provenance.measurement) {
-    throw InputError(where_b, "cannot merge: measured with \"" + b.provenance.measurement + "\", " + where_a + " with \"" +
-                                  a.provenance.measurement + "\"");
+  try {
+    CheckSameMeasurement(a.provenance.measurement, a.provenance.reference, where_a, b.provenance.measurement, b.provenance.reference, where_b);
+  } catch (const InputError& e) {
+    throw InputError(e.where(), "cannot merge: " + e.message());
   }
   Model out = a;
   // Scatter first, from the statistics before they are merged.
@@ -116,6 +118,25 @@ Model MergeModels(const Model& a, const Model& b, const std::string& where_a, co
   out.provenance.source = a.provenance.source + " + " + b.provenance.source;
   out.provenance.notes = "merged from " + where_a + " and " + where_b;
   return out;
+}
+
+Model WithoutEmotion(const Model& model, Emotion e) {
+  Model out = model;
+  for (auto it = out.cells_.begin(); it != out.cells_.end();) it = it->first.emotion == e ? out.cells_.erase(it) : std::next(it);
+  for (auto it = out.scatters_.begin(); it != out.scatters_.end();) it = it->first.emotion == e ? out.scatters_.erase(it) : std::next(it);
+  for (auto it = out.counts_.begin(); it != out.counts_.end();) it = it->first.first == e ? out.counts_.erase(it) : std::next(it);
+  return out;
+}
+
+void CheckSameMeasurement(const std::string& measurement_a, Reference reference_a, const std::string& where_a,
+                          const std::string& measurement_b, Reference reference_b, const std::string& where_b) {
+  if (!measurement_a.empty() && !measurement_b.empty() && measurement_a != measurement_b) {
+    throw InputError(where_b, "measured with \"" + measurement_b + "\", " + where_a + " with \"" + measurement_a + "\"");
+  }
+  if (reference_a != reference_b) {
+    throw InputError(where_b, "measured against the " + std::string(Name(reference_b)) + " reference, " + where_a + " against the " +
+                                  std::string(Name(reference_a)) + " one");
+  }
 }
 
 }  // namespace fapbayes

@@ -2,12 +2,14 @@
 // emotion e, FAP f, gender g (female, male, mixt) and intensity i (mild,
 // strong), a mean m and a standard deviation sd, in FAPU.
 //
-// A cell is one (emotion, gender, intensity); it holds FapStats for the FAPs
+// A cell is one (emotion, gender, intensity); the neutral class's cells have
+// intensity none and serve every intensity. It holds FapStats for the FAPs
 // it has (a missing FAP is an absent cell of the paper's Table 2, "*").
 // Cells trained from data keep counts, so models trained on disjoint data
 // merge exactly. A model also records its FAP list (column order), the
 // number of training samples per emotion and intensity (for trained priors),
-// and its provenance (source, date, counts, measurement).
+// and its provenance (source, date, counts, measurement, and the reference
+// its FAPs were measured against: own-neutral or mean-neutral).
 //
 // A cell may also hold its scatter matrix (FAPU^2): the sum over its samples
 // of (x - mean)(x - mean)^T, F x F in the model's FAP order, for the
@@ -34,7 +36,7 @@ namespace fapbayes {
 struct CellKey {
   Emotion emotion;
   CellGender gender;
-  Intensity intensity;  // mild or strong
+  Intensity intensity;  // mild or strong; none for the neutral class (and only for it)
   friend bool operator<(const CellKey& a, const CellKey& b) {
     if (a.emotion != b.emotion) return a.emotion < b.emotion;
     if (a.gender != b.gender) return a.gender < b.gender;
@@ -45,12 +47,18 @@ struct CellKey {
   }
 };
 std::string ToString(const CellKey& key);  // "joy/mixt/strong"
+// True when a cell of intensity `cell` serves intensity i: the same, or none (the neutral class).
+inline bool ServesIntensity(Intensity cell, Intensity i) { return cell == i || cell == Intensity::kNone; }
+// The cells whose scatter matrices pool into the covariance of intensity i:
+// the mixt cells of that intensity and of intensity none.
+inline bool PooledAt(const CellKey& key, Intensity i) { return key.gender == CellGender::kMixt && ServesIntensity(key.intensity, i); }
 
 struct Provenance {
   std::string source;       // what the statistics were made from
   std::string created;      // ISO date
   std::string measurement;  // name of the FAP measurement (MeasureOptions::name)
   std::string notes;
+  Reference reference = Reference::kOwnNeutral;  // what the FAPs were measured against
 };
 
 class Model {
@@ -87,7 +95,8 @@ class Model {
   void SetCount(Emotion e, Intensity i, double n) { counts_[{e, i}] = n; }
   bool has_counts() const { return !counts_.empty(); }
 
-  // The emotions, genders and intensities that have at least one cell.
+  // The emotions, genders and intensities that have at least one cell
+  // (HasIntensity(kMild) is false for a model of neutral cells only).
   std::vector<Emotion> Emotions() const;
   bool HasGender(CellGender g) const;
   bool HasIntensity(Intensity i) const;
@@ -95,6 +104,7 @@ class Model {
   Provenance provenance;
 
  private:
+  friend Model WithoutEmotion(const Model& model, Emotion e);
   friend Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b);
   std::vector<int> faps_;
   std::map<CellKey, Cell> cells_;
@@ -105,8 +115,18 @@ class Model {
 // Merges two models trained on disjoint data: statistics and scatter
 // matrices cell by cell (exactly), counts added. A cell present in both
 // keeps a scatter matrix only when both have one. Throws InputError (naming `where_a`/`where_b`)
-// when their FAP lists or measurements differ, or when a cell to merge has
+// when their FAP lists, measurements or references differ (CheckSameMeasurement), or when a cell to merge has
 // no counts (imported statistics).
 Model MergeModels(const Model& a, const Model& b, const std::string& where_a, const std::string& where_b);
+
+// The model without the cells and counts of one emotion (e.g. neutral, to
+// compare with six-class results).
+Model WithoutEmotion(const Model& model, Emotion e);
+
+// The one check that statistics and samples agree on how FAPs were
+// measured: InputError naming `where_b` and both sides when the measurement
+// names (an empty name is unknown and agrees with any) or the references differ.
+void CheckSameMeasurement(const std::string& measurement_a, Reference reference_a, const std::string& where_a,
+                          const std::string& measurement_b, Reference reference_b, const std::string& where_b);
 
 }  // namespace fapbayes

@@ -20,6 +20,8 @@ namespace fapbayes {
 using nlohmann::json;
 
 std::string DefaultModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus.json").string(); }
+std::string DefaultMeanNeutralModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus-mean-neutral.json").string(); }
+std::string DefaultModelPath(Reference reference) { return reference == Reference::kMeanNeutral ? DefaultMeanNeutralModelPath() : DefaultModelPath(); }
 
 std::string FormatModel(const Model& model) {
   std::string out = "{\n";
@@ -27,7 +29,8 @@ std::string FormatModel(const Model& model) {
   const json provenance = {{"source", model.provenance.source},
                            {"created", model.provenance.created},
                            {"measurement", model.provenance.measurement},
-                           {"notes", model.provenance.notes}};
+                           {"notes", model.provenance.notes},
+                           {"reference", Name(model.provenance.reference)}};
   out += "  \"provenance\": " + provenance.dump(-1, ' ', false, json::error_handler_t::replace) + ",\n";
   json faps = json::array();
   for (int f : model.faps()) faps.push_back(FapColumnName(f));
@@ -152,7 +155,7 @@ void CheckScatters(const Checker& check, const Model& model) {
     std::string names;
     for (const auto& [key, cell] : model.cells()) {
       const Eigen::MatrixXd* S = model.FindScatter(key);
-      if (!S || key.intensity != i || key.gender != CellGender::kMixt) continue;
+      if (!S || !PooledAt(key, i)) continue;
       pooled += *S;
       names += (names.empty() ? "" : ", ") + ToString(key);
       const auto count = model.counts().find({key.emotion, key.intensity});
@@ -210,6 +213,12 @@ Model ParseModel(const std::string& text, const std::string& where) {
   Model model(faps);
   model.provenance = {check.String(prov, "provenance", "source"), check.String(prov, "provenance", "created"),
                       check.String(prov, "provenance", "measurement"), check.String(prov, "provenance", "notes")};
+  if (prov.contains("reference")) {  // absent in files written before there were two: own-neutral
+    const std::string name = check.String(prov, "provenance", "reference");
+    const auto reference = ParseReference(name);
+    if (!reference) check.Fail("provenance.reference", "expected own-neutral or mean-neutral, found " + Quote(name));
+    model.provenance.reference = *reference;
+  }
 
   const auto emotion_of = [&](const json& obj, const std::string& field) {
     const std::string name = check.String(obj, field, "emotion");
@@ -217,10 +226,15 @@ Model ParseModel(const std::string& text, const std::string& where) {
     if (!e || ToLower(name) != Name(*e)) check.Fail(field + ".emotion", "expected one of " + EmotionNameList() + ", found " + Quote(name));
     return *e;
   };
-  const auto intensity_of = [&](const json& obj, const std::string& field) {
+  // The neutral class has intensity none, and only it.
+  const auto intensity_of = [&](const json& obj, const std::string& field, Emotion e) {
     const std::string name = check.String(obj, field, "intensity");
     const auto i = ParseIntensity(name);
-    if (!i || *i == Intensity::kUnknown || name.empty()) check.Fail(field + ".intensity", "expected mild or strong, found " + Quote(name));
+    if (e == Emotion::kNeutral) {
+      if (i != Intensity::kNone) check.Fail(field + ".intensity", "expected none (the neutral class has no intensity), found " + Quote(name));
+    } else if (!i || *i == Intensity::kUnknown || *i == Intensity::kNone || name.empty()) {
+      check.Fail(field + ".intensity", "expected mild or strong, found " + Quote(name));
+    }
     return *i;
   };
 
@@ -229,7 +243,8 @@ Model ParseModel(const std::string& text, const std::string& where) {
     const std::string field = "counts[" + std::to_string(k) + "]";
     const double n = check.Number(counts[k], field, "n");
     if (n < 0 || n != std::floor(n)) check.Fail(field + ".n", "expected a whole number >= 0, found " + counts[k]["n"].dump());
-    model.SetCount(emotion_of(counts[k], field), intensity_of(counts[k], field), n);
+    const Emotion e = emotion_of(counts[k], field);
+    model.SetCount(e, intensity_of(counts[k], field, e), n);
   }
 
   const json& cells = check.Member(doc, "", "cells", json::value_t::array, "an array of cells");
@@ -238,7 +253,8 @@ Model ParseModel(const std::string& text, const std::string& where) {
     const std::string gender_name = check.String(cells[k], field, "gender");
     const auto gender = ParseCellGender(gender_name);
     if (!gender) check.Fail(field + ".gender", "expected female, male or mixt, found " + Quote(gender_name));
-    const CellKey key{emotion_of(cells[k], field), *gender, intensity_of(cells[k], field)};
+    const Emotion e = emotion_of(cells[k], field);
+    const CellKey key{e, *gender, intensity_of(cells[k], field, e)};
     if (model.FindCell(key)) check.Fail(field, "cell " + ToString(key) + " given twice");
     model.MutableCell(key);
     const json& stats = check.Member(cells[k], field, "stats", json::value_t::object, "an object of FAP statistics");

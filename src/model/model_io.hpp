@@ -42,5 +42,10 @@ void WriteModel(const Model& model, const std::string& path);  // atomically
 
 // models/ckplus.json in the source tree (the default model).
 std::string DefaultModelPath();
+// models/ckplus-mean-neutral.json: the default model of samples without a
+// neutral frame (reference mean-neutral, with the neutral class).
+std::string DefaultMeanNeutralModelPath();
+// The default model of a reference.
+std::string DefaultModelPath(Reference reference);
 
 }  // namespace fapbayes

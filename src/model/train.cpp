@@ -47,7 +47,8 @@ void Trainer::Scatter::Flush() {
 }
 
 bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values) {
-  if (!emotion || intensity == Intensity::kUnknown) return false;
+  if (emotion == Emotion::kNeutral) intensity = Intensity::kNone;  // the neutral class has no intensity
+  if (!emotion || (intensity != Intensity::kMild && intensity != Intensity::kStrong && intensity != Intensity::kNone)) return false;
   if (values.size() != static_cast<Eigen::Index>(faps_.size())) {
     throw std::invalid_argument("Trainer::Add: expected " + std::to_string(faps_.size()) + " FAP values, got " + std::to_string(values.size()));
   }

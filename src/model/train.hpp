@@ -3,6 +3,8 @@
 // Each labelled sample adds its FAP values to the cell of its emotion,
 // gender and intensity, and to the mixt cell of its emotion and intensity
 // (every sample whatever its gender; unknown gender counts only in mixt).
+// Neutral samples go to the neutral class's cells, of intensity none,
+// whatever intensity they are labelled with.
 // Unavailable FAPs (NaN) are left out of that FAP's statistics. Samples
 // without an emotion or an intensity cannot be placed in a cell and are
 // counted as unusable. Cells keep every count, even n = 1, so that models
@@ -35,7 +37,8 @@ class Trainer {
   // covariance, trained faster).
   explicit Trainer(std::vector<int> faps, bool with_scatter = true) : faps_(std::move(faps)), with_scatter_(with_scatter) {}
   // values: one per FAP column (NaN = unavailable). Returns false (and adds
-  // nothing) when the sample has no emotion or no intensity.
+  // nothing) when the sample has no emotion, or is one of the six
+  // emotions without a mild or strong intensity.
   bool Add(std::optional<Emotion> emotion, Gender gender, Intensity intensity, const Eigen::VectorXd& values);
   std::size_t added() const { return added_; }
   // Samples added with at least one unavailable FAP.

@@ -62,6 +62,12 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
   if (options.gender && *options.gender != Gender::kUnknown && !model.HasGender(ToCellGender(*options.gender))) {
     throw InputError(model_name, "the model has no " + std::string(Name(*options.gender)) + " cells to sample from");
   }
+  const bool single = options.reference == Reference::kMeanNeutral;
+  if (single != (model.provenance.reference == Reference::kMeanNeutral)) {
+    throw InputError(model_name, "the model's statistics were measured against the " + std::string(Name(model.provenance.reference)) +
+                                     " reference; samples of the " + std::string(Name(options.reference)) + " reference cannot be drawn from it");
+  }
+  const LandmarkSet mean_face = MeanFaceLandmarks(face, "the mean neutral face");
   const bool alternate = !options.gender && model.HasGender(CellGender::kFemale) && model.HasGender(CellGender::kMale);
   const int width = std::max(3, static_cast<int>(std::to_string(options.subjects).size()));
   std::vector<LandmarkSet> neutrals;
@@ -83,7 +89,8 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
       SynthSample sample;
       sample.subject = "synth" + Padded(s + 1, width);
       sample.emotion = e;
-      sample.intensity = intensities[static_cast<std::size_t>(k / options.subjects) % intensities.size()];
+      sample.intensity = e == Emotion::kNeutral ? Intensity::kNone : intensities[static_cast<std::size_t>(k / options.subjects) % intensities.size()];
+      sample.reference = options.reference;
       sample.gender = genders[static_cast<std::size_t>(s)];
       sample.id = sample.subject + "_" + std::string(Name(e)) + "_" + Padded(k + 1, 4);
       Random rng(Mix(~options.seed ^ Mix(index)));
@@ -93,6 +100,13 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
       }
       const FapDistribution& d = it->second;
       sample.faps = SampleFaps(d, rng, options.within_range);
+      if (single) {
+        sample.expressive = FaceAgainstMeanFace(neutrals[static_cast<std::size_t>(s)], mean_face, model.faps(), sample.faps);
+        if (options.pose) sample.expressive = RandomPose(sample.expressive, rng);
+        sample.expressive = AddNoise(sample.expressive, options.noise, rng);
+        fn(sample);
+        continue;
+      }
       sample.neutral = neutrals[static_cast<std::size_t>(s)];
       sample.expressive = ApplyFaps(sample.neutral, model.faps(), sample.faps);
       if (options.pose) {
@@ -149,16 +163,17 @@ std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, c
   GenerateSamples(model, face, options, model_name, [&](const SynthSample& s) {
     ++count;
     if (table) {
-      table->Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.faps});
+      table->Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, s.faps});
       return;
     }
     const fs::path dir = fs::path("landmarks") / s.subject;
     fs::create_directories(temp / dir);
     const fs::path n = dir / (s.id + "_neutral" + ext), e = dir / (s.id + "_expressive" + ext);
-    write_file(temp / n, format(s.neutral));
+    const bool has_neutral = s.reference == Reference::kOwnNeutral;
+    if (has_neutral) write_file(temp / n, format(s.neutral));
     write_file(temp / e, format(s.expressive));
-    list << s.subject << ',' << Name(s.emotion) << ',' << Name(s.intensity) << ',' << Name(s.gender) << ',' << CsvField(n.generic_string())
-         << ',' << CsvField(e.generic_string()) << ',' << s.id << '\n';
+    list << s.subject << ',' << Name(s.emotion) << ',' << Name(s.intensity) << ',' << Name(s.gender) << ','
+         << (has_neutral ? CsvField(n.generic_string()) : std::string()) << ',' << CsvField(e.generic_string()) << ',' << s.id << '\n';
   });
   list.close();
   if (!list) throw InputError(out_dir, "write error (disk full?); nothing was written");
@@ -166,6 +181,7 @@ std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, c
   info += "model: " + model_name + " (source: " + model.provenance.source + ")\n";
   info += "samples: " + std::to_string(count) + ", per class: " + std::to_string(options.per_class) + ", subjects: " +
           std::to_string(options.subjects) + "\n";
+  info += "reference: " + std::string(Name(options.reference)) + "\n";
   info += "seed: " + std::to_string(options.seed) + ", noise: " + FormatNumber(options.noise) + " px, pose: " + (options.pose ? "yes" : "no") +
           ", within range: " + (options.within_range ? "yes" : "no") + ", face size: " + FormatNumber(options.face_size) + " px\n";
   write_file(temp / "synth-info.txt", info);

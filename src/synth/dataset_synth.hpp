@@ -11,6 +11,12 @@
 // male when the model has gender cells, else unknown. Intensity: the given
 // one, else the intensities the model has, in turn.
 //
+// Reference mean-neutral (for a mean-neutral model, with its neutral
+// class): each sample is a single frame, no neutral frame, made by
+// FaceAgainstMeanFace from its subject's face, so that measuring it against
+// the mean face gives back the drawn FAPs; the manifest's neutral column is
+// empty. The neutral class has intensity none.
+//
 // Every sample has its own random stream derived from (seed, sample index),
 // so the same seed gives the same dataset on any machine.
 #pragma once
@@ -21,7 +27,7 @@
 
 #include "landmarks/landmark_set.hpp"
 #include "model/model.hpp"
-#include "synth/neutral_face.hpp"
+#include "measure/neutral_face.hpp"
 
 namespace fapbayes {
 
@@ -39,6 +45,7 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   double face_size = 200.0;  // pixels
   SynthFormat format = SynthFormat::kPts;
+  Reference reference = Reference::kOwnNeutral;
 };
 
 struct SynthSample {
@@ -47,7 +54,8 @@ struct SynthSample {
   Intensity intensity;
   Gender gender;
   Eigen::VectorXd faps;  // the drawn values, one per model FAP column
-  LandmarkSet neutral, expressive;
+  LandmarkSet neutral, expressive;  // neutral: no points for the mean-neutral reference
+  Reference reference = Reference::kOwnNeutral;
 };
 
 // Calls fn for every sample, in a fixed order. Throws InputError naming

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "mpeg4/ibug68.hpp"
 
 namespace fapbayes {
@@ -63,7 +65,11 @@ LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& option
 }
 
 LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, const Eigen::VectorXd& values) {
-  const FeaturePoints n = ToFeaturePoints(neutral);
+  return ApplyFapsInFrame(neutral, neutral, faps, values);
+}
+
+LandmarkSet ApplyFapsInFrame(const LandmarkSet& face, const LandmarkSet& frame, const std::vector<int>& faps, const Eigen::VectorXd& values) {
+  const FeaturePoints n = ToFeaturePoints(frame);
   const Eigen::Vector2d v = n.At({3, 5}) - n.At({3, 6});
   // Head frame -> image: the inverse of the measurement's de-roll.
   const Eigen::Matrix2d to_image = Rotation(std::atan2(v.y(), v.x()));
@@ -72,12 +78,12 @@ LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, 
   for (int s = 0; s < FeaturePoints::kSlots; ++s) {
     if (level.HasSlot(s)) level.AtSlot(s) = c + to_image.transpose() * (level.AtSlot(s) - c);
   }
-  Eigen::Matrix2Xd p = neutral.points;
   const auto radius = [&] {
-    const Eigen::Vector2d m = p.rowwise().mean();
-    return std::sqrt((p.colwise() - m).squaredNorm() / static_cast<double>(p.cols()));
+    const Eigen::Vector2d m = frame.points.rowwise().mean();
+    return std::sqrt((frame.points.colwise() - m).squaredNorm() / static_cast<double>(frame.points.cols()));
   }();
-  const Fapu fapu = FapuFromNeutral(level, radius, neutral.source);
+  const Fapu fapu = FapuFromNeutral(level, radius, frame.source);
+  Eigen::Matrix2Xd p = face.points;
   for (std::size_t k = 0; k < faps.size(); ++k) {
     if (faps[k] < 1 || faps[k] > kNumFaps) continue;
     const FapInfo& fap = Fap(faps[k]);
@@ -89,9 +95,35 @@ LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, 
     const Eigen::Vector2d d = to_image * head;
     for (int i : source->points) p.col(i) += d;
   }
-  LandmarkSet out = neutral;
+  LandmarkSet out = face;
   out.points = p;
   return out;
+}
+
+LandmarkSet FaceAgainstMeanFace(const LandmarkSet& identity, const LandmarkSet& mean_face, const std::vector<int>& faps, const Eigen::VectorXd& values,
+                                const MeasureOptions& measurement) {
+  // The similarity T that the measurement fits from the identity's stable
+  // points onto the mean face's; the mean face seen in the identity's
+  // coordinates is T^-1 (mean face). The FAPs the identity itself has
+  // against the mean face are taken off, so that the result measures `values`.
+  const auto& stable = IbugStablePoints();
+  Eigen::Matrix2Xd from(2, static_cast<Eigen::Index>(stable.size())), to(2, static_cast<Eigen::Index>(stable.size()));
+  for (std::size_t k = 0; k < stable.size(); ++k) {
+    from.col(static_cast<Eigen::Index>(k)) = identity.points.col(stable[k]);
+    to.col(static_cast<Eigen::Index>(k)) = mean_face.points.col(stable[k]);
+  }
+  const Similarity t = FitSimilarity(from, to);
+  const Eigen::Matrix2d inverse = t.linear.inverse();
+  LandmarkSet frame = mean_face;
+  frame.points = inverse * (mean_face.points.colwise() - t.translation);
+  MeasureOptions options = measurement;
+  options.faps = faps;
+  const Eigen::VectorXd own = MeasureFaps(mean_face, identity, options, identity.source).values;
+  Eigen::VectorXd delta = values - own;
+  for (Eigen::Index k = 0; k < delta.size(); ++k) {
+    if (std::isnan(delta[k])) delta[k] = 0;
+  }
+  return ApplyFapsInFrame(identity, frame, faps, delta);
 }
 
 LandmarkSet RandomPose(const LandmarkSet& set, Random& rng, double max_degrees, double max_scale, double max_shift) {

@@ -16,7 +16,7 @@
 
 #include "landmarks/landmark_set.hpp"
 #include "measure/measure.hpp"
-#include "synth/neutral_face.hpp"
+#include "measure/neutral_face.hpp"
 #include "core/random.hpp"
 
 namespace fapbayes {
@@ -38,6 +38,20 @@ LandmarkSet SynthesizeNeutral(const NeutralFace& face, const FaceOptions& option
 // the 68 points do not give, are ignored. Throws InputError when the
 // neutral face is degenerate (see FapuFromNeutral).
 LandmarkSet ApplyFaps(const LandmarkSet& neutral, const std::vector<int>& faps, const Eigen::VectorXd& values);
+// The same moves applied to `face`, with the head frame and FAP units of
+// `frame` (ApplyFaps is ApplyFapsInFrame(neutral, neutral, ...)).
+LandmarkSet ApplyFapsInFrame(const LandmarkSet& face, const LandmarkSet& frame, const std::vector<int>& faps, const Eigen::VectorXd& values);
+
+// A single frame for the mean-neutral reference: the face of `identity`
+// (a neutral face of its own, e.g. SynthesizeNeutral) showing the
+// expression whose FAPs measured against `mean_face` (MeasureFaps with the
+// mean face as neutral, the default measurement's steps) are `values`
+// exactly. The identity's own offsets from the mean face at the FAPs' points
+// are taken off first, so the person's face shape shows everywhere else
+// (contour, nose, the other axis of each point). Requires that no FAP moves
+// a stable point (true of the 68-point mapping).
+LandmarkSet FaceAgainstMeanFace(const LandmarkSet& identity, const LandmarkSet& mean_face, const std::vector<int>& faps, const Eigen::VectorXd& values,
+                                const MeasureOptions& measurement = MeasureOptions());
 
 // A random similarity transform: rotation up to max_degrees, scale in
 // [1 / max_scale, max_scale], translation up to max_shift pixels, about

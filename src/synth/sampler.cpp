@@ -28,7 +28,11 @@ FapDistribution DistributionFor(const Model& model, Emotion emotion, Gender gend
     d.low[f] = r.low;
     d.high[f] = r.high;
   }
-  if (model.has_scatter()) d.lower = SharedCovarianceFactor(model, intensity, where);
+  // The neutral class (intensity none) is scored with the pooled covariance
+  // of every intensity; it is drawn with the strong one's (the mild one's
+  // in a model without strong cells).
+  const Intensity pool = intensity != Intensity::kNone ? intensity : model.HasIntensity(Intensity::kStrong) ? Intensity::kStrong : Intensity::kMild;
+  if (model.has_scatter()) d.lower = SharedCovarianceFactor(model, pool, where);
   return d;
 }
 

@@ -7,7 +7,9 @@
 // independent Gaussians per FAP with the cell's sd.
 //
 // The cell used for each FAP is the classifier's: (emotion, gender,
-// intensity) where the model has it, else (emotion, mixt, intensity); a FAP
+// intensity) where the model has it, else (emotion, mixt, intensity); the
+// neutral class's cells have intensity none and are drawn with the strong
+// intensity's shared covariance; a FAP
 // absent from both is 0 (no movement). With `within_range`, each value is
 // drawn from the Gaussian truncated to the FAP's variation range (paper,
 // equations 1 and 2): the ranges are per FAP, so these draws are

@@ -50,7 +50,7 @@ std::vector<FapRow> Rows(std::size_t n, unsigned seed = 1) {
   std::vector<FapRow> rows(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto e = static_cast<std::size_t>(k % d.size());
-    rows[k] = {"r" + std::to_string(k), "s" + std::to_string(k % 97), static_cast<Emotion>(e), Intensity::kStrong, Gender::kUnknown,
+    rows[k] = {"r" + std::to_string(k), "s" + std::to_string(k % 97), static_cast<Emotion>(e), Intensity::kStrong, Gender::kUnknown, Reference::kOwnNeutral,
                SampleFaps(d[e], rng, false)};
   }
   return rows;

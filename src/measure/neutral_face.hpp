@@ -1,12 +1,16 @@
-// A canonical neutral 68-point face for synthesis: per point a mean and a
-// standard deviation (identity variation across people).
+// The mean neutral 68-point face: per point a mean and a standard
+// deviation (identity variation across people). It is the reference that a
+// face without a neutral picture of the same person is measured against
+// (the mean-neutral reference: the measurement of measure.hpp with the mean
+// face as the neutral frame), and the identity that synthesis starts from.
 //
 // Units: the face's own frame, x right, y down, translated so that the
 // midpoint of the eye centres (FPs 3.5, 3.6) is the origin and scaled so
 // that ES0 = 100 (the eye centres are 100 units apart). The shipped face,
 // data/neutral-face.csv, is imported from
-// ../shared/reference/ckplus-neutral-shape.csv (the mean of 55 CK+ neutral
-// frames) by `fapbayes face import`.
+// ../shared/reference/ckplus-2/neutral-shape.csv (the mean of 106 CK+
+// subjects' neutral frames, the face the mean-neutral statistics were
+// measured against) by `fapbayes face import`.
 //
 // File format: CSV with header point,x,y,sd_x,sd_y and 68 rows in iBUG
 // order; lines starting with '#' are comments (provenance).
@@ -20,9 +24,14 @@
 // coherently (a wider face is wider everywhere).
 #pragma once
 
+#include <exception>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include <Eigen/Core>
+
+#include "landmarks/landmark_set.hpp"
 
 namespace fapbayes {
 
@@ -47,5 +56,28 @@ std::string ModesPathFor(const std::string& face_path);
 // The shipped face (data/neutral-face.csv), looked up next to the source
 // tree the library was built from, then beside the executable's ../share.
 std::string DefaultNeutralFacePath();
+
+// The mean face as the neutral frame of a measurement: its 68 mean points,
+// `source` naming the file.
+LandmarkSet MeanFaceLandmarks(const NeutralFace& face, const std::string& source);
+
+// The mean-neutral reference of a batch: the mean face, read from `path`
+// the first time a sample needs it (InputError naming the file then).
+// Thread-safe; copies share the face.
+class MeanFaceReference {
+ public:
+  explicit MeanFaceReference(std::string path = DefaultNeutralFacePath());
+  const LandmarkSet& landmarks() const;
+  const std::string& path() const { return state_->path; }
+
+ private:
+  struct State {
+    std::string path;
+    std::once_flag once;
+    LandmarkSet landmarks;
+    std::exception_ptr error;  // what reading failed with, for every later call
+  };
+  std::shared_ptr<State> state_;
+};
 
 }  // namespace fapbayes

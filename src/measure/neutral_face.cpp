@@ -1,4 +1,4 @@
-#include "synth/neutral_face.hpp"
+#include "measure/neutral_face.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -123,5 +123,27 @@ std::string FormatNeutralFace(const NeutralFace& face) {
 }
 
 std::string DefaultNeutralFacePath() { return (std::filesystem::path(FAPBAYES_DATA_DIR) / "neutral-face.csv").string(); }
+
+LandmarkSet MeanFaceLandmarks(const NeutralFace& face, const std::string& source) {
+  LandmarkSet set;
+  set.scheme = LandmarkScheme::kIbug68;
+  set.points = face.mean;
+  set.source = source;
+  return set;
+}
+
+MeanFaceReference::MeanFaceReference(std::string path) : state_(std::make_shared<State>()) { state_->path = std::move(path); }
+
+const LandmarkSet& MeanFaceReference::landmarks() const {
+  std::call_once(state_->once, [s = state_.get()] {
+    try {
+      s->landmarks = MeanFaceLandmarks(ReadNeutralFace(s->path), s->path);
+    } catch (const InputError&) {
+      s->error = std::current_exception();
+    }
+  });
+  if (state_->error) std::rethrow_exception(state_->error);
+  return state_->landmarks;
+}
 
 }  // namespace fapbayes
