@@ -25,7 +25,8 @@ std::optional<Intensity> IntensityOption(const std::string& text) {
 int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("synth options", 110, 50);
   options.add_options()("help,h", "show this help")
-      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the model to draw from")
+      ("model", po::value<std::string>(), "the model to draw from (default: models/ckplus.json; with --reference mean-neutral, models/ckplus-mean-neutral.json)")
+      ("reference", po::value<std::string>()->default_value("own-neutral"), "own-neutral (pairs of frames) or mean-neutral (single frames, measured against the mean neutral face; needs a mean-neutral model)")
       ("out", po::value<std::string>(), "the dataset folder to write (appears whole or not at all)")
       ("format", po::value<std::string>()->default_value("pts"), "landmark files: ckplus, pts or fp; or fapcsv for a FAP table")
       ("per-class", po::value<int>()->default_value(10), "samples per emotion")
@@ -45,7 +46,9 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
                 "                      [--gender g] [--intensity i] [--noise PX] [--pose] [--range] [--seed K]\n\n"
                 "Draws FAP vectors from the model's cells and turns them into landmark pairs of synthetic subjects\n"
                 "(the inverse of the measurement), written with a manifest (synthetic-manifest.csv) that every\n"
-                "command reads as a dataset; or a FAP table (faps.csv) with --format fapcsv.")) {
+                "command reads as a dataset; or a FAP table (faps.csv) with --format fapcsv. With --reference mean-neutral,\n"
+                "single frames (no neutral frame) whose FAPs against the mean neutral face are the drawn ones, and the\n"
+                "neutral class of the model.")) {
     return 0;
   }
   if (!vm.count("out")) throw UsageError("synth needs --out DIR");
@@ -64,7 +67,10 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   o.seed = vm["seed"].as<std::uint64_t>();
   o.face_size = vm["face-size"].as<double>();
   if (!(o.face_size >= 20 && o.face_size <= 1e5)) throw UsageError("--face-size must be between 20 and 100000 pixels");
-  const std::string model_path = vm["model"].as<std::string>();
+  const auto reference = ParseReference(vm["reference"].as<std::string>());
+  if (!reference) throw UsageError("unknown --reference \"" + vm["reference"].as<std::string>() + "\": expected own-neutral or mean-neutral");
+  o.reference = *reference;
+  const std::string model_path = vm.count("model") ? vm["model"].as<std::string>() : DefaultModelPath(o.reference);
   const Model model = ReadModel(model_path);
   const NeutralFace face = ReadNeutralFace(vm["face"].as<std::string>());
   const std::string out_dir = vm["out"].as<std::string>();
