@@ -1,5 +1,6 @@
 // fapbayes train: labelled data -> model.
 #include <filesystem>
+#include <optional>
 
 #include "common.hpp"
 #include "model/model_io.hpp"
@@ -19,8 +20,9 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes train DATASET|FAPS.csv -o MODEL.json\n\n"
                 "Measures (or reads) the FAPs of labelled samples and writes a model with one cell per emotion x gender x\n"
-                "intensity present, plus mixt cells pooling every gender. Samples without an emotion or an intensity\n"
-                "are not used (counted). Exit status: 0 all good, 1 some samples failed, 2 usage error.")) {
+                "intensity present, plus mixt cells pooling every gender (neutral samples: the neutral class, intensity none).\n"
+                "Samples without a neutral frame are measured against the mean neutral face and make a mean-neutral model;\n"
+                "the two kinds cannot be mixed. Samples without an emotion or an intensity are not used (counted). Exit status: 0 all good, 1 some samples failed, 2 usage error.")) {
     return 0;
   }
   if (!vm.count("output")) throw UsageError("train needs -o MODEL.json");
@@ -28,8 +30,14 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   auto source = OpenFapSource(vm, measure);
   Trainer trainer(source->faps());
   std::size_t unusable = 0;
+  std::optional<FapRow> first;  // the reference of the first sample is the model's; every other must agree
   Progress progress(err, "train");
   const BatchSummary summary = source->ForEach(ReportingBatchOptions("train", vm, err, progress), [&](const FapRow& row) {
+    if (!first) first = row;
+    if (row.reference != first->reference) {
+      throw InputError("sample " + row.id, "measured against the " + std::string(Name(row.reference)) + " reference, the first sample (" + first->id +
+                                               ") against the " + std::string(Name(first->reference)) + ": a model holds statistics of one reference");
+    }
     if (!trainer.Add(row.emotion, row.gender, row.intensity, row.values)) ++unusable;
   });
   if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";
@@ -43,6 +51,7 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   p.created = Today();
   p.measurement = source->measurement().empty() ? measure.name : source->measurement();
   p.notes = vm["notes"].as<std::string>();
+  if (first) p.reference = first->reference;
   if (!p.notes.empty()) p.notes += "; ";
   p.notes += "trained by fapbayes on " + std::to_string(trainer.added()) + " samples";
   WriteModel(trainer.Finish(p), vm["output"].as<std::string>());

@@ -50,6 +50,16 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
     subjects.push_back(r.subject);
     labels.push_back(*r.emotion);
   }
+  // One reference for all rows: the models trained per fold are of it.
+  Provenance provenance;
+  if (!rows.empty()) provenance.reference = rows.front().reference;
+  for (const FapRow& r : rows) {
+    if (r.reference != provenance.reference) {
+      throw InputError("sample " + r.id, "measured against the " + std::string(Name(r.reference)) + " reference, sample " + rows.front().id +
+                                             " against the " + std::string(Name(provenance.reference)) +
+                                             ": cross-validate samples with a neutral frame and samples without one separately");
+    }
+  }
   EvalResult result;
   result.repeats = options.repeats;
   result.predictions.reserve(rows.size() * static_cast<std::size_t>(options.repeats));
@@ -76,8 +86,10 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
       members[f].push_back(i);
     }
     // prefix[f] = folds 0..f-1 merged, suffix[f] = folds f..k-1 merged.
-    std::vector<Model> parts, prefix(static_cast<std::size_t>(k) + 1, Model(faps)), suffix(static_cast<std::size_t>(k) + 1, Model(faps));
-    for (auto& t : trainers) parts.push_back(t.Finish({}));
+    Model empty(faps);
+    empty.provenance = provenance;
+    std::vector<Model> parts, prefix(static_cast<std::size_t>(k) + 1, empty), suffix(static_cast<std::size_t>(k) + 1, empty);
+    for (auto& t : trainers) parts.push_back(t.Finish(provenance));
     for (int f = 0; f < k; ++f) prefix[static_cast<std::size_t>(f) + 1] = MergeModels(prefix[static_cast<std::size_t>(f)], parts[static_cast<std::size_t>(f)], "folds", "fold");
     for (int f = k - 1; f >= 0; --f) suffix[static_cast<std::size_t>(f)] = MergeModels(parts[static_cast<std::size_t>(f)], suffix[static_cast<std::size_t>(f) + 1], "fold", "folds");
     std::size_t rep_correct = 0, rep_total = 0;
