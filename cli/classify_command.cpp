@@ -157,8 +157,8 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
   }
   writer.Close();
   output.Commit();
-  err << "fapbayes classify: " << faces << " faces classified in " << photos << " of " << images.size() << " photographs; " << without
-      << " photographs without a face";
+  err << "fapbayes classify: " << faces << " faces classified in " << photos - without << " of " << images.size() << " photographs (" << without
+      << " without a face)";
   if (failed_images + failed_faces > 0) err << "; " << failed_images << " photographs and " << failed_faces << " faces failed";
   err << "\n";
   return failed_images + failed_faces > 0 ? 1 : 0;
