@@ -273,9 +273,12 @@ std::vector<std::string> UniqueStems(const std::vector<std::string>& images) {
 }
 
 ModelsByReference LoadModels(const po::variables_map& vm, const std::vector<Reference>& defaults, const std::vector<Reference>& needed, bool six_classes) {
+  return LoadModels(vm.count("model") ? vm["model"].as<std::vector<std::string>>() : std::vector<std::string>(), vm, defaults, needed, six_classes);
+}
+
+ModelsByReference LoadModels(std::vector<std::string> paths, const po::variables_map& vm, const std::vector<Reference>& defaults,
+                             const std::vector<Reference>& needed, bool six_classes) {
   ModelsByReference out;
-  std::vector<std::string> paths;
-  if (vm.count("model")) paths = vm["model"].as<std::vector<std::string>>();
   const bool given = !paths.empty();
   if (!given) {
     for (Reference r : defaults) paths.push_back(DefaultModelPath(r));

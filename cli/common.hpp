@@ -104,5 +104,8 @@ struct ModelsByReference {
 // model and both references), two models of one reference, models measured
 // differently, an explicit --measurement other than the models'.
 ModelsByReference LoadModels(const po::variables_map& vm, const std::vector<Reference>& defaults, const std::vector<Reference>& needed, bool six_classes);
+// The same for the model files `paths` (default when empty: as above).
+ModelsByReference LoadModels(std::vector<std::string> paths, const po::variables_map& vm, const std::vector<Reference>& defaults,
+                             const std::vector<Reference>& needed, bool six_classes);
 
 }  // namespace fapbayes::cli

@@ -91,9 +91,13 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   po::variables_map single = vm;
   single.erase("covariance");
   const ClassifierOptions classifier = ClassifierOptionsFrom(single);
-  const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const bool fixed = vm.count("no-train") > 0;
   if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
+  // A fixed model's measurement is the one to measure with (an explicit, different --measurement is an error).
+  std::optional<ModelsByReference> fixed_model;
+  if (fixed) fixed_model = LoadModels({vm["model"].as<std::string>()}, vm, {}, {}, false);
+  const MeasureOptions measure =
+      ForFlag("--measurement", [&] { return MeasureOptionsByName(fixed_model ? fixed_model->measurement : vm["measurement"].as<std::string>()); });
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
   RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
   RequireFlag(vm["repeats"].as<int>() >= 1, "--repeats", "at least 1");
@@ -137,7 +141,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     std::string method;
     if (fixed) {
       const std::string model_path = vm["model"].as<std::string>();
-      const Model model = ReadModel(model_path);
+      const Model& model = fixed_model->models.begin()->second;
       CheckRequestedLabels(vm, model, model_path);
       result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), options);
       method = "fixed model " + model_path + " on every labelled sample (no training)";
@@ -161,6 +165,11 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       method += ", a model trained per fold on the other folds";
     }
     if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
+    // No metric computed from nothing: every sample left out (another reference, too few subjects) is an error.
+    if (result.confusion.total() == 0) {
+      throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input",
+                       "no sample could be tested" + (result.notes.empty() ? std::string() : ": " + result.notes.front()));
+    }
     reports.push_back(Summarize(result, data.rows, method, options, data.skipped, data.failed, vm["seed"].as<std::uint64_t>()));
     results.push_back(std::move(result));
   }

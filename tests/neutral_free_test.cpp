@@ -330,3 +330,39 @@ TEST(MeanNeutral, AManifestMixesSamplesWithAndWithoutANeutralFrame) {
 
 }  // namespace
 }  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+TEST(MeanNeutral, EvaluateRefusesAMetricOfNothing) {
+  TempDir dir;
+  ASSERT_EQ(RunCli({"synth", "--reference", "mean-neutral", "--out", dir / "single", "--per-class", "3", "--subjects", "2"}).status, 0);
+  // The fixed model of the other reference classifies nothing: an error, no accuracy.
+  const auto wrong = RunCli({"evaluate", dir / "single/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus.json", "--no-train"});
+  EXPECT_EQ(wrong.status, 1);
+  EXPECT_NE(wrong.err.find("no sample could be tested"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("own-neutral"), std::string::npos) << wrong.err;
+  EXPECT_EQ(wrong.out.find("accuracy"), std::string::npos) << wrong.out;
+  // One subject: no fold has training data.
+  ASSERT_EQ(RunCli({"synth", "--out", dir / "one", "--per-class", "2", "--subjects", "1"}).status, 0);
+  const auto one = RunCli({"evaluate", dir / "one/synthetic-manifest.csv"});
+  EXPECT_EQ(one.status, 1);
+  EXPECT_EQ(one.out.find("accuracy"), std::string::npos) << one.out;
+  // The right model: a 7-class report with a neutral row.
+  const auto right = RunCli({"evaluate", dir / "single/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus-mean-neutral.json", "--no-train"});
+  EXPECT_EQ(right.status, 0) << right.err;
+  EXPECT_NE(right.out.find("\nneutral "), std::string::npos) << right.out;
+}
+
+TEST(MeanNeutral, ClassifyImagesReadsPathsFromStandardInput) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!std::filesystem::exists(kDefaultPredictorPath)) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const std::string photo = shared + "/data/dlib-faces/2008_002506.jpg";
+  const auto r = test::RunShell("printf '%s\\n' '" + photo + "' | '" + std::string(FAPBAYES_BINARY) + "' classify --images - --format csv");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4) << r.out;  // header + the three faces of the photo
+  EXPECT_NE(r.err.find("3 faces classified in 1 of 1 photographs"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fapbayes
