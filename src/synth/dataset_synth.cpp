@@ -89,7 +89,7 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
       SynthSample sample;
       sample.subject = "synth" + Padded(s + 1, width);
       sample.emotion = e;
-      sample.intensity = e == Emotion::kNeutral ? Intensity::kNone : intensities[static_cast<std::size_t>(k / options.subjects) % intensities.size()];
+      sample.intensity = e == Emotion::kNeutral ? Intensity::kNone : intensities[static_cast<std::size_t>(k + k / options.subjects) % intensities.size()];
       sample.reference = options.reference;
       sample.gender = genders[static_cast<std::size_t>(s)];
       sample.id = sample.subject + "_" + std::string(Name(e)) + "_" + Padded(k + 1, 4);

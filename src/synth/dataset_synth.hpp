@@ -9,7 +9,9 @@
 // model (SampleFaps), optionally with a random head pose per frame and
 // landmark noise. Gender: the given one, else subjects alternate female and
 // male when the model has gender cells, else unknown. Intensity: the given
-// one, else the intensities the model has, in turn.
+// one, else the intensities the model has, in turn from sample to sample and
+// shifted by one each round of subjects (so that every subject shows each
+// intensity, and a class of as many samples as subjects has both).
 //
 // Reference mean-neutral (for a mean-neutral model, with its neutral
 // class): each sample is a single frame, no neutral frame, made by
