@@ -60,6 +60,23 @@ function(fapbayes_stage stage)
 endfunction()
 
 fapbayes_stage(core PRIVATE Threads::Threads)
+# The version: the project's, and the commit when built from a git checkout
+# (configure depends on .git/logs/HEAD, so a new commit re-runs it).
+set(FAPBAYES_VERSION_STRING "${PROJECT_VERSION}")
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short HEAD WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}"
+                    OUTPUT_VARIABLE FAPBAYES_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_status)
+    if(git_status EQUAL 0 AND FAPBAYES_GIT_COMMIT)
+      set(FAPBAYES_VERSION_STRING "${PROJECT_VERSION} (git ${FAPBAYES_GIT_COMMIT})")
+    endif()
+  endif()
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git/logs/HEAD")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/.git/logs/HEAD")
+  endif()
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS "FAPBAYES_VERSION=\"${FAPBAYES_VERSION_STRING}\"")
 # The CPU flags, set once and PUBLIC: every stage links core, and every
 # translation unit that uses Eigen types must agree on them (Eigen's
 # alignment depends on AVX: a matrix allocated in a -march=native library

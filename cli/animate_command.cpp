@@ -76,8 +76,10 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string model_path = vm["model"].as<std::string>();
   const Animation animation = Animate(ReadModel(model_path), keys, o, model_path);
   const std::string name = vm["name"].as<std::string>();
-  if (vm.count("plot")) DrawCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>());
-  WriteFileAtomically(vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name)));
+  // The animation and its plot are written together, or neither.
+  std::vector<std::pair<std::string, std::string>> files = {{vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name))}};
+  if (vm.count("plot")) files.emplace_back(vm["plot"].as<std::string>(), RenderCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>()));
+  WriteFilesAtomically(files);
   err << "fapbayes animate: wrote " << animation.values.rows() << " frames at " << o.fps << " fps to " << vm["output"].as<std::string>() << "\n";
   return 0;
 }

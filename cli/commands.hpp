@@ -12,6 +12,7 @@
 namespace fapbayes::cli {
 
 using Args = std::vector<std::string>;
+
 using CommandFn = int (*)(const Args& args, std::ostream& out, std::ostream& err);
 
 struct Command {

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "core/labels.hpp"
+#include "core/output.hpp"
 #include "core/text.hpp"
 #include "detect/detect.hpp"
 #include "landmarks/landmark_io.hpp"
@@ -20,13 +21,22 @@
 namespace fapbayes::cli {
 
 bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
-               po::variables_map& vm, std::ostream& out, const std::string& usage) {
-  po::store(po::command_line_parser(args).options(options).positional(positional).run(), vm);
+               po::variables_map& vm, std::ostream& out, const std::string& usage, bool output_is_folder) {
+  // Exact option names only: a guessed abbreviation (--mod for --model) would change meaning when an option is added.
+  const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+  po::store(po::command_line_parser(args).options(options).positional(positional).style(style).run(), vm);
   if (vm.count("help")) {
     out << usage << "\n\n" << options << "\n";
     return true;
   }
   po::notify(vm);
+  // Every output file is checked before any work: a folder, a missing folder or no permission is a usage error.
+  for (const char* flag : {"output", "json", "csv", "plot", "plot-calibration", "folds-out"}) {
+    if (!vm.count(flag) || (output_is_folder && std::string(flag) == "output")) continue;
+    const std::string path = vm[flag].as<std::string>();
+    const std::string problem = OutputFileProblem(path);
+    if (!problem.empty()) throw UsageError("--" + std::string(flag) + ": cannot write " + path + ": " + problem);
+  }
   return false;
 }
 
@@ -189,7 +199,7 @@ std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
   ref.id = vm["id"].as<std::string>();
   ref.subject = vm["subject"].as<std::string>();
   const std::string emotion = vm["emotion"].as<std::string>();
-  if (!emotion.empty()) {
+  if (!IsUnknownLabel(emotion)) {
     ref.emotion = ParseEmotion(emotion);
     if (!ref.emotion) throw UsageError("unknown --emotion \"" + emotion + "\": expected one of " + EmotionNameList());
   }

@@ -21,9 +21,13 @@ namespace fapbayes::cli {
 
 namespace po = boost::program_options;
 
-// Parses args; true when --help was asked for (the help has been printed to out).
+// Parses args (exact option names: no abbreviations); true when --help was
+// asked for (the help has been printed to out). The output files named by
+// -o/--output (unless `output_is_folder`), --json, --csv, --plot,
+// --plot-calibration and --folds-out are checked first: UsageError when one
+// cannot be written (a folder, a missing folder, no permission).
 bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
-               po::variables_map& vm, std::ostream& out, const std::string& usage);
+               po::variables_map& vm, std::ostream& out, const std::string& usage, bool output_is_folder = false);
 
 // Shows "command: N samples" on stderr, at most 5 times a second, only when
 // stderr is a terminal (never in pipes, logs or tests).

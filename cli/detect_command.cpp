@@ -38,7 +38,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
                 "Finds faces with dlib's HOG detector and places the 68 landmarks with dlib's shape predictor; writes one\n"
                 "landmark file per face (<image>_face<k>, largest first; one CSV per image for openface-csv) and\n"
                 "detections.csv (image, face, box, detector score, file). Unreadable images and images without a face are\n"
-                "reported and counted; exit status 1 at the end if there were any.")) {
+                "reported and counted; exit status 1 at the end if there were any.", /*output_is_folder=*/true)) {
     return 0;
   }
   if (!vm.count("output")) throw UsageError("detect needs -o DIR");

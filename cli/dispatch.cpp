@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "core/version.hpp"
 
 namespace fapbayes::cli {
 
@@ -23,22 +24,38 @@ const std::vector<Command>& Commands() {
 
 namespace {
 void PrintUsage(std::ostream& out) {
-  out << "usage: fapbayes <command> [options]   (fapbayes <command> --help for each)\n\ncommands:\n";
+  out << "usage: fapbayes <command> [options]   (fapbayes <command> --help or fapbayes help <command> for each; fapbayes --version)\n\ncommands:\n";
   for (const auto& c : Commands()) out << "  " << c.name << std::string(12 - std::string(c.name).size(), ' ') << c.summary << "\n";
 }
 }  // namespace
 
+// Standard output is checked once the command is done: a write that
+// failed (a full disk, a closed pipe, /dev/full) sets the stream's error
+// state, which a final flush reveals; the command then fails whatever it
+// returned.
+int CheckedOutput(int status, std::ostream& out, std::ostream& err, const std::string& prefix) {
+  out.flush();
+  if (out) return status;
+  err << prefix << "standard output: write error (disk full, or the reader of a pipe gone?): the output is incomplete\n";
+  return 1;
+}
+
 int RunCli(const Args& argv, std::ostream& out, std::ostream& err) {
+  if (!argv.empty() && argv[0] == "--version") {
+    out << "fapbayes " << Version() << "\n";
+    return CheckedOutput(0, out, err, "fapbayes: ");
+  }
+  if (argv.size() == 2 && argv[0] == "help") return RunCli({argv[1], "--help"}, out, err);  // help CMD = CMD --help
   if (argv.empty() || argv[0] == "--help" || argv[0] == "-h" || argv[0] == "help") {
     PrintUsage(argv.empty() ? err : out);
-    return argv.empty() ? 2 : 0;
+    return argv.empty() ? 2 : CheckedOutput(0, out, err, "fapbayes: ");
   }
   for (const auto& c : Commands()) {
     if (argv[0] != c.name) continue;
     const Args args(argv.begin() + 1, argv.end());
     const std::string prefix = std::string("fapbayes ") + c.name + ": ";
     try {
-      return c.run(args, out, err);
+      return CheckedOutput(c.run(args, out, err), out, err, prefix);
     } catch (const UsageError& e) {
       err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
       return 2;

@@ -102,6 +102,10 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
   RequireFlag(vm["repeats"].as<int>() >= 1, "--repeats", "at least 1");
   if (fixed && vm.count("folds-out")) throw UsageError("--folds-out is for cross-validation; --no-train makes no folds");
+  if (!vm["folds"].defaulted() && (vm.count("loso") || vm.count("folds-in") || fixed)) {
+    throw UsageError(std::string("--folds goes with neither --loso, --folds-in nor --no-train, found --folds with ") +
+                     (vm.count("loso") ? "--loso" : vm.count("folds-in") ? "--folds-in" : "--no-train"));
+  }
   if (vm.count("folds-in") && (vm.count("loso") || vm["repeats"].as<int>() != 1)) {
     throw UsageError("--folds-in fixes the folds: it goes with neither --loso nor --repeats");
   }
@@ -177,17 +181,20 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   for (std::size_t a = 0; a < reports.size(); ++a) {
     for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));
   }
-  if (vm.count("folds-out")) WriteFileAtomically(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
-  if (vm.count("json")) WriteFileAtomically(vm["json"].as<std::string>(), FormatJsonReport(reports, results, data.rows, comparisons));
-  if (vm.count("csv")) WriteFileAtomically(vm["csv"].as<std::string>(), FormatCsvReport(reports, results, data.rows, comparisons));
+  // Every output committed together, after everything succeeded, or none.
+  std::vector<std::pair<std::string, std::string>> files;
+  if (vm.count("folds-out")) files.emplace_back(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
+  if (vm.count("json")) files.emplace_back(vm["json"].as<std::string>(), FormatJsonReport(reports, results, data.rows, comparisons));
+  if (vm.count("csv")) files.emplace_back(vm["csv"].as<std::string>(), FormatCsvReport(reports, results, data.rows, comparisons));
   if (vm.count("plot")) {
     const std::filesystem::path plot = vm["plot"].as<std::string>();
     for (const EvalReport& report : reports) {
       const std::filesystem::path path = reports.size() == 1 ? plot : plot.parent_path() / (plot.stem().string() + "-" + std::string(Name(report.covariance)) + plot.extension().string());
-      DrawHeatMap(ConfusionHeatMap(report), path.string());
+      files.emplace_back(path.string(), RenderHeatMap(ConfusionHeatMap(report), path.string()));
     }
   }
-  if (vm.count("plot-calibration")) DrawReliability(CalibrationPlot(reports), vm["plot-calibration"].as<std::string>());
+  if (vm.count("plot-calibration")) files.emplace_back(vm["plot-calibration"].as<std::string>(), RenderReliability(CalibrationPlot(reports), vm["plot-calibration"].as<std::string>()));
+  WriteFilesAtomically(files);
   for (std::size_t k = 0; k < reports.size(); ++k) out << (k ? "\n" : "") << FormatTextReport(reports[k]);
   out << FormatComparisons(comparisons);
   return data.failed > 0 ? 1 : 0;

@@ -29,12 +29,24 @@ const std::array<EmotionInfo, kNumEmotions>& Emotions() {
 
 std::string_view Name(Emotion e) { return Emotions()[static_cast<int>(e)].name; }
 
+const std::vector<std::pair<std::string_view, Emotion>>& EmotionSynonyms() {
+  static const std::vector<std::pair<std::string_view, Emotion>> table = {
+      {"angry", Emotion::kAnger},       {"disgusted", Emotion::kDisgust}, {"fearful", Emotion::kFear},   {"scared", Emotion::kFear},
+      {"afraid", Emotion::kFear},       {"happy", Emotion::kJoy},         {"happiness", Emotion::kJoy}, {"joyful", Emotion::kJoy},
+      {"sad", Emotion::kSadness},       {"surprised", Emotion::kSurprise},
+  };
+  return table;
+}
+
+bool IsUnknownLabel(std::string_view text) { return text.empty() || EqualsIgnoreCase(text, "unknown"); }
+
 std::optional<Emotion> ParseEmotion(std::string_view text) {
   for (const auto& info : Emotions()) {
     if (EqualsIgnoreCase(text, info.name)) return info.emotion;
   }
-  if (EqualsIgnoreCase(text, "happy") || EqualsIgnoreCase(text, "happiness")) return Emotion::kJoy;
-  if (EqualsIgnoreCase(text, "sad")) return Emotion::kSadness;
+  for (const auto& [synonym, emotion] : EmotionSynonyms()) {
+    if (EqualsIgnoreCase(text, synonym)) return emotion;
+  }
   return std::nullopt;
 }
 

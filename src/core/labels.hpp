@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace fapbayes {
@@ -32,9 +33,15 @@ struct EmotionInfo {
 // The table, in the order of the enum (index = static_cast<int>(emotion)).
 const std::array<EmotionInfo, kNumEmotions>& Emotions();
 std::string_view Name(Emotion e);
-// Canonical names; also "happy", "happiness" (= joy) and "sad" (= sadness).
-// Case-insensitive. nullopt for anything else.
+// Canonical names and the synonyms of EmotionSynonyms, case-insensitive.
+// nullopt for anything else.
 std::optional<Emotion> ParseEmotion(std::string_view text);
+// The one table of synonyms every reader accepts: angry, disgusted,
+// fearful, scared, afraid, happy, happiness, joyful, sad, surprised.
+const std::vector<std::pair<std::string_view, Emotion>>& EmotionSynonyms();
+// The one rule for unknown labels (emotion, gender, intensity): an empty
+// field or "unknown", case-insensitive. An unknown emotion is an unlabelled sample.
+bool IsUnknownLabel(std::string_view text);
 // nullopt for codes that are not one of the six (contempt = 2, 0, ...).
 std::optional<Emotion> EmotionFromCkplusCode(int code);
 // The classes that outputs give a posterior column each: the six, and

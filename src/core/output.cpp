@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "core/error.hpp"
 
@@ -25,13 +26,17 @@ std::string TempPathFor(const std::string& path) {
 AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output)
     : path_(std::move(path)), standard_output_(standard_output ? standard_output : &std::cout) {
   if (path_ == "-") return;
-  temp_path_ = TempPathFor(path_);
-  file_.open(temp_path_, std::ios::binary | std::ios::trunc);
+  std::error_code ec;
+  const auto status = std::filesystem::status(path_, ec);
+  if (std::filesystem::is_directory(status)) throw InputError(path_, "cannot write the output: this is a folder; expected a file name");
+  direct_ = std::filesystem::exists(status) && !std::filesystem::is_regular_file(status);
+  temp_path_ = direct_ ? path_ : TempPathFor(path_);
+  file_.open(temp_path_, direct_ ? std::ios::binary : std::ios::binary | std::ios::trunc);
   if (!file_) throw InputError(path_, std::string("cannot create output file: ") + std::strerror(errno));
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (path_ != "-" && !committed_) {
+  if (path_ != "-" && !committed_ && !direct_) {
     file_.close();
     std::remove(temp_path_.c_str());
   }
@@ -42,12 +47,18 @@ std::ostream& AtomicOutput::stream() { return path_ == "-" ? *standard_output_ :
 void AtomicOutput::Commit() {
   if (path_ == "-") {
     standard_output_->flush();
+    if (!*standard_output_) throw InputError("standard output", "write error (disk full, or the reader of a pipe gone?): the output is incomplete");
     committed_ = true;
     return;
   }
   file_.flush();
   const bool ok = static_cast<bool>(file_);
   file_.close();
+  if (direct_) {
+    committed_ = true;
+    if (!ok || file_.fail()) throw InputError(path_, "write error (disk full?): the output is incomplete");
+    return;
+  }
   if (!ok || file_.fail()) throw InputError(path_, "write error (disk full?); nothing was written");
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
@@ -61,6 +72,32 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   AtomicOutput out(path);
   out.stream() << contents;
   out.Commit();
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  // Every temporary file written and checked first; then the renames.
+  std::vector<std::unique_ptr<AtomicOutput>> outputs;
+  for (const auto& [path, contents] : files) {
+    outputs.push_back(std::make_unique<AtomicOutput>(path));
+    outputs.back()->stream() << contents;
+    outputs.back()->stream().flush();
+    if (!outputs.back()->stream()) throw InputError(path, "write error (disk full?); none of the outputs was written");
+  }
+  for (auto& out : outputs) out->Commit();
+}
+
+std::string OutputFileProblem(const std::string& path) {
+  if (path == "-") return "";
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (fs::is_directory(status)) return "is a folder; expected a file name";
+  if (fs::exists(status) && !fs::is_regular_file(status)) return "";  // a device or a pipe: written in place
+  const fs::path parent = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) return "its folder " + parent.string() + " does not exist";
+  if (::access(parent.c_str(), W_OK) != 0) return "its folder " + parent.string() + " is not writable";
+  if (fs::exists(status) && ::access(path.c_str(), W_OK) != 0) return "it exists and is not writable";
+  return "";
 }
 
 }  // namespace fapbayes

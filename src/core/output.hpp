@@ -3,12 +3,17 @@
 // AtomicOutput writes to a temporary file beside the target and renames it
 // over the target in Commit(); if Commit() is never reached (an exception,
 // a crash of the batch), the temporary file is removed and the target is
-// left as it was. The path "-" means standard output (written directly).
+// left as it was. The path "-" means standard output (written directly);
+// so is a target that exists and is not a regular file (a device such as
+// /dev/stdout or /dev/full, a named pipe): it cannot be replaced, only
+// written to. Every write is checked at Commit.
 #pragma once
 
 #include <fstream>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fapbayes {
 
@@ -32,9 +37,20 @@ class AtomicOutput {
   std::ofstream file_;
   std::ostream* standard_output_;
   bool committed_ = false;
+  bool direct_ = false;  // a device or pipe: written in place
 };
 
 // Writes a whole string atomically.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
+
+// Several files committed together: every one is written to its temporary
+// file first; only when all are written are they renamed into place (so an
+// error leaves none of them).
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+// What is wrong with `path` as an output file, before any work: "" when it
+// can be written; else e.g. "is a folder", "its folder does not exist",
+// "its folder is not writable". "-" (standard output) is always fine.
+std::string OutputFileProblem(const std::string& path);
 
 }  // namespace fapbayes

@@ -1,5 +1,7 @@
 #include "eval/report.hpp"
 
+#include "core/version.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -109,6 +111,7 @@ EvalReport Summarize(const EvalResult& result, const std::vector<FapRow>& rows, 
 std::string FormatTextReport(const EvalReport& r) {
   std::string out = "fapbayes evaluate: " + r.method + "\n";
   out += "classifier: " + r.classifier + "\n";
+  out += "software: fapbayes " + std::string(Version()) + "\n";
   out += "samples " + std::to_string(r.samples) + ", subjects " + std::to_string(r.subjects) + ", skipped inputs " + std::to_string(r.skipped) +
          ", failed inputs " + std::to_string(r.failed) + "\n";
   if (r.folds > 0) out += "folds " + std::to_string(r.folds) + ", repeats " + std::to_string(r.repeats) + ", seed " + std::to_string(r.seed) + "\n";
@@ -150,6 +153,7 @@ namespace {
 nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {
   nlohmann::json j;
   j["method"] = r.method;
+  j["software"] = "fapbayes " + std::string(Version());
   j["classifier"] = r.classifier;
   j["covariance"] = Name(r.covariance);
   j["seed"] = r.seed;

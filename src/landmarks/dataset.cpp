@@ -143,9 +143,9 @@ class ManifestReader : public DatasetReader {
       ref.origin = path_ + ":" + std::to_string(at.line);
       ref.subject = field(subject_);
       if (ref.subject.empty()) Fail(at, "expected a subject, found an empty field");
-      if (!field(emotion_).empty()) {
+      if (!IsUnknownLabel(field(emotion_))) {
         ref.emotion = ParseEmotion(field(emotion_));
-        if (!ref.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(field(emotion_)));
+        if (!ref.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + ", a synonym such as happy, or empty or unknown), found " + Quote(field(emotion_)));
       }
       const auto intensity = ParseIntensity(field(intensity_));
       if (!intensity) Fail(at, "expected an intensity (mild, strong, none or empty), found " + Quote(field(intensity_)));

@@ -119,9 +119,9 @@ void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, F
   row.id.assign(f[0]);
   row.subject.assign(f[1]);
   row.emotion.reset();
-  if (!f[2].empty()) {
+  if (!IsUnknownLabel(f[2])) {
     row.emotion = ParseEmotion(f[2]);
-    if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + " or empty), found " + Quote(f[2]));
+    if (!row.emotion) Fail(at, "expected an emotion (" + EmotionNameList() + ", a synonym such as happy, or empty or unknown), found " + Quote(f[2]));
   }
   const auto intensity = ParseIntensity(f[3]);
   if (!intensity) Fail(at, "expected an intensity (mild, strong, none, unknown), found " + Quote(f[3]));

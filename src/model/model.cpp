@@ -117,6 +117,7 @@ Model MergeModels(const Model& a, const Model& b, const std::string& where_a, co
   for (const auto& [key, n] : b.counts()) out.SetCount(key.first, key.second, (a.counts().count(key) ? a.counts().at(key) : 0.0) + n);
   out.provenance.source = a.provenance.source + " + " + b.provenance.source;
   out.provenance.notes = "merged from " + where_a + " and " + where_b;
+  out.provenance.software.clear();  // written by the fapbayes that merges
   return out;
 }
 

@@ -59,6 +59,7 @@ struct Provenance {
   std::string measurement;  // name of the FAP measurement (MeasureOptions::name)
   std::string notes;
   Reference reference = Reference::kOwnNeutral;  // what the FAPs were measured against
+  std::string software;  // the fapbayes that wrote the model ("fapbayes 0.1.0 (git ...)"); empty when unknown
 };
 
 class Model {

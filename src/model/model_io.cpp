@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "core/text.hpp"
+#include "core/version.hpp"
 #include "mpeg4/faps.hpp"
 
 #ifndef FAPBAYES_MODELS_DIR
@@ -30,7 +31,8 @@ std::string FormatModel(const Model& model) {
                            {"created", model.provenance.created},
                            {"measurement", model.provenance.measurement},
                            {"notes", model.provenance.notes},
-                           {"reference", Name(model.provenance.reference)}};
+                           {"reference", Name(model.provenance.reference)},
+                           {"software", model.provenance.software.empty() ? "fapbayes " + std::string(Version()) : model.provenance.software}};
   out += "  \"provenance\": " + provenance.dump(-1, ' ', false, json::error_handler_t::replace) + ",\n";
   json faps = json::array();
   for (int f : model.faps()) faps.push_back(FapColumnName(f));
@@ -213,6 +215,7 @@ Model ParseModel(const std::string& text, const std::string& where) {
   Model model(faps);
   model.provenance = {check.String(prov, "provenance", "source"), check.String(prov, "provenance", "created"),
                       check.String(prov, "provenance", "measurement"), check.String(prov, "provenance", "notes")};
+  if (prov.contains("software")) model.provenance.software = check.String(prov, "provenance", "software");
   if (prov.contains("reference")) {  // absent in files written before there were two: own-neutral
     const std::string name = check.String(prov, "provenance", "reference");
     const auto reference = ParseReference(name);

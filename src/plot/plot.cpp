@@ -17,9 +17,9 @@ namespace {
 const cv::Scalar kBlack(0, 0, 0), kGrey(160, 160, 160), kLight(225, 225, 225), kWhite(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
-void WritePng(const cv::Mat& image, const std::string& path) {
+std::string EncodedPng(const cv::Mat& image, const std::string& path) {
   const std::vector<unsigned char> png = EncodePng(image, path);
-  WriteFileAtomically(path, std::string(png.begin(), png.end()));
+  return std::string(png.begin(), png.end());
 }
 
 cv::Scalar Colour(std::size_t k, std::size_t n) {
@@ -55,7 +55,7 @@ double NiceStep(double span, int n) {
 }
 }  // namespace
 
-void DrawCurves(const CurvePlot& plot, const std::string& png_path) {
+std::string RenderCurves(const CurvePlot& plot, const std::string& png_path) {
   const int legend_columns = plot.curves.size() > 24 ? 2 : 1;
   const int legend_width = 230 * legend_columns;
   cv::Mat img(plot.height, plot.width, CV_8UC3, kWhite);
@@ -113,10 +113,10 @@ void DrawCurves(const CurvePlot& plot, const std::string& png_path) {
   cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
   const int ry = std::max(0, (top + bottom) / 2 - rotated.rows / 2);
   if (ry + rotated.rows <= img.rows) rotated.copyTo(img(cv::Rect(5, ry, rotated.cols, rotated.rows)));
-  WritePng(img, png_path);
+  return EncodedPng(img, png_path);
 }
 
-void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
+std::string RenderHeatMap(const HeatMap& map, const std::string& png_path) {
   const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
   const int cell = 90, left = 170, top = 130;
   const int width = std::max(left + n_cols * cell + 140, TextWidth(map.subtitle, 0.42) + 40), height = top + n_rows * cell + 40;
@@ -165,10 +165,10 @@ void DrawHeatMap(const HeatMap& map, const std::string& png_path) {
     std::snprintf(buf, sizeof buf, "%.2f", v);
     Text(img, buf, {sx + 30, y + 5}, 0.45);
   }
-  WritePng(img, png_path);
+  return EncodedPng(img, png_path);
 }
 
-void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path) {
+std::string RenderReliability(const ReliabilityPlot& plot, const std::string& png_path) {
   const int side = 420, margin = 70, top = 90;
   const int width = std::max<int>(1, static_cast<int>(plot.panels.size())) * (side + 2 * margin), height = top + side + 90;
   cv::Mat img(height, width, CV_8UC3, kWhite);
@@ -198,7 +198,11 @@ void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path) {
     Text(img, "top posterior (bins; dot: its mean; grey: count)", {x0, y0 + 62}, 0.45);
     Text(img, "accuracy (bars)", {x0 - 60, top - 40}, 0.45);
   }
-  WritePng(img, png_path);
+  return EncodedPng(img, png_path);
 }
+
+void DrawCurves(const CurvePlot& plot, const std::string& png_path) { WriteFileAtomically(png_path, RenderCurves(plot, png_path)); }
+void DrawHeatMap(const HeatMap& map, const std::string& png_path) { WriteFileAtomically(png_path, RenderHeatMap(map, png_path)); }
+void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path) { WriteFileAtomically(png_path, RenderReliability(plot, png_path)); }
 
 }  // namespace fapbayes

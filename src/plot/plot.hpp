@@ -26,6 +26,8 @@ struct CurvePlot {
   int width = 1400, height = 800;
 };
 void DrawCurves(const CurvePlot& plot, const std::string& png_path);
+// The PNG file's bytes, for outputs committed together with others (`name` in error messages).
+std::string RenderCurves(const CurvePlot& plot, const std::string& name);
 
 struct HeatMap {
   std::string title, subtitle, row_label, column_label;
@@ -35,6 +37,8 @@ struct HeatMap {
   bool integer_annotations = true;
 };
 void DrawHeatMap(const HeatMap& map, const std::string& png_path);
+// The PNG file's bytes, for outputs committed together with others (`name` in error messages).
+std::string RenderHeatMap(const HeatMap& map, const std::string& name);
 
 // One reliability diagram per panel, side by side: per equal-width bin of
 // the top posterior over [0, 1], a bar up to the bin's accuracy, a dot at
@@ -50,5 +54,7 @@ struct ReliabilityPlot {
   std::vector<ReliabilityPanel> panels;
 };
 void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path);
+// The PNG file's bytes, for outputs committed together with others (`name` in error messages).
+std::string RenderReliability(const ReliabilityPlot& plot, const std::string& name);
 
 }  // namespace fapbayes

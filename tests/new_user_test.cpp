@@ -1,0 +1,125 @@
+// What a new user ran into (issue 17): lost output, outputs checked before
+// the work, all-or-nothing outputs, conflicting and abbreviated options,
+// --version and help, label synonyms. Each test fails on the code before.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/labels.hpp"
+#include "core/version.hpp"
+#include "test_util.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::RunBinary;
+using test::RunCli;
+using test::TempDir;
+
+const std::string kRepo = FAPBAYES_SOURCE_DIR;
+const std::string kManifest = kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv";
+
+bool IsCharacterDevice(const char* path) {
+  struct stat st {};
+  return ::stat(path, &st) == 0 && S_ISCHR(st.st_mode);
+}
+
+TEST(NewUser, AFullDiskOnStandardOutputOrOutputFileFailsTheCommand) {
+  if (!IsCharacterDevice("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
+  for (const std::string command : {"extract", "classify"}) {
+    const auto piped = RunBinary(command + " '" + kManifest + "' > /dev/full");
+    EXPECT_EQ(piped.status, 1) << command << ": " << piped.err;
+    EXPECT_NE(piped.err.find("standard output: write error"), std::string::npos) << piped.err;
+    const auto file = RunBinary(command + " '" + kManifest + "' -o /dev/full");
+    EXPECT_EQ(file.status, 1) << command << ": " << file.err;
+    EXPECT_NE(file.err.find("/dev/full: write error"), std::string::npos) << file.err;
+  }
+  // A device is written in place, never replaced by a renamed file.
+  EXPECT_TRUE(IsCharacterDevice("/dev/full"));
+  // The version too is a write that is checked.
+  EXPECT_EQ(RunBinary("--version > /dev/full").status, 1);
+}
+
+TEST(NewUser, OutputDestinationsAreCheckedBeforeAnyWork) {
+  TempDir dir;
+  // A folder as -o: a usage error before the work (no accuracy line, nothing written).
+  const auto folder = RunCli({"classify", kManifest, "-o", dir.path().string()});
+  EXPECT_EQ(folder.status, 2);
+  EXPECT_NE(folder.err.find("is a folder"), std::string::npos) << folder.err;
+  EXPECT_EQ(folder.err.find("accuracy"), std::string::npos) << folder.err;
+  const auto missing = RunCli({"train", kManifest, "-o", dir / "no/such/model.json"});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
+  // Several outputs: one bad destination, none written.
+  const auto several = RunCli({"evaluate", kManifest, "--json", dir / "ok.json", "--plot", dir / "no-such-dir/h.png"});
+  EXPECT_EQ(several.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "ok.json"));
+  // All good: every output appears.
+  const auto good = RunCli({"evaluate", kManifest, "--json", dir / "ok.json", "--csv", dir / "ok.csv", "--plot", dir / "h.png"});
+  EXPECT_EQ(good.status, 0) << good.err;
+  for (const char* f : {"ok.json", "ok.csv", "h.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  EXPECT_NE(good.out.find(std::string("software: fapbayes ") + Version()), std::string::npos) << good.out;
+  EXPECT_NE(test::ReadAll(dir / "ok.json").find("\"software\""), std::string::npos);
+}
+
+TEST(NewUser, ConflictingAndAbbreviatedOptionsAreUsageErrors) {
+  const auto loso = RunCli({"evaluate", kManifest, "--loso", "--folds", "3"});
+  EXPECT_EQ(loso.status, 2);
+  EXPECT_NE(loso.err.find("--folds"), std::string::npos) << loso.err;
+  EXPECT_NE(loso.err.find("--loso"), std::string::npos) << loso.err;
+  // Boost would take --mod for --model and --form for --format.
+  EXPECT_EQ(RunCli({"classify", kManifest, "--mod", kRepo + "/models/ckplus.json"}).status, 2);
+  EXPECT_EQ(RunCli({"classify", kManifest, "--form", "csv"}).status, 2);
+}
+
+TEST(NewUser, VersionAndHelpOfACommand) {
+  const auto version = RunCli({"--version"});
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.out.rfind("fapbayes 0.1.0", 0), 0u) << version.out;
+  const auto help = RunCli({"help", "classify"}), direct = RunCli({"classify", "--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_EQ(help.out, direct.out);
+  EXPECT_NE(help.out.find("usage: fapbayes classify"), std::string::npos);
+  // Models record the fapbayes that wrote them.
+  TempDir dir;
+  ASSERT_EQ(RunCli({"train", kManifest, "-o", dir / "m.json"}).status, 0);
+  EXPECT_NE(test::ReadAll(dir / "m.json").find(std::string("\"software\":\"fapbayes ") + Version()), std::string::npos);
+}
+
+TEST(NewUser, EmotionSynonymsAndOneRuleForUnknown) {
+  // Typed in from the README's table.
+  const std::vector<std::pair<const char*, Emotion>> synonyms = {
+      {"angry", Emotion::kAnger},   {"Disgusted", Emotion::kDisgust}, {"fearful", Emotion::kFear},    {"scared", Emotion::kFear},
+      {"afraid", Emotion::kFear},   {"happy", Emotion::kJoy},         {"HAPPINESS", Emotion::kJoy},   {"joyful", Emotion::kJoy},
+      {"sad", Emotion::kSadness},   {"surprised", Emotion::kSurprise}, {"neutral", Emotion::kNeutral}};
+  for (const auto& [text, emotion] : synonyms) EXPECT_EQ(ParseEmotion(text), emotion) << text;
+  EXPECT_FALSE(ParseEmotion("contempt").has_value());
+  EXPECT_TRUE(IsUnknownLabel("Unknown"));
+  EXPECT_TRUE(IsUnknownLabel(""));
+  // A manifest row labelled "unknown" is unlabelled, one labelled "angry" is anger.
+  TempDir dir;
+  std::string manifest = test::ReadAll(kManifest);
+  const std::string base = kRepo + "/data/synthetic-ckplus/";
+  std::string out = "subject,emotion,intensity,gender,neutral,expressive,id\n";
+  std::stringstream lines(manifest);
+  std::string line;
+  std::getline(lines, line);
+  for (int k = 0; k < 2 && std::getline(lines, line); ++k) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+    out += f[0] + "," + (k == 0 ? "angry" : "unknown") + "," + f[2] + "," + f[3] + "," + base + f[4] + "," + base + f[5] + "," + f[6] + "\n";
+  }
+  test::WriteText(dir / "m.csv", out);
+  const auto r = RunCli({"extract", dir / "m.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(",anger,"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
+}
+
+}  // namespace
+}  // namespace fapbayes
