@@ -121,5 +121,39 @@ TEST(NewUser, EmotionSynonymsAndOneRuleForUnknown) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
 }
 
+TEST(NewUser, TheTableIsAlignedWithoutTrailingSpacesAndExplainsItsStar) {
+  TempDir dir;
+  // A long id would push its row out of line in a fixed-width table.
+  std::string manifest = test::ReadAll(kManifest);
+  const std::string base = kRepo + "/data/synthetic-ckplus/";
+  std::stringstream lines(manifest);
+  std::string line, out = "subject,emotion,intensity,gender,neutral,expressive,id\n";
+  std::getline(lines, line);
+  for (int k = 0; std::getline(lines, line); ++k) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string t; std::getline(ss, t, ',');) f.push_back(t);
+    out += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "," + base + f[4] + "," + base + f[5] + "," +
+           (k == 3 ? "a_very_long_identifier_of_this_sample_that_is_wider_than_any_column" : f[6]) + "\n";
+  }
+  test::WriteText(dir / "m.csv", out);
+  const auto r = RunCli({"classify", dir / "m.csv", "--format", "table", "--covariance", "diagonal"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<std::string> rows;
+  std::stringstream text(r.out);
+  for (std::string l; std::getline(text, l);) rows.push_back(l);
+  ASSERT_GE(rows.size(), 51u);  // header, 48 rows, legend, accuracy
+  const std::size_t predicted = rows[0].find("predicted"), reference = rows[0].find("reference");
+  ASSERT_NE(predicted, std::string::npos);
+  for (std::size_t k = 0; k < 49; ++k) {
+    EXPECT_NE(rows[k].back(), ' ') << "trailing space in line " << k;
+    EXPECT_EQ(rows[k][predicted - 1], ' ') << rows[k];
+    EXPECT_NE(rows[k][predicted], ' ') << rows[k];
+    EXPECT_NE(rows[k][reference], ' ') << rows[k];
+  }
+  // The diagonal classifier gets some wrong (35 of 48): marked, and the mark explained.
+  EXPECT_NE(r.out.find("* = the predicted emotion is not the true one"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace fapbayes

@@ -17,7 +17,7 @@ PredictionFormat ParsePredictionFormat(const std::string& name) {
 }
 
 namespace {
-std::string Pad(const std::string& s, std::size_t width) { return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' '); }
+
 }  // namespace
 
 PredictionWriter::PredictionWriter(std::ostream& out, PredictionFormat format, bool with_neutral, int precision)
@@ -34,15 +34,19 @@ void PredictionWriter::StartFaces() {
 
 void PredictionWriter::Header(const std::vector<std::pair<std::string, std::size_t>>& keys) {
   header_.clear();
+  table_.clear();
   if (format_ == PredictionFormat::kJsonl) return;
-  const bool csv = format_ == PredictionFormat::kCsv;
-  for (const auto& [name, width] : keys) header_ += csv ? name + "," : Pad(name, width);
-  for (const auto& [name, width] : std::vector<std::pair<std::string, std::size_t>>{{"predicted", 10}, {"intensity", 10}, {"reference", 13}}) {
-    header_ += csv ? name : Pad(name, width);
-    if (csv) header_ += ",";
+  std::vector<std::string> names;
+  for (const auto& key : keys) names.push_back(key.first);
+  for (const char* name : {"predicted", "intensity", "reference"}) names.emplace_back(name);
+  if (format_ == PredictionFormat::kTable) {
+    for (Emotion e : columns_) names.emplace_back(Name(e));
+    table_.push_back(std::move(names));
+    return;
   }
-  if (csv) header_.pop_back();
-  for (Emotion e : columns_) header_ += csv ? ",p_" + std::string(Name(e)) : Pad(std::string(Name(e)), 9);
+  for (const auto& name : names) header_ += name + ",";
+  header_.pop_back();
+  for (Emotion e : columns_) header_ += ",p_" + std::string(Name(e));
   header_ += '\n';
 }
 
@@ -93,14 +97,20 @@ void PredictionWriter::Finish(const std::vector<std::pair<std::string, std::size
       line_ += "}}";
       break;
     case PredictionFormat::kTable: {
-      for (const auto& [value, width] : keys) line_ += Pad(value, width);
-      line_ += Pad(std::string(Name(p.emotion)) + (wrong ? "*" : ""), 10) + Pad(std::string(Name(p.intensity)), 10) + Pad(std::string(Name(reference)), 13);
+      // Held until Close, which aligns the columns to their widest cell.
+      std::vector<std::string> cells;
+      for (const auto& key : keys) cells.push_back(key.first);
+      cells.push_back(std::string(Name(p.emotion)) + (wrong ? "*" : ""));
+      cells.emplace_back(Name(p.intensity));
+      cells.emplace_back(Name(reference));
       for (Emotion e : columns_) {
         char buf[16];
         std::snprintf(buf, sizeof buf, "%.3f", p.posterior[static_cast<std::size_t>(e)]);
-        line_ += Pad(buf, 9);
+        cells.emplace_back(buf);
       }
-      break;
+      table_.push_back(std::move(cells));
+      any_wrong_ = any_wrong_ || wrong;
+      return;
     }
   }
   line_ += '\n';
@@ -115,7 +125,7 @@ void PredictionWriter::Write(const std::string& id, std::optional<Emotion> truth
     case PredictionFormat::kJsonl:
       Finish({{"\"id\":\"" + JsonEscape(id) + "\"", 0}, {"\"true\":" + (truth ? "\"" + t + "\"" : std::string("null")), 0}}, wrong, reference, p);
       break;
-    case PredictionFormat::kTable: Finish({{id, 24}, {t.empty() ? "-" : t, 9}}, wrong, reference, p); break;
+    case PredictionFormat::kTable: Finish({{id, 0}, {t.empty() ? "-" : t, 0}}, wrong, reference, p); break;
   }
 }
 
@@ -125,13 +135,49 @@ void PredictionWriter::WriteFace(const Face& face, Reference reference, const Pr
   if (format_ == PredictionFormat::kJsonl) {
     keys.push_back({"\"image\":\"" + JsonEscape(face.image) + "\"", 0});
     keys.push_back({"\"face\":" + std::to_string(face.index), 0});
-    for (const auto& [name, v] : numbers) keys.push_back({"\"" + name + "\":" + FormatNumber(v), 0});
+    for (const auto& [name, v] : numbers) {
+      line_.clear();
+      AppendNumber(v);
+      keys.push_back({"\"" + name + "\":" + line_, 0});
+    }
   } else {
-    keys.push_back({format_ == PredictionFormat::kCsv ? CsvField(face.image) : face.image, 28});
-    keys.push_back({std::to_string(face.index), 5});
-    for (const auto& [name, v] : numbers) keys.push_back({FormatNumber(v), 7});
+    keys.push_back({format_ == PredictionFormat::kCsv ? CsvField(face.image) : face.image, 0});
+    keys.push_back({std::to_string(face.index), 0});
+    for (const auto& [name, v] : numbers) {
+      line_.clear();
+      if (name == "score" && format_ == PredictionFormat::kTable) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3f", v);
+        line_ = buf;
+      } else {
+        AppendNumber(v);  // the box is whole pixels; the score to --precision digits
+      }
+      keys.push_back({line_, 0});
+    }
   }
   Finish(keys, false, reference, p);
+}
+
+void PredictionWriter::Close() {
+  out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));
+  header_.clear();
+  if (table_.empty()) return;
+  std::vector<std::size_t> width(table_.front().size(), 0);
+  for (const auto& row : table_) {
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  std::string text;
+  for (const auto& row : table_) {
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      line += row[c];
+      if (c + 1 < row.size()) line += std::string(width[c] - row[c].size() + 2, ' ');
+    }
+    text += line + "\n";
+  }
+  if (any_wrong_) text += "(* = the predicted emotion is not the true one)\n";
+  table_.clear();
+  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 }  // namespace fapbayes

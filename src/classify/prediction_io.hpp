@@ -16,9 +16,10 @@ namespace fapbayes {
 enum class PredictionFormat { kTable, kCsv, kJsonl };
 PredictionFormat ParsePredictionFormat(const std::string& name);  // table, csv, jsonl
 
-// Posteriors in CSV and JSON Lines have `precision` significant digits
-// (default 6: a posterior is not known to 17); 0 writes the shortest text
-// that reads back as the same double. The table shows 3 decimals.
+// Posteriors (and detector scores) in CSV and JSON Lines have `precision`
+// significant digits (default 6: a posterior is not known to 17); 0 writes
+// the shortest text that reads back as the same double. The table shows 3
+// decimals, aligned, and is written by Close.
 class PredictionWriter {
  public:
   // `with_neutral`: a p_neutral column after the six.
@@ -35,11 +36,11 @@ class PredictionWriter {
     double left = 0, top = 0, width = 0, height = 0, score = 0;
   };
   void WriteFace(const Face& face, Reference reference, const Prediction& p);
-  // Writes the header when no row was written (an output of no rows still has its columns).
-  void Close() {
-    out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));
-    header_.clear();
-  }
+  // Writes the header when no row was written (an output of no rows still
+  // has its columns), and the table, which is held until here so that its
+  // columns are aligned (two spaces between columns, none at the ends of
+  // lines; a legend line when a wrong prediction is marked with *).
+  void Close();
 
  private:
   void AppendNumber(double v);
@@ -52,6 +53,8 @@ class PredictionWriter {
   std::vector<Emotion> columns_;
   std::string header_;  // written before the first row (or by Close for an empty output)
   bool faces_ = false;
+  std::vector<std::vector<std::string>> table_;  // the table's header and rows
+  bool any_wrong_ = false;
   std::string line_;  // reused for every row
 };
 
