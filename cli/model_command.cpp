@@ -8,6 +8,7 @@
 #include "common.hpp"
 #include "model/import.hpp"
 #include "model/model_io.hpp"
+#include "core/text.hpp"
 #include "mpeg4/faps.hpp"
 
 namespace fapbayes::cli {
@@ -18,6 +19,10 @@ void ShowCorrelations(const Model& model, double threshold, const std::string& w
   const SharedCovarianceBayes shared(model, {}, where);
   for (Intensity i : kCellIntensities) {
     if (!model.HasIntensity(i)) continue;
+    if (!shared.UsableIntensity(i)) {
+      out << "\n" << Name(i) << ": no cell of 2 or more samples: no pooled covariance\n";
+      continue;
+    }
     const PooledCovariance pooled = PoolCovariance(model, i, VarianceEstimate::kSample, where);
     const Eigen::VectorXd inv_sd = pooled.covariance.diagonal().cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd r = inv_sd.asDiagonal() * pooled.covariance * inv_sd.asDiagonal();
@@ -49,6 +54,12 @@ void Show(const Model& model, double threshold, const std::string& where, std::o
     for (const auto& [key, n] : model.counts()) out << " " << Name(key.first) << "/" << Name(key.second) << "=" << n;
     out << "\n";
   }
+  // Cells of fewer than 2 samples have no spread: the classifier leaves them out.
+  std::string degenerate;
+  for (const auto& [key, cell] : model.cells()) {
+    if (model.CellCount(key) > 0 && model.CellCount(key) < 2) degenerate += (degenerate.empty() ? "" : ", ") + ToString(key);
+  }
+  if (!degenerate.empty()) out << "warning:     cells of fewer than 2 samples, left out by the classifier: " << degenerate << "\n";
   out << "covariance:  " << (model.has_scatter() ? "scatter matrices in every cell (shared covariance by default)" : "per-FAP statistics only (diagonal)") << "\n";
   if (model.has_scatter()) ShowCorrelations(model, threshold, where, out);
   out << "\nRange = variation range (paper eq. 1, bidirectional: [m - sd, m + sd]; eq. 2, unidirectional: clipped at 0).\n";
@@ -89,12 +100,12 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   if (ParseArgs(args, options, positional, vm, out,
                 "usage: fapbayes model import STATS.csv|CKPLUS2_DIR -o MODEL.json [--reference own-neutral] [--source TEXT] [--notes TEXT]\n"
                 "       fapbayes model show MODEL.json\n"
-                "       fapbayes model merge A.json B.json -o C.json\n\n"
+                "       fapbayes model merge A.json B.json [C.json ...] -o MERGED.json\n\n"
                 "import reads published statistics (emotion,intensity,gender,fap,name,unit,n,mean,sd or the paper's\n"
                 "Table 2 layout row,faps,emotion,gender,intensity,mean,sd), or a folder of the ckplus-2 layout (cells.csv and\n"
                 "scatter.csv: mild and strong cells with scatter matrices, for one --reference), and writes a model; show prints\n"
                 "a model's cells with each FAP's variation range, and for models with scatter matrices the pooled correlations\n"
-                "|r| >= --min-correlation and the OAS shrinkage per intensity; merge adds models trained on disjoint data (exactly).")) {
+                "|r| >= --min-correlation and the OAS shrinkage per intensity; merge adds two or more models trained on disjoint data (exactly; a model given twice is refused).")) {
     return 0;
   }
   if (!vm.count("action")) throw UsageError("expected an action: import, show or merge");
@@ -128,9 +139,25 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
     return 0;
   }
   if (action == "merge") {
-    need(2);
+    if (inputs.size() < 2) throw UsageError("merge expects two or more models, got " + std::to_string(inputs.size()));
     const std::string path = output();
-    Model merged = MergeModels(ReadModel(inputs[0]), ReadModel(inputs[1]), inputs[0], inputs[1]);
+    // A file merged with itself would count its samples twice.
+    std::vector<std::string> texts;
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      texts.push_back(ReadTextFile(inputs[k]));
+      for (std::size_t j = 0; j < k; ++j) {
+        std::error_code ec;
+        if (std::filesystem::equivalent(inputs[j], inputs[k], ec) || texts[j] == texts[k]) {
+          throw InputError(inputs[k], "the same model as " + inputs[j] + ": merging a model with itself would count its samples twice");
+        }
+      }
+    }
+    Model merged = ParseModel(texts[0], inputs[0]);
+    std::string names = inputs[0];
+    for (std::size_t k = 1; k < inputs.size(); ++k) {
+      merged = MergeModels(merged, ParseModel(texts[k], inputs[k]), names, inputs[k]);
+      names += " + " + inputs[k];
+    }
     merged.provenance.created = Today();
     WriteModel(merged, path);
     return 0;

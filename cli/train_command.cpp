@@ -54,7 +54,23 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   if (first) p.reference = first->reference;
   if (!p.notes.empty()) p.notes += "; ";
   p.notes += "trained by fapbayes on " + std::to_string(trainer.added()) + " samples";
-  WriteModel(trainer.Finish(p), vm["output"].as<std::string>());
+  const Model model = trainer.Finish(p);
+  // Cells of fewer than 2 samples have no spread (the classifier leaves them out): warned of; a model of only such cells is refused.
+  std::string degenerate;
+  std::size_t usable = 0;
+  for (const auto& [key, cell] : model.cells()) {
+    if (model.CellCount(key) >= 2) {
+      ++usable;
+      continue;
+    }
+    err << "fapbayes train: warning: the cell " << ToString(key) << " has only " << model.CellCount(key)
+        << " sample: too few for a spread; the classifier leaves it out\n";
+    degenerate += (degenerate.empty() ? "" : ", ") + ToString(key);
+  }
+  if (usable == 0) {
+    throw InputError(input, "no cell has 2 or more samples (" + degenerate + "): such a model could classify nothing; nothing was written");
+  }
+  WriteModel(model, vm["output"].as<std::string>());
   return FinishBatch("train", summary, err);
 }
 

@@ -155,5 +155,41 @@ TEST(NewUser, TheTableIsAlignedWithoutTrailingSpacesAndExplainsItsStar) {
   EXPECT_NE(r.out.find("* = the predicted emotion is not the true one"), std::string::npos) << r.out;
 }
 
+TEST(NewUser, DegenerateModelsAreWarnedOfOrRefused) {
+  TempDir dir;
+  ASSERT_EQ(RunCli({"synth", "--out", dir / "one", "--per-class", "1", "--subjects", "1"}).status, 0);
+  // One sample per class: no cell has a spread. Warned of cell by cell, refused, nothing written.
+  const auto one = RunCli({"train", dir / "one/synthetic-manifest.csv", "-o", dir / "m.json"});
+  EXPECT_EQ(one.status, 1);
+  EXPECT_NE(one.err.find("warning: the cell joy/mixt/mild has only 1 sample"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("no cell has 2 or more samples"), std::string::npos) << one.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+  // Three per class (mild, strong, mild): the strong cells have one sample each; the model is written, and show flags them.
+  ASSERT_EQ(RunCli({"synth", "--out", dir / "three", "--per-class", "3", "--subjects", "3"}).status, 0);
+  const auto three = RunCli({"train", dir / "three/synthetic-manifest.csv", "-o", dir / "m3.json"});
+  EXPECT_EQ(three.status, 0) << three.err;
+  EXPECT_NE(three.err.find("warning: the cell anger/mixt/strong has only 1 sample"), std::string::npos) << three.err;
+  const auto show = RunCli({"model", "show", dir / "m3.json"});
+  EXPECT_NE(show.out.find("cells of fewer than 2 samples, left out by the classifier: anger/mixt/strong"), std::string::npos) << show.out;
+}
+
+TEST(NewUser, ModelMergeTakesAnyNumberButNotAModelTwice) {
+  TempDir dir;
+  for (const auto& [name, seed] : std::vector<std::pair<std::string, std::string>>{{"a", "1"}, {"b", "2"}, {"c", "3"}}) {
+    ASSERT_EQ(RunCli({"synth", "--out", dir / name, "--per-class", "4", "--subjects", "2", "--seed", seed}).status, 0);
+    ASSERT_EQ(RunCli({"train", dir / (name + "/synthetic-manifest.csv"), "-o", dir / (name + ".json")}).status, 0);
+  }
+  const auto three = RunCli({"model", "merge", dir / "a.json", dir / "b.json", dir / "c.json", "-o", dir / "abc.json"});
+  ASSERT_EQ(three.status, 0) << three.err;
+  // 4 samples per class in each: 12 in the merged model (2 mild + 2 strong per input: 6 each).
+  EXPECT_NE(test::ReadAll(dir / "abc.json").find("{\"emotion\":\"joy\",\"intensity\":\"mild\",\"n\":6.0}"), std::string::npos)
+      << test::ReadAll(dir / "abc.json").substr(0, 2000);
+  const auto twice = RunCli({"model", "merge", dir / "a.json", dir / "b.json", dir / "a.json", "-o", dir / "aba.json"});
+  EXPECT_EQ(twice.status, 1);
+  EXPECT_NE(twice.err.find("merging a model with itself"), std::string::npos) << twice.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "aba.json"));
+  EXPECT_EQ(RunCli({"model", "merge", dir / "a.json", "-o", dir / "x.json"}).status, 2);
+}
+
 }  // namespace
 }  // namespace fapbayes

@@ -155,16 +155,29 @@ Classifier::Moments Classifier::ClassMoments(CellGender g, Intensity i) const {
   return m;
 }
 
+bool Classifier::UsableIntensity(Intensity i) const {
+  // A cell of that intensity with statistics of 2 or more samples (or imported ones, without counts).
+  for (const auto& [key, cell] : model_.cells()) {
+    if (key.intensity != i) continue;
+    for (const auto& s : cell) {
+      if (Usable(s)) return true;
+    }
+  }
+  return false;
+}
+
 std::vector<Intensity> Classifier::IntensitiesFor(Intensity intensity) const {
   std::vector<Intensity> out;
   for (Intensity i : kCellIntensities) {
-    if (intensity != Intensity::kUnknown ? i == intensity : model_.HasIntensity(i)) {
-      if (model_.HasIntensity(i)) out.push_back(i);
-    }
+    if ((intensity == Intensity::kUnknown || i == intensity) && UsableIntensity(i)) out.push_back(i);
   }
   if (out.empty()) {
-    throw InputError(where_, "the model has no " + std::string(Name(intensity)) + " cells (it has " +
-                                 (model_.HasIntensity(Intensity::kMild) ? "mild" : "strong") + " ones)");
+    std::string have;
+    for (Intensity i : kCellIntensities) {
+      if (UsableIntensity(i)) have = std::string(Name(i));
+    }
+    throw InputError(where_, "the model has no " + std::string(Name(intensity)) + " cells of 2 or more samples" +
+                                 (have.empty() ? std::string(" (none at any intensity)") : " (it has " + have + " ones)"));
   }
   return out;
 }

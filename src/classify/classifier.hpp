@@ -100,6 +100,9 @@ class Classifier {
   // "naive Bayes (diagonal covariance)", for reports.
   std::string Description() const;
   const std::vector<Emotion>& classes() const { return classes_; }
+  // True when the model has a cell of intensity i with usable statistics (2 or more samples, or imported).
+  bool UsableIntensity(Intensity i) const;
+
   const Model& model() const { return model_; }
   const ClassifierOptions& options() const { return options_; }
   double log_prior(Emotion e) const { return log_prior_[static_cast<std::size_t>(e)]; }
@@ -141,8 +144,8 @@ class Classifier {
   // The cell of class e at gender g that serves intensity i: (e, g, i), or
   // (e, g, none) for the neutral class; nullptr when the model has neither.
   const Model::Cell* ClassCell(Emotion e, CellGender g, Intensity i) const;
-  // The intensities to score for a requested one (unknown: the model's);
-  // throws InputError when the model has none of them.
+  // The intensities to score for a requested one (unknown: the model's
+  // usable ones); throws InputError when the model has none of them.
   std::vector<Intensity> IntensitiesFor(Intensity intensity) const;
   // log weight of intensity k (0 mild, 1 strong) in class c's mixture.
   double log_intensity_weight(std::size_t c, std::size_t k) const { return log_intensity_weight_[c][k]; }

@@ -50,7 +50,7 @@ GaussianNaiveBayes::GaussianNaiveBayes(const Model& model, ClassifierOptions opt
     : Classifier(model, options, where) {
   for (CellGender g : kCellGenders) {
     for (Intensity i : kCellIntensities) {
-      if (this->model().HasIntensity(i)) tables_.emplace(std::make_pair(g, i), BuildTable(g, i));
+      if (UsableIntensity(i)) tables_.emplace(std::make_pair(g, i), BuildTable(g, i));
     }
   }
 }

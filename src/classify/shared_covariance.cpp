@@ -25,7 +25,7 @@ SharedCovarianceBayes::SharedCovarianceBayes(const Model& model, ClassifierOptio
   }
   const Eigen::Index F = this->model().num_faps();
   for (Intensity i : kCellIntensities) {
-    if (!this->model().HasIntensity(i)) continue;
+    if (!UsableIntensity(i)) continue;
     const PooledCovariance pooled = PoolCovariance(this->model(), i, this->options().variance, where);
     const ShrunkCovariance shrunk = ShrinkCovariance(pooled, ClassMoments(CellGender::kMixt, i).epsilon);
     Gaussian gauss;

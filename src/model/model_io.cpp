@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -167,9 +168,12 @@ void CheckScatters(const Checker& check, const Model& model) {
       }
     }
     if (names.empty()) continue;
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(pooled);
+    // The eigenvalues, not an LDLT: a pooled matrix of few samples is singular
+    // (rank = samples - cells), and Eigen's LDLT reports a singular matrix as a
+    // numerical issue although it is positive semi-definite.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(pooled, Eigen::EigenvaluesOnly);
     const double scale = std::max(pooled.diagonal().maxCoeff(), 1e-300);
-    if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() < -1e-9 * scale).any()) {
+    if (eigen.info() != Eigen::Success || eigen.eigenvalues().minCoeff() < -1e-9 * scale) {
       check.Fail("cells", "the pooled scatter matrix of the " + std::string(Name(i)) + " cells (" + names + ") is not positive semi-definite");
     }
   }
