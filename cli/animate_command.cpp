@@ -61,7 +61,12 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   } else {
     std::string text;
     for (const auto& k : vm["keys"].as<std::vector<std::string>>()) text += k + " ";
-    keys = ParseScript(text, "key frames");
+    // Key frames on the command line are arguments: malformed ones are a usage error (exit 2).
+    try {
+      keys = ParseScript(text, "key frames");
+    } catch (const InputError& e) {
+      throw UsageError(e.message());
+    }
   }
   AnimationOptions o;
   o.fps = vm["fps"].as<double>();

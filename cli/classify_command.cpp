@@ -228,7 +228,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
     writer.StartFaces();
     return ClassifyImages(vm, *classifiers.at(Reference::kMeanNeutral), measure, writer, output, err);
   }
-  auto source = OpenFapSource(vm, measure);
+  auto source = OpenFapSource(vm, measure, /*keep_unlabelled=*/true);  // classifying needs no label
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
   std::map<Reference, ColumnSelection> columns;
   for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));

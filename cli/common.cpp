@@ -221,12 +221,12 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm) {
   return reader;
 }
 
-std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement) {
+std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled) {
   if (vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image") || vm.count("image")) {
     return FapSource::FromDataset(OpenDataset(vm), measurement);
   }
   if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
-  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement, ImagesFrom(vm));
+  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement, ImagesFrom(vm), MeanFaceReference(), keep_unlabelled);
   std::optional<Gender> gender;
   std::optional<Intensity> intensity;
   if (!vm["gender"].as<std::string>().empty()) {

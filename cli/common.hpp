@@ -86,7 +86,8 @@ void AddDatasetOptions(po::options_description& options);
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // The rows to work on: the pair, the dataset or the FAP table named in vm,
 // with --gender and --intensity (when given) replacing every row's labels.
-std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement);
+// `keep_unlabelled`: CK+ sequences without an emotion file too (for classify).
+std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled = false);
 
 // The photographs named by args: files, folders (their photographs, in name
 // order) and "-" (one path per line of `in`). InputError for a folder without photographs.

@@ -28,12 +28,13 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       ("threshold", po::value<double>()->default_value(0.0), "detector score threshold")
       ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "the 68-point shape predictor model")
       ("draw", "also write <image>_faces.png with the boxes, the 68 points and the MPEG-4 FPs")
-      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)");
+      ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
+      ("force", "write into a folder that is not empty: the files of the previous run listed in its detections.csv are removed first");
   po::positional_options_description positional;
   positional.add("images", -1);
   po::variables_map vm;
   if (ParseArgs(args, options, positional, vm, out,
-                "usage: fapbayes detect IMAGES... -o DIR [--format pts|ckplus|openface-csv] [--largest] [--upsample N] [--draw]\n"
+                "usage: fapbayes detect IMAGES... -o DIR [--format pts|ckplus|openface-csv] [--largest] [--upsample N] [--draw] [--force]\n"
                 "       find photos -name '*.jpg' | fapbayes detect - -o DIR\n\n"
                 "Finds faces with dlib's HOG detector and places the 68 landmarks with dlib's shape predictor; writes one\n"
                 "landmark file per face (<image>_face<k>, largest first; one CSV per image for openface-csv) and\n"
@@ -54,6 +55,29 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   const FaceLandmarker landmarker(o);
   const fs::path dir(vm["output"].as<std::string>());
   std::error_code ec;
+  // Another run's files would mix with this one's: a non-empty folder needs --force, which removes what the previous run wrote.
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+    if (!vm.count("force")) throw UsageError(dir.string() + " is not empty: choose another -o folder, or --force to replace the previous run's files");
+    const fs::path previous = dir / "detections.csv";
+    if (fs::exists(previous, ec)) {
+      const std::string text = ReadTextFile(previous.string());
+      bool header = true;
+      for (std::string_view line : SplitLines(text)) {
+        if (header || Trim(line).empty()) {
+          header = false;
+          continue;
+        }
+        const auto f = SplitCsvLine(line, {previous.string(), 0});
+        std::string file = f.empty() ? std::string() : f.back();
+        file = file.substr(0, file.find('#'));
+        if (!file.empty() && file.find('/') == std::string::npos && file != "..") fs::remove(dir / file, ec);
+        if (!f.empty()) fs::remove(dir / (fs::path(f.front()).stem().string() + "_faces.png"), ec);
+      }
+      fs::remove(previous, ec);
+    }
+  } else if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw UsageError("-o: " + dir.string() + " is a file; expected a folder for the landmark files");
+  }
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the output folder");
 

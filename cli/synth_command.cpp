@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "common.hpp"
+#include "core/output.hpp"
 #include "model/model_io.hpp"
 #include "synth/dataset_synth.hpp"
 
@@ -27,7 +28,7 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   options.add_options()("help,h", "show this help")
       ("model", po::value<std::string>(), "the model to draw from (default: models/ckplus.json; with --reference mean-neutral, models/ckplus-mean-neutral.json)")
       ("reference", po::value<std::string>()->default_value("own-neutral"), "own-neutral (pairs of frames) or mean-neutral (single frames, measured against the mean neutral face; needs a mean-neutral model)")
-      ("out", po::value<std::string>(), "the dataset folder to write (appears whole or not at all)")
+      ("out,o", po::value<std::string>(), "the dataset folder to write; with --format fapcsv, the FAP table file (either appears whole or not at all)")
       ("format", po::value<std::string>()->default_value("pts"), "landmark files: ckplus, pts or fp; or fapcsv for a FAP table")
       ("per-class", po::value<int>()->default_value(10), "samples per emotion")
       ("subjects", po::value<int>()->default_value(5), "synthetic subjects (each with a face of their own)")
@@ -46,12 +47,12 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
                 "                      [--gender g] [--intensity i] [--noise PX] [--pose] [--range] [--seed K]\n\n"
                 "Draws FAP vectors from the model's cells and turns them into landmark pairs of synthetic subjects\n"
                 "(the inverse of the measurement), written with a manifest (synthetic-manifest.csv) that every\n"
-                "command reads as a dataset; or a FAP table (faps.csv) with --format fapcsv. With --reference mean-neutral,\n"
+                "command reads as a dataset; or, with --format fapcsv, a FAP table file (--out FILE.csv). With --reference mean-neutral,\n"
                 "single frames (no neutral frame) whose FAPs against the mean neutral face are the drawn ones, and the\n"
                 "neutral class of the model.")) {
     return 0;
   }
-  if (!vm.count("out")) throw UsageError("synth needs --out DIR");
+  if (!vm.count("out")) throw UsageError("synth needs --out DIR (with --format fapcsv: --out FILE.csv)");
   SynthOptions o;
   o.format = ForFlag("--format", [&] { return ParseSynthFormat(vm["format"].as<std::string>()); });
   o.per_class = vm["per-class"].as<int>();
@@ -75,6 +76,16 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   const NeutralFace face = ReadNeutralFace(vm["face"].as<std::string>());
   const std::string out_dir = vm["out"].as<std::string>();
   std::error_code ec;
+  if (o.format == SynthFormat::kFapCsv) {  // a FAP table is a file
+    const std::string problem = OutputFileProblem(out_dir);
+    if (!problem.empty()) throw UsageError("--out: cannot write " + out_dir + ": " + problem);
+    if (!vm.count("force") && std::filesystem::is_regular_file(out_dir, ec)) {
+      throw UsageError(out_dir + " exists: choose another --out, or --force to replace it");
+    }
+    const std::size_t n = WriteSyntheticFapTable(model, face, o, model_path, out_dir);
+    err << "fapbayes synth: wrote " << n << " synthetic samples (FAPs) to " << out_dir << "\n";
+    return 0;
+  }
   if (!vm.count("force") && std::filesystem::exists(out_dir, ec) && !(std::filesystem::is_directory(out_dir, ec) && std::filesystem::is_empty(out_dir, ec))) {
     throw UsageError(out_dir + " exists and is not an empty folder: choose another --out, or --force to replace it");
   }

@@ -89,7 +89,7 @@ TEST(Animation, ScriptErrorsNameTheKeyFrame) {
   EXPECT_EQ(keys[1].emotion, Emotion::kJoy);
   EXPECT_EQ(keys[2].intensity, Intensity::kMild);
   EXPECT_FALSE(keys[3].emotion.has_value());
-  ExpectInputError([] { ParseScript("neutral@0 rage@1", "k"); }, {"k: key frame 2 \"rage@1\"", "expected neutral or an emotion"});
+  ExpectInputError([] { ParseScript("neutral@0 rage@1", "k"); }, {"k: key frame 2 \"rage@1\"", "expected an emotion (anger, disgust, fear, joy, sadness, surprise, neutral)"});
   ExpectInputError([] { ParseScript("neutral@0 joy:loud@1", "k"); }, {"key frame 2", "mild or strong"});
   ExpectInputError([] { ParseScript("neutral@0 joy@2 fear@1", "k"); }, {"key frame 3", "times must increase"});
   ExpectInputError([] { ParseScript("neutral@0 joy@x", "k"); }, {"time in seconds"});
@@ -152,7 +152,7 @@ TEST(CliAnimate, WritesAFapFileThatReadsBackAndAPlot) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("no cell for anger at intensity mild"), std::string::npos) << bad.err;
   EXPECT_FALSE(test::fs::exists(dir / "c.fap"));
-  EXPECT_EQ(test::RunCli({"animate", "neutral@0", "joy@0", "-o", dir / "d.fap"}).status, 1);
+  EXPECT_EQ(test::RunCli({"animate", "neutral@0", "joy@0", "-o", dir / "d.fap"}).status, 2);  // key frames not in time order: a usage error
   EXPECT_EQ(test::RunCli({"animate", "neutral@0", "joy@1"}).status, 2);
 }
 

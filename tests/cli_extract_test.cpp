@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include "landmarks/landmark_io.hpp"
@@ -161,6 +162,12 @@ TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
     ++k;
   }
   EXPECT_EQ(k, 6u);
+  // classify needs no label: the unlabelled sequence is classified too, its true emotion empty.
+  const auto c = RunCli({"classify", dir.path().string(), "--format", "csv"});
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(std::count(c.out.begin(), c.out.end(), '\n'), 8) << c.out;  // header, 6 labelled, 1 unlabelled
+  EXPECT_NE(c.out.find("\nS200_002,,"), std::string::npos) << c.out;
+  EXPECT_EQ(c.err.find("skipped"), std::string::npos) << c.err;
 }
 
 }  // namespace

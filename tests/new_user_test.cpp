@@ -191,5 +191,34 @@ TEST(NewUser, ModelMergeTakesAnyNumberButNotAModelTwice) {
   EXPECT_EQ(RunCli({"model", "merge", dir / "a.json", "-o", dir / "x.json"}).status, 2);
 }
 
+TEST(NewUser, AFapTableIsAFileAndKeyFramesAreArguments) {
+  TempDir dir;
+  const auto table = RunCli({"synth", "--format", "fapcsv", "--out", dir / "syn.csv", "--per-class", "2"});
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "syn.csv"));
+  EXPECT_EQ(test::ReadAll(dir / "syn.csv").rfind("id,subject,emotion,intensity,gender,reference,f3_open_jaw", 0), 0u);
+  EXPECT_EQ(RunCli({"synth", "--format", "fapcsv", "-o", dir / "syn.csv"}).status, 2);  // exists: --force to replace
+  EXPECT_EQ(RunCli({"synth", "--format", "fapcsv", "-o", dir / "syn.csv", "--force"}).status, 0);
+  // Malformed key frames and an existing synth folder are usage errors (2), as the README defines.
+  EXPECT_EQ(RunCli({"animate", "joy@1", "bogus@2", "-o", dir / "a.fap"}).status, 2);
+  ASSERT_EQ(RunCli({"synth", "--out", dir / "ds", "--per-class", "1"}).status, 0);
+  EXPECT_EQ(RunCli({"synth", "--out", dir / "ds", "--per-class", "1"}).status, 2);
+}
+
+TEST(NewUser, DetectRefusesToMixTwoRunsInOneFolder) {
+  if (!std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat")) GTEST_SKIP() << "no shape predictor (apt-get install libdlib-data)";
+  TempDir dir;
+  const std::string photos = kRepo + "/data/photos";
+  ASSERT_EQ(RunCli({"detect", photos, "-o", dir / "out"}).status, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/Tom_Cruise_avp_2014_4_face1.pts"));
+  const auto again = RunCli({"detect", photos + "/2008_002506.jpg", "-o", dir / "out"});
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  // --force removes the previous run's files: only this run's remain.
+  ASSERT_EQ(RunCli({"detect", photos + "/2008_002506.jpg", "-o", dir / "out", "--force"}).status, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/Tom_Cruise_avp_2014_4_face1.pts"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/2008_002506_face3.pts"));
+}
+
 }  // namespace
 }  // namespace fapbayes

@@ -73,6 +73,10 @@ class CkplusReader : public DatasetReader {
       for (const auto& f : SortedEntries(emotion_dir, false)) {
         if (f.extension() == ".txt") labels.push_back(f);
       }
+      if (labels.empty() && keep_unlabelled_) {
+        out = SampleRef{subject + "_" + seq, subject, std::nullopt, Intensity::kStrong, Gender::kUnknown, frames.front().string(), frames.back().string(), where};
+        return true;
+      }
       if (labels.empty()) {
         Skip(where + ": no emotion file");
         continue;

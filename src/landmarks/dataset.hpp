@@ -6,7 +6,8 @@
 //    expressive = last (peak) frame, intensity strong, gender unknown,
 //    emotion from Emotion/<subject>/<seq>/*_emotion.txt (CK+ codes 1 anger,
 //    3 disgust, 4 fear, 5 happy = joy, 6 sadness, 7 surprise). Sequences
-//    labelled contempt (2) or without an emotion file are skipped and counted;
+//    labelled contempt (2) are skipped and counted, and so are sequences
+//    without an emotion file unless KeepUnlabelled (then: no emotion);
 //  - a manifest CSV whose header names subject, emotion, intensity, gender,
 //    neutral, expressive (any order; an `id` column is optional; other
 //    columns are ignored). Paths are relative to the manifest. An empty
@@ -77,12 +78,16 @@ class DatasetReader {
   // Entries left out on purpose (contempt, no emotion label), with why.
   int skipped() const { return skipped_; }
   const std::vector<std::string>& skip_reasons() const { return skip_reasons_; }
+  // Keep samples without an emotion label instead of skipping them (a CK+
+  // sequence without an emotion file: classifying needs no label).
+  void KeepUnlabelled(bool keep) { keep_unlabelled_ = keep; }
   // How samples that name photographs get their landmarks (none: such samples fail, saying so).
   void SetImageLandmarker(ImageLandmarker images) { images_ = std::move(images); }
   const ImageLandmarker& image_landmarker() const { return images_; }
 
  protected:
   void Skip(std::string reason);
+  bool keep_unlabelled_ = false;
 
  private:
   int skipped_ = 0;

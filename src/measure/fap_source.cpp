@@ -130,9 +130,10 @@ BatchSummary FapSource::ForEach(const BatchOptions& options, const std::function
 }
 
 std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images,
-                                           MeanFaceReference mean_face) {
+                                           MeanFaceReference mean_face, bool keep_unlabelled) {
   if (!IsDirectory(path) && LooksLikeFapTable(path)) return std::make_unique<TableSource>(path);
   auto dataset = DatasetReader::Open(path);
+  dataset->KeepUnlabelled(keep_unlabelled);
   dataset->SetImageLandmarker(std::move(images));
   return FromDataset(std::move(dataset), measurement, std::move(mean_face));
 }

@@ -30,8 +30,9 @@ class FapSource {
   // A FAP table when the file starts like one, else a dataset.
   // `images` gives the landmarks of samples that name photographs.
   // `mean_face`: what samples without a neutral frame are measured against.
+  // `keep_unlabelled`: DatasetReader::KeepUnlabelled.
   static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images = {},
-                                         MeanFaceReference mean_face = MeanFaceReference());
+                                         MeanFaceReference mean_face = MeanFaceReference(), bool keep_unlabelled = false);
   static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement,
                                                 MeanFaceReference mean_face = MeanFaceReference());
 

@@ -36,7 +36,7 @@ std::vector<KeyFrame> ParseScript(const std::string& text, const std::string& wh
       }
       if (ToLower(label) != "neutral") {
         key.emotion = ParseEmotion(label);
-        if (!key.emotion) Fail(at, k + "expected neutral or an emotion (" + EmotionNameList() + "), found " + Quote(label));
+        if (!key.emotion) Fail(at, k + "expected an emotion (" + EmotionNameList() + "), found " + Quote(label));
       } else if (key.intensity) {
         Fail(at, k + "neutral has no intensity");
       }

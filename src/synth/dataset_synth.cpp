@@ -1,6 +1,7 @@
 #include "synth/dataset_synth.hpp"
 
 #include <map>
+#include <stdexcept>
 #include <tuple>
 
 #include <unistd.h>
@@ -120,8 +121,22 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
   }
 }
 
+std::size_t WriteSyntheticFapTable(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
+                                   const std::string& path) {
+  AtomicOutput out(path);
+  FapTableWriter table(out.stream(), model.faps(), TableFormat::kCsv);
+  std::size_t count = 0;
+  GenerateSamples(model, face, options, model_name, [&](const SynthSample& s) {
+    table.Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, s.faps});
+    ++count;
+  });
+  out.Commit();
+  return count;
+}
+
 std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
                                   const std::string& model_name, const std::string& out_dir, bool replace) {
+  if (options.format == SynthFormat::kFapCsv) throw std::invalid_argument("WriteSyntheticDataset: a FAP table is a file: WriteSyntheticFapTable");
   const fs::path target(out_dir);
   std::error_code ec;
   if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)) && !replace) {
@@ -147,25 +162,14 @@ std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, c
     out << text;
     if (!out) throw InputError(path.string(), "write error (disk full?)");
   };
-  std::ofstream list;
-  std::unique_ptr<FapTableWriter> table;
-  if (options.format == SynthFormat::kFapCsv) {
-    list.open(temp / "faps.csv", std::ios::binary);
-    table = std::make_unique<FapTableWriter>(list, model.faps(), TableFormat::kCsv);
-  } else {
-    list.open(temp / kSyntheticManifest, std::ios::binary);
-    list << "subject,emotion,intensity,gender,neutral,expressive,id\n";
-  }
+  std::ofstream list(temp / kSyntheticManifest, std::ios::binary);
+  list << "subject,emotion,intensity,gender,neutral,expressive,id\n";
   const std::string ext = options.format == SynthFormat::kCkplus ? ".txt" : options.format == SynthFormat::kPts ? ".pts" : ".fp";
   const auto format = [&](const LandmarkSet& s) {
     return options.format == SynthFormat::kCkplus ? FormatCkplus(s) : options.format == SynthFormat::kPts ? FormatPts(s) : FormatFpFile(s);
   };
   GenerateSamples(model, face, options, model_name, [&](const SynthSample& s) {
     ++count;
-    if (table) {
-      table->Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, s.faps});
-      return;
-    }
     const fs::path dir = fs::path("landmarks") / s.subject;
     fs::create_directories(temp / dir);
     const fs::path n = dir / (s.id + "_neutral" + ext), e = dir / (s.id + "_expressive" + ext);

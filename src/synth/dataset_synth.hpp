@@ -67,12 +67,18 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
 
 // Writes the dataset into `out_dir`: synthetic-manifest.csv (subject,
 // emotion, intensity, gender, neutral, expressive, id) and landmarks/, or
-// faps.csv for the fapcsv format, plus synth-info.txt saying how it was made.
+// plus synth-info.txt saying how it was made (the fapcsv format: a FAP
+// table file instead, WriteSyntheticFapTable).
 // The folder appears whole or not at all (built beside it, then renamed);
 // an existing non-empty folder is an error unless `replace`.
 // Returns the number of samples.
 std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
                                   const std::string& model_name, const std::string& out_dir, bool replace);
+
+// The fapcsv format: the drawn FAPs as one FAP table file at `path`
+// (written whole or not at all; no landmarks). Returns the number of samples.
+std::size_t WriteSyntheticFapTable(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
+                                   const std::string& path);
 
 // The manifest's file name inside a synthetic dataset.
 inline constexpr const char* kSyntheticManifest = "synthetic-manifest.csv";
