@@ -79,7 +79,9 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   o.sample = vm.count("sample") > 0;
   o.seed = vm["seed"].as<std::uint64_t>();
   const std::string model_path = vm["model"].as<std::string>();
-  const Animation animation = Animate(ReadModel(model_path), keys, o, model_path);
+  const Model model = ReadModel(model_path);
+  NoteGenderFallback("animate", vm, model, model_path, err);
+  const Animation animation = Animate(model, keys, o, model_path);
   const std::string name = vm["name"].as<std::string>();
   // The animation and its plot are written together, or neither.
   std::vector<std::pair<std::string, std::string>> files = {{vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name))}};

@@ -217,7 +217,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
   std::map<Reference, std::unique_ptr<Classifier>> classifiers;
   for (const auto& [r, model] : models.models) {
-    CheckRequestedLabels(vm, model, models.names.at(r));
+    CheckRequestedLabels("classify", vm, model, models.names.at(r), err);
     classifiers.emplace(r, MakeClassifier(model, classifier_options, models.names.at(r)));
   }
   const MeasureOptions measure = ForFlag("--measurement", [&] { return MeasureOptionsByName(models.measurement); });

@@ -127,11 +127,15 @@ void AddClassifierOptions(po::options_description& options) {
       ("covariance", po::value<std::string>(), "shared (one covariance per intensity; the default for models with scatter matrices) or diagonal (naive Bayes, the paper's)");
 }
 
-void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where) {
+void NoteGenderFallback(const std::string& command, const po::variables_map& vm, const Model& model, const std::string& where, std::ostream& err) {
   const auto gender = ParseGender(vm["gender"].as<std::string>());
   if (gender && *gender != Gender::kUnknown && !model.HasGender(ToCellGender(*gender))) {
-    throw InputError(where, "the model has no " + std::string(Name(*gender)) + " cells (it has only mixt ones): leave out --gender to use them");
+    err << "fapbayes " << command << ": note: " << where << " has no " << Name(*gender) << " cells: its mixt cells are used\n";
   }
+}
+
+void CheckRequestedLabels(const std::string& command, const po::variables_map& vm, const Model& model, const std::string& where, std::ostream& err) {
+  NoteGenderFallback(command, vm, model, where, err);
   const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
   if (intensity && *intensity != Intensity::kUnknown && !model.HasIntensity(*intensity)) {
     throw InputError(where, "the model has no " + std::string(Name(*intensity)) + " cells: it cannot classify --intensity " +

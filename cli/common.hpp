@@ -56,8 +56,12 @@ void AddClassifierOptions(po::options_description& options);
 ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm);
 // The --covariance list (empty when not given).
 std::vector<Covariance> CovariancesFrom(const po::variables_map& vm);
-// A --gender or --intensity that the model has no cells for is an error naming the model.
-void CheckRequestedLabels(const po::variables_map& vm, const Model& model, const std::string& where);
+// The one gender rule of every command: a given gender uses that gender's
+// cells where the model has them, else the mixt cells; when the model has
+// no cells of that gender at all, a note on err says so.
+void NoteGenderFallback(const std::string& command, const po::variables_map& vm, const Model& model, const std::string& where, std::ostream& err);
+// The gender note, and an --intensity that the model has no cells for is an error naming the model.
+void CheckRequestedLabels(const std::string& command, const po::variables_map& vm, const Model& model, const std::string& where, std::ostream& err);
 
 // Runs f; a UsageError of the library (which names no flags) is reported
 // with the flag whose value it concerns: "--format: unknown ...".

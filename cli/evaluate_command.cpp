@@ -146,7 +146,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     if (fixed) {
       const std::string model_path = vm["model"].as<std::string>();
       const Model& model = fixed_model->models.begin()->second;
-      CheckRequestedLabels(vm, model, model_path);
+      CheckRequestedLabels("evaluate", vm, model, model_path, err);
       result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), options);
       method = "fixed model " + model_path + " on every labelled sample (no training)";
     } else {

@@ -73,6 +73,7 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   o.reference = *reference;
   const std::string model_path = vm.count("model") ? vm["model"].as<std::string>() : DefaultModelPath(o.reference);
   const Model model = ReadModel(model_path);
+  NoteGenderFallback("synth", vm, model, model_path, err);
   const NeutralFace face = ReadNeutralFace(vm["face"].as<std::string>());
   const std::string out_dir = vm["out"].as<std::string>();
   std::error_code ec;

@@ -123,9 +123,18 @@ TEST(CliClassify, ModelMismatchesAreClearErrors) {
   const auto mild = RunCli({"classify", dir / "t.csv", "--intensity", "mild", "--model", kRepo + "/models/ckplus-strong.json"});
   EXPECT_EQ(mild.status, 1);
   EXPECT_NE(mild.err.find("ckplus-strong.json: the model has no mild cells"), std::string::npos) << mild.err;
-  const auto female = RunCli({"classify", dir / "t.csv", "--gender", "female"});
-  EXPECT_EQ(female.status, 1);
-  EXPECT_NE(female.err.find("no female cells"), std::string::npos) << female.err;
+  // The one gender rule: the mixt cells where the model has no female ones, said in a note (classify, synth and animate alike).
+  const auto female = RunCli({"classify", dir / "t.csv", "--gender", "female", "--model", kRepo + "/models/ckplus.json"});
+  EXPECT_EQ(female.status, 0) << female.err;
+  EXPECT_NE(female.err.find("note: " + kRepo + "/models/ckplus.json has no female cells: its mixt cells are used"), std::string::npos) << female.err;
+  const auto same = RunCli({"classify", dir / "t.csv", "--model", kRepo + "/models/ckplus.json"});
+  EXPECT_EQ(female.out, same.out);  // mixt cells: the same posteriors as without a gender
+  for (const std::vector<std::string>& command : std::vector<std::vector<std::string>>{
+           {"synth", "--gender", "female", "--out", dir / "s", "--per-class", "1"}, {"animate", "neutral@0", "joy@1", "--gender", "female", "-o", dir / "a.fap"}}) {
+    const auto r = RunCli(command);
+    EXPECT_EQ(r.status, 0) << command[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("has no female cells: its mixt cells are used"), std::string::npos) << command[0] << ": " << r.err;
+  }
   WriteText(dir / "few.csv", "id,subject,emotion,intensity,gender,f3_open_jaw,f31_raise_l_i_eyebrow\nx,s,joy,strong,male,1,2\n");
   const auto few = RunCli({"classify", dir / "few.csv"});
   EXPECT_EQ(few.status, 1);

@@ -60,9 +60,6 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
       if (model.HasIntensity(i)) intensities.push_back(i);
     }
   }
-  if (options.gender && *options.gender != Gender::kUnknown && !model.HasGender(ToCellGender(*options.gender))) {
-    throw InputError(model_name, "the model has no " + std::string(Name(*options.gender)) + " cells to sample from");
-  }
   const bool single = options.reference == Reference::kMeanNeutral;
   if (single != (model.provenance.reference == Reference::kMeanNeutral)) {
     throw InputError(model_name, "the model's statistics were measured against the " + std::string(Name(model.provenance.reference)) +

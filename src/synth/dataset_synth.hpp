@@ -7,7 +7,8 @@
 // subject shows every emotion when per_class >= subjects). Each sample is a
 // neutral frame and an expressive frame of its subject, FAPs drawn from the
 // model (SampleFaps), optionally with a random head pose per frame and
-// landmark noise. Gender: the given one, else subjects alternate female and
+// landmark noise. Gender: the given one (drawn from that gender's cells where
+// the model has them, else the mixt ones), else subjects alternate female and
 // male when the model has gender cells, else unknown. Intensity: the given
 // one, else the intensities the model has, in turn from sample to sample and
 // shifted by one each round of subjects (so that every subject shows each
