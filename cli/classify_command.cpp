@@ -140,7 +140,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
     ++photos;
     if (r.faces.empty()) {
       ++without;
-      err << "fapbayes classify: " << images[i] << ": no face found (try --upsample 2 for small faces)\n";
+      err << "fapbayes classify: " << images[i] << ": no face found" << (vm["upsample"].as<int>() < 2 ? " (try --upsample 2 for small faces)" : "") << "\n";
       continue;
     }
     for (std::size_t k = 0; k < r.faces.size(); ++k) {

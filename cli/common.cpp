@@ -190,11 +190,20 @@ std::string PairPath(const po::variables_map& vm, const char* landmarks, const c
   return vm.count(landmarks) ? vm[landmarks].as<std::string>() : vm[image].as<std::string>();
 }
 
+// A photograph given where a dataset goes: say what it is and where photographs go.
+void RefusePhotographAsDataset(const std::string& path) {
+  if (IsImagePath(path)) {
+    throw UsageError(path + " is a photograph, not a dataset: give it with --image (its largest face, against the mean neutral face; "
+                            "--neutral-image for a neutral photo of the same person), or classify every face with --images");
+  }
+}
+
 std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
   const bool pair = vm.count("neutral") || vm.count("expressive") || vm.count("neutral-image") || vm.count("image");
   if (pair && vm.count("dataset")) throw UsageError("give either a dataset or --neutral and --expressive (or --expressive alone), not both");
   if (!pair) {
     if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest), --neutral A --expressive B, or --expressive B alone");
+    RefusePhotographAsDataset(vm["dataset"].as<std::string>());
     return DatasetReader::Open(vm["dataset"].as<std::string>());
   }
   // A neutral frame alone is not a sample; an expressive one alone is (measured against the mean face).
@@ -230,6 +239,7 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
     return FapSource::FromDataset(OpenDataset(vm), measurement);
   }
   if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
+  RefusePhotographAsDataset(vm["dataset"].as<std::string>());
   auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement, ImagesFrom(vm), MeanFaceReference(), keep_unlabelled);
   std::optional<Gender> gender;
   std::optional<Intensity> intensity;

@@ -93,7 +93,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
     try {
       const cv::Mat bgr = ReadImage(images[i]);
       ImageFaces faces = landmarker.DetectImage(bgr, images[i]);
-      if (faces.faces.empty()) throw InputError(images[i], "no face found (try --upsample 2 for small faces)");
+      if (faces.faces.empty()) throw InputError(images[i], std::string("no face found") + (o.upsample < 2 ? " (try --upsample 2 for small faces)" : ""));
       if (largest) faces.faces.resize(1);
       const std::string& stem = stems[i];
       std::string rows;

@@ -220,5 +220,22 @@ TEST(NewUser, DetectRefusesToMixTwoRunsInOneFolder) {
   EXPECT_TRUE(std::filesystem::exists(dir / "out/2008_002506_face3.pts"));
 }
 
+TEST(NewUser, MessagesSayWhatTheInputIs) {
+  // A CSV with comments is not an FP file.
+  const auto csv = RunCli({"extract", "--neutral", kRepo + "/data/neutral-face.csv", "--expressive", kRepo + "/data/neutral-face.csv"});
+  EXPECT_EQ(csv.status, 1);
+  EXPECT_NE(csv.err.find("unrecognised landmark file: a CSV whose header has no x_0..x_67 columns"), std::string::npos) << csv.err;
+  // A photograph given as a dataset: which options take photographs.
+  const auto photo = RunCli({"classify", kRepo + "/data/photos/2008_002506.jpg"});
+  EXPECT_EQ(photo.status, 2);
+  EXPECT_NE(photo.err.find("is a photograph, not a dataset"), std::string::npos) << photo.err;
+  EXPECT_NE(photo.err.find("--images"), std::string::npos) << photo.err;
+  // An emotion the model lacks altogether: which emotions it has.
+  TempDir dir;
+  const auto animate = RunCli({"animate", "anger@1", "neutral@2", "--model", kRepo + "/models/paper-table2.json", "-o", dir / "a.fap"});
+  EXPECT_EQ(animate.status, 1);
+  EXPECT_NE(animate.err.find("no anger cells at all (it has joy, surprise)"), std::string::npos) << animate.err;
+}
+
 }  // namespace
 }  // namespace fapbayes

@@ -35,6 +35,7 @@ bool LooksLikeFpId(std::string_view token) {
 
 LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& where) {
   std::size_t line_no = 0;
+  bool commented = false;
   for (std::string_view line : SplitLines(text)) {
     ++line_no;
     std::string_view t = Trim(line);
@@ -44,14 +45,20 @@ LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& wh
       t.remove_prefix(3);  // UTF-8 byte-order mark
     }
     if (StartsWith(t, "<")) return LandmarkFormat::kImglabXml;
-    if (t.front() == '#') return LandmarkFormat::kFpFile;  // only FP files have comments
+    // Only FP files have comments; the first line after them says the rest
+    // (a CSV with comments, such as data/neutral-face.csv, is no FP file).
+    if (t.front() == '#') {
+      commented = true;
+      continue;
+    }
     if (StartsWith(t, "version:")) return LandmarkFormat::kPts;
     if (t.find(',') != std::string_view::npos) {
       for (const auto& field : SplitCsvLine(t, {where, line_no})) {
         if (field == "x_0") return LandmarkFormat::kOpenFaceCsv;
       }
-      Fail({where, line_no}, "unrecognised landmark file: a CSV header without x_0..x_67 columns (expected OpenFace CSV), found " + Quote(t));
+      Fail({where, line_no}, "unrecognised landmark file: a CSV whose header has no x_0..x_67 columns (so not an OpenFace landmark CSV), found " + Quote(t));
     }
+    if (commented) return LandmarkFormat::kFpFile;
     const auto tokens = SplitWhitespace(t);
     if (tokens.size() == 2) return LandmarkFormat::kCkplus;
     if ((tokens.size() == 3 || tokens.size() == 4) && LooksLikeFpId(tokens[0])) return LandmarkFormat::kFpFile;
@@ -59,6 +66,7 @@ LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& wh
          "unrecognised landmark file: expected CK+ \"x y\" lines, a .pts header, an OpenFace CSV header, imglab XML or "
          "MPEG-4 \"<group>.<index> x y\" lines, found " + Quote(t));
   }
+  if (commented) return LandmarkFormat::kFpFile;  // comments only: the FP parser says what is missing
   throw InputError(where, "empty file: expected landmarks");
 }
 

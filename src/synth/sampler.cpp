@@ -1,5 +1,7 @@
 #include "synth/sampler.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "model/covariance.hpp"
 #include "mpeg4/faps.hpp"
@@ -11,6 +13,12 @@ FapDistribution DistributionFor(const Model& model, Emotion emotion, Gender gend
   const Model::Cell* own = gender == Gender::kUnknown ? nullptr : model.FindCell({emotion, ToCellGender(gender), intensity});
   const Model::Cell* mixt = model.FindCell({emotion, CellGender::kMixt, intensity});
   if (!own && !mixt) {
+    const std::vector<Emotion> have = model.Emotions();
+    if (std::find(have.begin(), have.end(), emotion) == have.end()) {
+      std::string names;
+      for (Emotion e : have) names += (names.empty() ? "" : ", ") + std::string(Name(e));
+      throw InputError(where, "the model has no " + std::string(Name(emotion)) + " cells at all (it has " + names + ")");
+    }
     throw InputError(where, "the model has no cell for " + std::string(Name(emotion)) + " at intensity " + std::string(Name(intensity)));
   }
   const Eigen::Index F = model.num_faps();
