@@ -305,7 +305,9 @@ TEST(MeanNeutral, AManifestMixesSamplesWithAndWithoutANeutralFrame) {
     mean += rows[k][4] == "mean-neutral";
     own += rows[k][4] == "own-neutral";
     // Rows with a neutral frame are classified by the six-class own-neutral model.
-    if (!single) EXPECT_EQ(rows[k].back(), "0") << rows[k][0];
+    if (!single) {
+      EXPECT_EQ(rows[k].back(), "0") << rows[k][0];
+    }
   }
   EXPECT_EQ(mean, 28);
   EXPECT_EQ(own, 18);

@@ -54,6 +54,9 @@ inline bool ServesIntensity(Intensity cell, Intensity i) { return cell == i || c
 inline bool PooledAt(const CellKey& key, Intensity i) { return key.gender == CellGender::kMixt && ServesIntensity(key.intensity, i); }
 
 struct Provenance {
+  // The four texts; reference and software are set apart (own-neutral and "" by default).
+  Provenance(std::string source_ = "", std::string created_ = "", std::string measurement_ = "", std::string notes_ = "")
+      : source(std::move(source_)), created(std::move(created_)), measurement(std::move(measurement_)), notes(std::move(notes_)) {}
   std::string source;       // what the statistics were made from
   std::string created;      // ISO date
   std::string measurement;  // name of the FAP measurement (MeasureOptions::name)
