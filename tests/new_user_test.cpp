@@ -218,6 +218,12 @@ TEST(NewUser, DetectRefusesToMixTwoRunsInOneFolder) {
   ASSERT_EQ(RunCli({"detect", photos + "/2008_002506.jpg", "-o", dir / "out", "--force"}).status, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "out/Tom_Cruise_avp_2014_4_face1.pts"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out/2008_002506_face3.pts"));
+  // OpenFace's confidence column is in [0, 1]: dlib's detector score goes to a column of its own.
+  ASSERT_EQ(RunCli({"detect", photos + "/2008_002506.jpg", "-o", dir / "of", "--format", "openface-csv"}).status, 0);
+  const std::string csv = test::ReadAll(dir / "of/2008_002506.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.substr(header.size() - 16), ", detector_score");
+  EXPECT_EQ(csv.substr(csv.find('\n') + 1, 12), "1, 0, 0, , 1");
 }
 
 TEST(NewUser, MessagesSayWhatTheInputIs) {

@@ -319,13 +319,15 @@ std::string FormatOpenFaceCsv(const std::vector<LandmarkSet>& sets) {
   std::string out = "frame, face_id, timestamp, confidence, success";
   for (int k = 0; k < kNumIbugPoints; ++k) out += ", x_" + std::to_string(k);
   for (int k = 0; k < kNumIbugPoints; ++k) out += ", y_" + std::to_string(k);
-  out += "\n";
+  out += ", detector_score\n";
   for (std::size_t r = 0; r < sets.size(); ++r) {
     Require68(sets[r], "OpenFace CSV");
-    const double confidence = sets[r].box && sets[r].box->score ? *sets[r].box->score : 1.0;
-    out += "1, " + std::to_string(r) + ", 0, " + FormatNumber(confidence) + ", 1";
+    // OpenFace's confidence is its landmark tracker's certainty in [0, 1], which dlib does not give:
+    // left empty, and dlib's HOG detector score in a column of its own.
+    out += "1, " + std::to_string(r) + ", 0, , 1";
     for (int k = 0; k < kNumIbugPoints; ++k) out += ", " + FormatNumber(sets[r].points(0, k));
     for (int k = 0; k < kNumIbugPoints; ++k) out += ", " + FormatNumber(sets[r].points(1, k));
+    out += ", " + (sets[r].box && sets[r].box->score ? FormatNumber(*sets[r].box->score) : std::string());
     out += "\n";
   }
   return out;
