@@ -26,7 +26,14 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
   const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
   po::store(po::command_line_parser(args).options(options).positional(positional).style(style).run(), vm);
   if (vm.count("help")) {
-    out << usage << "\n\n" << options << "\n";
+    // Positional arguments are in the usage lines, not listed as --options.
+    std::set<std::string> positionals;
+    for (unsigned k = 0; k < std::min(positional.max_total_count(), 16u); ++k) positionals.insert(positional.name_for_position(k));
+    po::options_description visible("options", 110, 50);
+    for (const auto& option : options.options()) {
+      if (!positionals.count(option->long_name())) visible.add(option);
+    }
+    out << usage << "\n\n" << visible << "\n";
     return true;
   }
   po::notify(vm);
@@ -150,18 +157,22 @@ std::string Today() {
   return buf;
 }
 
-void AddDatasetOptions(po::options_description& options) {
+void AddDatasetOptions(po::options_description& options, bool pairs) {
   options.add_options()
-      ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract")
+      ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract");
+  if (pairs) {
+    options.add_options()
       ("neutral", po::value<std::string>(), "neutral landmark file of a single pair (path, or path#k for the k-th set of a file)")
       ("expressive", po::value<std::string>(), "expressive landmark file of the pair; alone (no neutral), measured against the mean neutral face")
       ("neutral-image", po::value<std::string>(), "a photograph of the neutral face (instead of --neutral; its largest face is used)")
       ("image", po::value<std::string>(), "a photograph of the expression (instead of --expressive; alone: against the mean neutral face)")
-      ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "with photographs: dlib's 68-point shape predictor")
-      ("upsample", po::value<int>()->default_value(1), "with photographs: upsample this many times to find small faces")
       ("id", po::value<std::string>()->default_value("pair"), "with a pair: its id")
       ("subject", po::value<std::string>()->default_value("unknown"), "with a pair: its subject")
-      ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known")
+      ("emotion", po::value<std::string>()->default_value(""), "with a pair: its true emotion, if known");
+  }
+  options.add_options()
+      ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "with photographs: dlib's 68-point shape predictor")
+      ("upsample", po::value<int>()->default_value(1), "with photographs: upsample this many times to find small faces")
       ("intensity", po::value<std::string>()->default_value(""), "mild, strong or none (neutral): of the pair, or of every sample (replaces the dataset's labels)")
       ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")

@@ -86,7 +86,9 @@ bool ParseDatasetArgs(const Args& args, const po::options_description& options, 
 
 // Dataset (positional) or a pair (--neutral/--expressive with optional labels).
 // Also --measurement (for landmark data), --strict and --threads.
-void AddDatasetOptions(po::options_description& options);
+// `pairs`: also the options of a single pair or photograph (--neutral,
+// --expressive, --image, ...; not for train and evaluate, which need datasets).
+void AddDatasetOptions(po::options_description& options, bool pairs = true);
 std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // The rows to work on: the pair, the dataset or the FAP table named in vm,
 // with --gender and --intensity (when given) replacing every row's labels.

@@ -52,7 +52,7 @@ Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, s
 int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("evaluate options", 110, 50);
   options.add_options()("help,h", "show this help");
-  AddDatasetOptions(options);
+  AddDatasetOptions(options, /*pairs=*/false);
   options.add_options()
       ("folds", po::value<int>()->default_value(10), "k of k-fold cross-validation (grouped by subject, stratified by emotion)")
       ("loso", "leave one subject out instead of k folds")

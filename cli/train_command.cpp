@@ -11,7 +11,7 @@ namespace fapbayes::cli {
 int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("train options", 110, 50);
   options.add_options()("help,h", "show this help");
-  AddDatasetOptions(options);
+  AddDatasetOptions(options, /*pairs=*/false);
   options.add_options()
       ("output,o", po::value<std::string>(), "the model file to write (JSON)")
       ("source", po::value<std::string>(), "provenance: what the data is (default: the input's name)")

@@ -84,6 +84,15 @@ TEST(NewUser, VersionAndHelpOfACommand) {
   EXPECT_EQ(help.status, 0);
   EXPECT_EQ(help.out, direct.out);
   EXPECT_NE(help.out.find("usage: fapbayes classify"), std::string::npos);
+  // Positional arguments are shown in the usage lines, not as --options; each command lists only what it uses.
+  EXPECT_EQ(help.out.find("--dataset"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--expressive"), std::string::npos);
+  const auto train = RunCli({"train", "--help"});
+  EXPECT_EQ(train.out.find("--neutral"), std::string::npos) << train.out;
+  EXPECT_EQ(train.out.find("--image "), std::string::npos) << train.out;
+  EXPECT_EQ(RunCli({"model", "--help"}).out.find("--inputs"), std::string::npos);
+  EXPECT_EQ(RunCli({"detect", "--help"}).out.find("--images"), std::string::npos);
+  EXPECT_EQ(RunCli({"train", "--neutral", "a.pts", "--expressive", "b.pts", "-o", "m.json"}).status, 2);
   // Models record the fapbayes that wrote them.
   TempDir dir;
   ASSERT_EQ(RunCli({"train", kManifest, "-o", dir / "m.json"}).status, 0);
