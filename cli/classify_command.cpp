@@ -69,7 +69,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
     std::string error;
   };
   std::vector<Result> results(images.size());
-  Progress progress(err, "classify");
+  Progress progress(err, "classify", "photograph", images.size());
   std::mutex progress_mutex;
   std::size_t done = 0;
   const std::vector<std::string> stems = UniqueStems(images);
@@ -129,6 +129,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.Update(++done);
   });
+  progress.Clear();
   std::size_t faces = 0, without = 0, failed_images = 0, failed_faces = 0, photos = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const Result& r = results[i];
@@ -157,9 +158,9 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
   }
   writer.Close();
   output.Commit();
-  err << "fapbayes classify: " << faces << " faces classified in " << photos - without << " of " << images.size() << " photographs (" << without
-      << " without a face)";
-  if (failed_images + failed_faces > 0) err << "; " << failed_images << " photographs and " << failed_faces << " faces failed";
+  err << "fapbayes classify: " << Counted(faces, "face") << " classified in " << photos - without << " of " << Counted(images.size(), "photograph") << " ("
+      << without << " without a face)";
+  if (failed_images + failed_faces > 0) err << "; " << Counted(failed_images, "photograph") << " and " << Counted(failed_faces, "face") << " failed";
   err << "\n";
   return failed_images + failed_faces > 0 ? 1 : 0;
 }

@@ -29,20 +29,25 @@ namespace po = boost::program_options;
 bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
                po::variables_map& vm, std::ostream& out, const std::string& usage, bool output_is_folder = false);
 
-// Shows "command: N samples" on stderr, at most 5 times a second, only when
-// stderr is a terminal (never in pipes, logs or tests).
+// Shows "command: N of T images, R/s" on stderr, on a line of its own that is
+// cleared before any other message (Clear), at most 5 times a second, only
+// when stderr is a terminal (never in pipes or logs). `unit` is what the
+// command counts (sample, image), in the singular; `total` 0 = unknown.
 class Progress {
  public:
-  Progress(std::ostream& err, std::string label);
+  Progress(std::ostream& err, std::string label, std::string unit = "sample", std::size_t total = 0);
   ~Progress();
   void Update(std::size_t done);
+  // Erases the progress line (before a message; the next Update draws it again).
+  void Clear();
 
  private:
   std::ostream& err_;
-  std::string label_;
+  std::string label_, unit_;
+  std::size_t total_;
   bool enabled_;
   bool shown_ = false;
-  std::chrono::steady_clock::time_point last_;
+  std::chrono::steady_clock::time_point start_, last_;
 };
 
 // Batch options that print each bad sample to err as "fapbayes <command>: <error>",

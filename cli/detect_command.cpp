@@ -86,7 +86,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   std::vector<std::string> summary(images.size()), errors(images.size());
   std::vector<std::size_t> face_counts(images.size(), 0);
   const std::vector<std::string> stems = UniqueStems(images);
-  Progress progress(err, "detect");
+  Progress progress(err, "detect", "image", images.size());
   std::mutex progress_mutex;
   std::size_t done = 0;
   ParallelFor(images.size(), vm["threads"].as<int>(), [&](std::size_t i) {
@@ -120,6 +120,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.Update(++done);
   });
+  progress.Clear();
   std::string table = "image,face,left,top,width,height,score,landmarks\n";
   std::size_t failed = 0, faces = 0;
   for (std::size_t i = 0; i < images.size(); ++i) {
@@ -131,7 +132,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
     }
   }
   WriteFileAtomically((dir / "detections.csv").string(), table);
-  err << "fapbayes detect: " << faces << " faces in " << images.size() - failed << " of " << images.size() << " images\n";
+  err << "fapbayes detect: " << Counted(faces, "face") << " in " << images.size() - failed << " of " << Counted(images.size(), "image") << "\n";
   return failed > 0 ? 1 : 0;
 }
 

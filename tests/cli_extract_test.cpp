@@ -149,7 +149,7 @@ TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
   WriteText(dir / "Landmarks/S200/002/S200_002_00000002_landmarks.txt", FormatCkplus(samples[0].neutral));
   const auto r = RunCli({"extract", dir.path().string(), "-o", dir / "faps.csv"});
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("skipped 1 entries"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("skipped 1 entry"), std::string::npos) << r.err;
   FapTableReader table(dir / "faps.csv");
   FapRow row;
   std::size_t k = 0;

@@ -363,7 +363,7 @@ TEST(MeanNeutral, ClassifyImagesReadsPathsFromStandardInput) {
   const auto r = test::RunShell("printf '%s\\n' '" + photo + "' | '" + std::string(FAPBAYES_BINARY) + "' classify --images - --format csv");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4) << r.out;  // header + the three faces of the photo
-  EXPECT_NE(r.err.find("3 faces classified in 1 of 1 photographs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 faces classified in 1 of 1 photograph"), std::string::npos) << r.err;
 }
 
 }  // namespace

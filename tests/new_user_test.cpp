@@ -252,5 +252,24 @@ TEST(NewUser, MessagesSayWhatTheInputIs) {
   EXPECT_NE(animate.err.find("no anger cells at all (it has joy, surprise)"), std::string::npos) << animate.err;
 }
 
+TEST(NewUser, ProgressOnATerminalHasItsOwnLineClearedBeforeMessages) {
+  if (!std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat")) GTEST_SKIP() << "no shape predictor (apt-get install libdlib-data)";
+  if (test::RunShell("command -v script").status != 0) GTEST_SKIP() << "no script(1) to run on a pseudo-terminal";
+  TempDir dir;
+  const std::string photos = kRepo + "/data/photos";
+  // script(1) runs the command on a pseudo-terminal: the terminal path of the progress line.
+  const auto r = test::RunShell("script -qec \"'" + std::string(FAPBAYES_BINARY) + "' detect '" + photos + "' '" + photos + "/Tom_Cruise_avp_2014_4.jpg' '" +
+                                (dir / "missing.jpg") + "' -o '" + (dir / "out") + "' --threads 1\" /dev/null");
+  const std::string& t = r.out;
+  EXPECT_NE(t.find(" of 5 images, "), std::string::npos) << t;  // what it counts, of the total, and a rate
+  // Every message starts on a clean line: after a newline, or after the erase of the progress line.
+  for (std::size_t at = t.find("fapbayes detect:"); at != std::string::npos; at = t.find("fapbayes detect:", at + 1)) {
+    const bool clean = at == 0 || t[at - 1] == '\n' || (at >= 4 && t.compare(at - 4, 4, "\r\033[K") == 0);
+    EXPECT_TRUE(clean) << "message glued to the progress line: " << t.substr(at >= 40 ? at - 40 : 0, 80);
+  }
+  EXPECT_NE(t.find("7 faces in 4 of 5 images"), std::string::npos) << t;
+  EXPECT_EQ(test::RunCli({"detect", photos + "/Tom_Cruise_avp_2014_4.jpg", "-o", dir / "one"}).err.find("1 face in 1 of 1 image\n"), 0u + std::string("fapbayes detect: ").size());
+}
+
 }  // namespace
 }  // namespace fapbayes

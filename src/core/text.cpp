@@ -258,6 +258,10 @@ std::string CsvField(std::string_view field) {
   return out + "\"";
 }
 
+std::string Counted(std::size_t n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
+
 std::string FormatNumber(double value) {
   if (value == 0.0) value = 0.0;  // no "-0"
   char buf[32];

@@ -76,6 +76,9 @@ void SplitCsvLine(std::string_view line, const Location& at, std::vector<std::st
 std::string CsvField(std::string_view field);
 // Shortest decimal text that parses back to the same double.
 std::string FormatNumber(double value);
+// "1 sample", "2 samples": a count and its noun, singular where it is one
+// (`plural` when the noun does not just take an s: "entries").
+std::string Counted(std::size_t n, const std::string& singular, const std::string& plural = "");
 // Escapes a string for a JSON string literal (without the quotes).
 std::string JsonEscape(std::string_view s);
 

@@ -43,7 +43,7 @@ FoldPlan StratifiedGroupFolds(const std::vector<std::string>& subjects, const st
   FoldPlan plan;
   const int n_subjects = static_cast<int>(names.size());
   if (n_subjects < k) {
-    plan.notes.push_back("only " + std::to_string(n_subjects) + " subjects for " + std::to_string(k) +
+    plan.notes.push_back("only " + Counted(static_cast<std::size_t>(n_subjects), "subject") + " for " + std::to_string(k) +
                          " folds: fell back to leave-one-subject-out (" + std::to_string(n_subjects) + " folds)");
     FoldPlan loso = LeaveOneSubjectOut(subjects);
     loso.notes = plan.notes;
@@ -53,7 +53,7 @@ FoldPlan StratifiedGroupFolds(const std::vector<std::string>& subjects, const st
   for (const auto& info : Emotions()) {
     const auto n = subjects_of_class[static_cast<std::size_t>(info.emotion)].size();
     if (n > 0 && static_cast<int>(n) < k) {
-      plan.notes.push_back(std::string(info.name) + " is shown by only " + std::to_string(n) + " subjects: " + std::to_string(k - static_cast<int>(n)) +
+      plan.notes.push_back(std::string(info.name) + " is shown by only " + Counted(static_cast<std::size_t>(n), "subject") + ": " + std::to_string(k - static_cast<int>(n)) +
                            " of the " + std::to_string(k) + " folds test no " + std::string(info.name));
     }
   }
