@@ -286,6 +286,7 @@ TEST(MeanNeutral, AManifestMixesSamplesWithAndWithoutANeutralFrame) {
       f.resize(7);
       if (!f[4].empty()) f[4] = folder + "/" + f[4];
       f[5] = folder + "/" + f[5];
+      f[6] = (count == &singles ? "single_" : "pair_") + f[6];  // ids unique across the two datasets
       for (std::size_t c = 0; c < 7; ++c) manifest += f[c] + (c + 1 < 7 ? "," : "\n");
       ++*count;
     }

@@ -252,6 +252,25 @@ TEST(NewUser, MessagesSayWhatTheInputIs) {
   EXPECT_NE(animate.err.find("no anger cells at all (it has joy, surprise)"), std::string::npos) << animate.err;
 }
 
+TEST(NewUser, IdsAreUniqueInADataset) {
+  TempDir dir;
+  const std::string base = kRepo + "/data/synthetic-ckplus/landmarks/synth001/";
+  const std::string n = base + "synth001_anger_0001_neutral.txt", e = base + "synth001_anger_0001_expressive.txt";
+  // No id column: two rows of the same expressive file; the second gets its line number.
+  test::WriteText(dir / "m.csv", "subject,emotion,intensity,gender,neutral,expressive\ns1,anger,mild,," + n + "," + e + "\ns2,joy,mild,,," + e + "\n");
+  const auto r = RunCli({"extract", dir / "m.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("\nsynth001_anger_0001_expressive,s1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nsynth001_anger_0001_expressive_row3,s2,"), std::string::npos) << r.out;
+  // An id given twice is an error naming both lines; the other rows go on.
+  test::WriteText(dir / "d.csv", "subject,emotion,intensity,gender,neutral,expressive,id\ns1,anger,mild,," + n + "," + e + ",a\ns2,joy,mild,," + n + "," + e +
+                                     ",a\ns3,joy,mild,," + n + "," + e + ",b\n");
+  const auto d = RunCli({"extract", dir / "d.csv"});
+  EXPECT_EQ(d.status, 1);
+  EXPECT_NE(d.err.find(dir / "d.csv:3: expected a unique id, found \"a\" again (first at line 2)"), std::string::npos) << d.err;
+  EXPECT_EQ(std::count(d.out.begin(), d.out.end(), '\n'), 3) << d.out;
+}
+
 TEST(NewUser, ProgressOnATerminalHasItsOwnLineClearedBeforeMessages) {
   if (!std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat")) GTEST_SKIP() << "no shape predictor (apt-get install libdlib-data)";
   if (test::RunShell("command -v script").status != 0) GTEST_SKIP() << "no script(1) to run on a pseudo-terminal";

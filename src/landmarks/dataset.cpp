@@ -5,6 +5,8 @@
 #include <exception>
 #include <filesystem>
 #include <future>
+#include <functional>
+#include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -160,7 +162,17 @@ class ManifestReader : public DatasetReader {
       // An empty neutral: a face without a neutral frame (measured against the mean face).
       ref.neutral = field(neutral_).empty() ? std::string() : Resolve(field(neutral_), "neutral", at);
       ref.expressive = Resolve(field(expressive_), "expressive", at);
-      ref.id = id_ >= 0 && !field(id_).empty() ? field(id_) : fs::path(field(expressive_)).stem().string();
+      // Ids are unique in a dataset: an id made from the expressive file's
+      // name that another row already has gets the row's line number; an id
+      // given twice is an error. (64-bit hashes: 16 bytes or so a row.)
+      const bool given = id_ >= 0 && !field(id_).empty();
+      ref.id = given ? field(id_) : fs::path(field(expressive_)).stem().string();
+      const auto seen = ids_.emplace(std::hash<std::string>()(ref.id), at.line);
+      if (!seen.second) {
+        if (given) Fail(at, "expected a unique id, found " + Quote(ref.id) + " again (first at line " + std::to_string(seen.first->second) + ")");
+        ref.id += "_row" + std::to_string(at.line);
+        ids_.emplace(std::hash<std::string>()(ref.id), at.line);
+      }
       out = std::move(ref);
       return true;
     }
@@ -182,6 +194,7 @@ class ManifestReader : public DatasetReader {
   fs::path base_;
   std::size_t columns_ = 0;
   int subject_ = -1, emotion_ = -1, intensity_ = -1, gender_ = -1, neutral_ = -1, expressive_ = -1, id_ = -1;
+  std::unordered_map<std::size_t, std::size_t> ids_;  // hash of each id -> its line
 };
 
 class PairReader : public DatasetReader {

@@ -10,7 +10,9 @@
 //    without an emotion file unless KeepUnlabelled (then: no emotion);
 //  - a manifest CSV whose header names subject, emotion, intensity, gender,
 //    neutral, expressive (any order; an `id` column is optional; other
-//    columns are ignored). Paths are relative to the manifest. An empty
+//    columns are ignored; ids are unique: one made from the expressive file's
+//    name that another row has gets "_row<line>", one given twice is an error).
+//    Paths are relative to the manifest. An empty
 //    intensity or gender is unknown; an empty emotion is an unlabelled sample;
 //    an empty neutral is a face without a neutral frame (the measurement then
 //    uses the mean neutral face: measure/fap_source.hpp). Rows with and
