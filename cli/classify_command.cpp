@@ -248,6 +248,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
         continue;
       }
       writer.Write(block[k].id, block[k].emotion, block[k].reference, predictions.prediction(k));
+      CheckWritten(output.stream(), output_path == "-" ? "standard output" : output_path);
       if (block[k].emotion) cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
     }
     block.clear();

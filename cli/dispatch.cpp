@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "core/output.hpp"
 #include "core/version.hpp"
 
 namespace fapbayes::cli {
@@ -63,6 +64,9 @@ int RunCli(const Args& argv, std::ostream& out, std::ostream& err) {
       err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
       return 2;
     } catch (const InputError& e) {
+      err << prefix << e.what() << "\n";
+      return 1;
+    } catch (const WriteError& e) {
       err << prefix << e.what() << "\n";
       return 1;
     } catch (const std::exception& e) {

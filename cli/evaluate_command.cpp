@@ -1,4 +1,5 @@
 // fapbayes evaluate: cross-validation by subject, confusion matrices, reports.
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 
@@ -70,7 +71,8 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       ("json", po::value<std::string>(), "write the report and every prediction as JSON")
       ("csv", po::value<std::string>(), "write the report's numbers and every prediction as CSV")
       ("plot", po::value<std::string>(), "draw the confusion matrix as a heat map (PNG; with several --covariance, one per covariance: F-shared.png, ...)")
-      ("plot-calibration", po::value<std::string>(), "draw reliability diagrams of the posteriors (PNG)");
+      ("plot-calibration", po::value<std::string>(), "draw reliability diagrams of the posteriors (PNG)")
+      ("classes", po::value<std::string>()->default_value("all"), "all, or six: leave the neutral class out (its samples and, with --no-train, the model's class), for comparisons with six-class results");
   AddClassifierOptions(options);
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
@@ -128,6 +130,16 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     data.skipped += summary.skipped;
     data.failed = summary.failed;
     if (data.skipped > 0) err << "fapbayes evaluate: " << data.skipped << " inputs skipped (unlabelled, or left out by the dataset reader)\n";
+  }
+  const std::string classes = vm["classes"].as<std::string>();
+  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
+  if (classes == "six") {
+    const std::size_t before = data.rows.size();
+    data.rows.erase(std::remove_if(data.rows.begin(), data.rows.end(), [](const FapRow& r) { return r.emotion == Emotion::kNeutral; }), data.rows.end());
+    if (data.rows.size() < before) err << "fapbayes evaluate: " << Counted(before - data.rows.size(), "sample") << " labelled neutral left out (--classes six)\n";
+    if (fixed_model) {
+      for (auto& [r, model] : fixed_model->models) model = WithoutEmotion(model, Emotion::kNeutral);
+    }
   }
   if (data.rows.empty()) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to evaluate");
 

@@ -18,7 +18,7 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
                 "       fapbayes extract --neutral A --expressive B [labels]\n\n"
                 "Reads neutral/expressive landmark pairs (CK+ tree, manifest, or one pair; landmark files in CK+ txt, .pts,\n"
                 "OpenFace CSV, imglab XML or MPEG-4 FP format) and writes one row per sample: id, subject, emotion,\n"
-                "intensity, gender, then the 33 FAPs of the paper's Table 1 in FAPU (empty = unavailable).\n"
+                "intensity, gender, reference (own-neutral, or mean-neutral for a sample without a neutral frame), then the 33 FAPs of the paper's Table 1 in FAPU (empty = unavailable).\n"
                 "Exit status: 0 all good, 1 some samples failed (each reported on stderr), 2 usage error.")) {
     return 0;
   }
@@ -29,7 +29,10 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   FapTableWriter writer(output.stream(), measure.faps, format);
   Progress progress(err, "extract");
   const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm, err, progress),
-                                               [&](const FapRow& row) { writer.Write(row); });
+                                               [&](const FapRow& row) {
+                                                 writer.Write(row);
+                                                 CheckWritten(output.stream(), output.path() == "-" ? "standard output" : output.path());
+                                               });
   output.Commit();
   return FinishBatch("extract", summary, err);
 }

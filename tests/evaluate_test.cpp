@@ -182,7 +182,7 @@ TEST(CliEvaluate, ReportsParseAgreeAndRepeatWithTheSameSeed) {
   const auto at = csv.find("metric,accuracy,,");
   ASSERT_NE(at, std::string::npos);
   EXPECT_NEAR(std::stod(csv.substr(at + 17)), accuracy, 1e-12);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + static_cast<long>(json["metrics"].size() - 1) + 6 * (3 + 6) + 360);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 1 + static_cast<long>(json["metrics"].size() - 1) + 6 * (3 + 6) + 360);  // header, the software line, metrics, predictions
   const double macro = json["metrics"]["macro_f1"].get<double>();
   std::snprintf(text, sizeof text, "macro-F1 %.4f", macro);
   EXPECT_NE(r.out.find(text), std::string::npos);

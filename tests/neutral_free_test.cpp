@@ -355,6 +355,16 @@ TEST(MeanNeutral, EvaluateRefusesAMetricOfNothing) {
   const auto right = RunCli({"evaluate", dir / "single/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus-mean-neutral.json", "--no-train"});
   EXPECT_EQ(right.status, 0) << right.err;
   EXPECT_NE(right.out.find("\nneutral "), std::string::npos) << right.out;
+  // --classes six: the neutral samples and the model's neutral class left out; a six-class report.
+  const auto six = RunCli({"evaluate", dir / "single/synthetic-manifest.csv", "--model", kRepo + "/models/ckplus-mean-neutral.json", "--no-train",
+                           "--classes", "six", "--json", dir / "six.json"});
+  EXPECT_EQ(six.status, 0) << six.err;
+  EXPECT_EQ(six.out.find("\nneutral "), std::string::npos) << six.out;
+  EXPECT_NE(six.err.find("3 samples labelled neutral left out"), std::string::npos) << six.err;
+  EXPECT_NE(six.out.find("samples 18,"), std::string::npos) << six.out;
+  const std::string json = test::ReadAll(dir / "six.json");
+  EXPECT_NE(json.find("\"reference\": \"mean-neutral\""), std::string::npos);
+  EXPECT_EQ(json.find("\"neutral\":"), std::string::npos);  // no neutral posterior
 }
 
 TEST(MeanNeutral, ClassifyImagesReadsPathsFromStandardInput) {

@@ -86,6 +86,10 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
   for (auto& out : outputs) out->Commit();
 }
 
+void CheckWritten(const std::ostream& stream, const std::string& where) {
+  if (!stream) throw WriteError(where + ": write error (disk full, or the reader of a pipe gone?): the output is incomplete");
+}
+
 std::string OutputFileProblem(const std::string& path) {
   if (path == "-") return "";
   namespace fs = std::filesystem;

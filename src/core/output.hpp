@@ -11,6 +11,7 @@
 
 #include <fstream>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -47,6 +48,16 @@ void WriteFileAtomically(const std::string& path, const std::string& contents);
 // file first; only when all are written are they renamed into place (so an
 // error leaves none of them).
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+// A write that failed (disk full, pipe closed): not a bad input item, so a
+// batch stops at once instead of going on.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// Throws WriteError naming `where` when `stream` has failed (call after writes
+// so that a batch stops at the first failed one).
+void CheckWritten(const std::ostream& stream, const std::string& where);
 
 // What is wrong with `path` as an output file, before any work: "" when it
 // can be written; else e.g. "is a folder", "its folder does not exist",

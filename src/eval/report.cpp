@@ -177,7 +177,7 @@ nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const s
     for (Emotion e : PosteriorColumns(result.with_neutral)) posterior[std::string(Name(e))] = p.prediction.posterior[static_cast<std::size_t>(e)];
     predictions.push_back({{"id", row.id}, {"subject", row.subject}, {"repeat", p.repeat + 1}, {"fold", p.fold + 1},
                            {"true", Name(*row.emotion)}, {"predicted", Name(p.prediction.emotion)},
-                           {"intensity", Name(p.prediction.intensity)}, {"posterior", posterior}});
+                           {"intensity", Name(p.prediction.intensity)}, {"reference", Name(row.reference)}, {"posterior", posterior}});
   }
   j["predictions"] = predictions;
   return j;
@@ -204,13 +204,14 @@ std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::
 
 std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
                             const std::vector<Comparison>& comparisons) {
-  std::string out = "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity";
+  std::string out = "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity,reference";
   bool with_neutral = false;
   for (const auto& result : results) with_neutral = with_neutral || result.with_neutral;
   const std::vector<Emotion> columns = PosteriorColumns(with_neutral);
   for (Emotion e : columns) out += ",p_" + std::string(Name(e));
   out += ",covariance\n";
-  const std::string empty_prediction(7 + columns.size(), ',');
+  const std::string empty_prediction(8 + columns.size(), ',');
+  out += "info,software,," + CsvField("fapbayes " + std::string(Version())) + empty_prediction + ",\n";
   for (std::size_t k = 0; k < reports.size(); ++k) {
     const EvalReport& r = reports[k];
     const std::string covariance(Name(r.covariance));
@@ -220,7 +221,8 @@ std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::v
     for (const auto& p : results[k].predictions) {
       const FapRow& row = rows[p.row];
       out += "prediction,,,," + std::to_string(p.repeat + 1) + "," + std::to_string(p.fold + 1) + "," + CsvField(row.id) + "," + CsvField(row.subject) +
-             "," + std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity));
+             "," + std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity)) +
+             "," + std::string(Name(row.reference));
       for (Emotion e : columns) out += "," + FormatNumber(p.prediction.posterior[static_cast<std::size_t>(e)]);
       out += "," + covariance + "\n";
     }
