@@ -104,6 +104,11 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
   RequireFlag(vm["repeats"].as<int>() >= 1, "--repeats", "at least 1");
   if (fixed && vm.count("folds-out")) throw UsageError("--folds-out is for cross-validation; --no-train makes no folds");
+  if (fixed && (vm.count("loso") || vm.count("folds-in") || !vm["repeats"].defaulted())) {
+    throw UsageError(std::string(vm.count("loso") ? "--loso" : vm.count("folds-in") ? "--folds-in" : "--repeats") +
+                     " is for cross-validation; --no-train makes no folds");
+  }
+  if (vm.count("synthetic") && vm.count("no-train") == 0 && vm.count("model")) throw UsageError("--model goes with --no-train, not with --synthetic");
   if (!vm["folds"].defaulted() && (vm.count("loso") || vm.count("folds-in") || fixed)) {
     throw UsageError(std::string("--folds goes with neither --loso, --folds-in nor --no-train, found --folds with ") +
                      (vm.count("loso") ? "--loso" : vm.count("folds-in") ? "--folds-in" : "--no-train"));

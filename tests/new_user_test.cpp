@@ -71,6 +71,13 @@ TEST(NewUser, ConflictingAndAbbreviatedOptionsAreUsageErrors) {
   EXPECT_EQ(loso.status, 2);
   EXPECT_NE(loso.err.find("--folds"), std::string::npos) << loso.err;
   EXPECT_NE(loso.err.find("--loso"), std::string::npos) << loso.err;
+  for (const char* flag : {"--loso", "--repeats"}) {
+    std::vector<std::string> args = {"evaluate", kManifest, "--model", kRepo + "/models/ckplus.json", "--no-train", flag};
+    if (std::string(flag) == "--repeats") args.push_back("3");
+    const auto r = RunCli(args);
+    EXPECT_EQ(r.status, 2) << flag;
+    EXPECT_NE(r.err.find(std::string(flag) + " is for cross-validation; --no-train makes no folds"), std::string::npos) << r.err;
+  }
   // Boost would take --mod for --model and --form for --format.
   EXPECT_EQ(RunCli({"classify", kManifest, "--mod", kRepo + "/models/ckplus.json"}).status, 2);
   EXPECT_EQ(RunCli({"classify", kManifest, "--form", "csv"}).status, 2);
@@ -269,6 +276,17 @@ TEST(NewUser, IdsAreUniqueInADataset) {
   EXPECT_EQ(d.status, 1);
   EXPECT_NE(d.err.find(dir / "d.csv:3: expected a unique id, found \"a\" again (first at line 2)"), std::string::npos) << d.err;
   EXPECT_EQ(std::count(d.out.begin(), d.out.end(), '\n'), 3) << d.out;
+}
+
+TEST(NewUser, TheReadmesFirstCommandClassifiesTheShippedPhotographs) {
+  if (!std::filesystem::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat")) GTEST_SKIP() << "no shape predictor (apt-get install libdlib-data)";
+  const auto r = RunCli({"classify", "--images", kRepo + "/data/photos", "--format", "table"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 6) << r.out;  // header and the six faces of the three photos
+  EXPECT_EQ(r.out.rfind("image", 0), 0u);
+  EXPECT_NE(r.out.find("Tom_Cruise_avp_2014_4.jpg"), std::string::npos);
+  EXPECT_NE(r.err.find("6 faces classified in 3 of 3 photographs (0 without a face)"), std::string::npos) << r.err;
+  EXPECT_NE(test::ReadAll(kRepo + "/README.md").find("./build/fapbayes classify --images data/photos --format table\n```"), std::string::npos);
 }
 
 TEST(NewUser, ProgressOnATerminalHasItsOwnLineClearedBeforeMessages) {
