@@ -56,10 +56,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
     fs::create_directories(draw, ec);
     if (!fs::is_directory(draw)) throw UsageError("--draw: cannot create the folder " + draw);
   }
-  DetectOptions o;
-  o.predictor = vm["predictor"].as<std::string>();
-  o.upsample = vm["upsample"].as<int>();
-  RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
+  DetectOptions o = DetectOptionsFrom(vm);
   const FaceLandmarker landmarker(o);  // the shape predictor, loaded once
   const LandmarkSet mean_face = MeanFaceReference().landmarks();
   struct Result {

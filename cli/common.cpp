@@ -192,14 +192,19 @@ void AddDatasetOptions(po::options_description& options, bool pairs) {
       ("threads", po::value<int>()->default_value(0), "threads reading landmark files (0 = every core); results keep the dataset's order");
 }
 
-namespace {
-// Photographs named in a pair or a manifest are read through dlib's detector
-// and predictor, loaded on first use.
-ImageLandmarker ImagesFrom(const po::variables_map& vm) {
+DetectOptions DetectOptionsFrom(const po::variables_map& vm) {
   DetectOptions o;
   o.predictor = vm["predictor"].as<std::string>();
   o.upsample = vm["upsample"].as<int>();
   RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
+  return o;
+}
+
+namespace {
+// Photographs named in a pair or a manifest are read through dlib's detector
+// and predictor, loaded on first use.
+ImageLandmarker ImagesFrom(const po::variables_map& vm) {
+  DetectOptions o = DetectOptionsFrom(vm);
   auto landmarker = std::make_shared<std::unique_ptr<FaceLandmarker>>();
   auto once = std::make_shared<std::once_flag>();
   return [o, landmarker, once](const std::string& path) {

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "classify/classifier.hpp"
 #include "core/error.hpp"
+#include "detect/detect.hpp"
 #include "landmarks/dataset.hpp"
 #include "measure/fap_source.hpp"
 #include "model/model.hpp"
@@ -103,6 +104,9 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
 // The photographs named by args: files, folders (their photographs, in name
 // order) and "-" (one path per line of `in`). InputError for a folder without photographs.
 std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in);
+
+// --predictor and --upsample (checked), for the commands that detect faces.
+DetectOptions DetectOptionsFrom(const po::variables_map& vm);
 
 // Output names from the images' stems; images of the same stem (in other
 // folders) get -2, -3, ... in the order given, so none overwrites another.

@@ -47,10 +47,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string format = vm["format"].as<std::string>();
   if (format != "pts" && format != "ckplus" && format != "openface-csv") throw UsageError("unknown --format \"" + format + "\": expected pts, ckplus or openface-csv");
   const std::vector<std::string> images = ImageList(vm["images"].as<std::vector<std::string>>(), std::cin);
-  DetectOptions o;
-  o.predictor = vm["predictor"].as<std::string>();
-  o.upsample = vm["upsample"].as<int>();
-  RequireFlag(o.upsample >= 0 && o.upsample <= 3, "--upsample", "0, 1, 2 or 3");
+  DetectOptions o = DetectOptionsFrom(vm);
   o.threshold = vm["threshold"].as<double>();
   const FaceLandmarker landmarker(o);
   const fs::path dir(vm["output"].as<std::string>());

@@ -27,7 +27,6 @@ PredictionWriter::PredictionWriter(std::ostream& out, PredictionFormat format, b
 }
 
 void PredictionWriter::StartFaces() {
-  faces_ = true;
   // The header written by the constructor is replaced: nothing else has been written yet.
   Header({{"image", 28}, {"face", 5}, {"left", 7}, {"top", 7}, {"width", 7}, {"height", 7}, {"score", 7}});
 }

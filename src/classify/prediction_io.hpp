@@ -52,7 +52,6 @@ class PredictionWriter {
   int precision_;
   std::vector<Emotion> columns_;
   std::string header_;  // written before the first row (or by Close for an empty output)
-  bool faces_ = false;
   std::vector<std::vector<std::string>> table_;  // the table's header and rows
   bool any_wrong_ = false;
   std::string line_;  // reused for every row
