@@ -62,7 +62,6 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
   struct Result {
     std::vector<LandmarkSet> faces;
     RowPredictions predictions;
-    std::vector<std::string> face_errors;
     std::string error;
   };
   std::vector<Result> results(images.size());
@@ -76,31 +75,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
     try {
       const cv::Mat bgr = ReadImage(images[i]);
       r.faces = landmarker.DetectImage(bgr, images[i]).faces;
-      std::vector<Eigen::VectorXd> values(r.faces.size());
-      std::vector<ClassifierInput> inputs;
-      r.face_errors.assign(r.faces.size(), "");
-      std::vector<std::size_t> measured;
-      for (std::size_t k = 0; k < r.faces.size(); ++k) {
-        try {
-          values[k] = columns.Select(MeasureFaps(mean_face, r.faces[k], measure, images[i] + " face " + std::to_string(k + 1)).values);
-          measured.push_back(k);
-        } catch (const InputError& e) {
-          r.face_errors[k] = e.what();
-        }
-      }
-      for (std::size_t k : measured) inputs.push_back({&values[k], Gender::kUnknown, Intensity::kUnknown});
-      const RowPredictions p = ClassifyMany(classifier, inputs);
-      r.predictions.Reset(r.faces.size());
-      for (std::size_t j = 0; j < measured.size(); ++j) {
-        if (p.ok(j)) {
-          r.predictions.mutable_predictions()[measured[j]] = p.prediction(j);
-        } else {
-          r.face_errors[measured[j]] = p.error(j);
-        }
-      }
-      for (std::size_t k = 0; k < r.faces.size(); ++k) {
-        if (!r.face_errors[k].empty()) r.predictions.SetError(k, r.face_errors[k]);
-      }
+      r.predictions = ClassifyFaces(classifier, r.faces, mean_face, measure, columns, images[i]);
       if (!draw.empty() && !r.faces.empty()) {
         std::vector<cv::Rect> boxes;
         std::vector<std::string> labels;

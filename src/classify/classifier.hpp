@@ -51,6 +51,7 @@
 
 #include <Eigen/Core>
 
+#include "classify/sample_matrix.hpp"
 #include "core/labels.hpp"
 #include "model/covariance.hpp"
 #include "model/model.hpp"
@@ -92,9 +93,9 @@ class Classifier {
   // Many samples at once (rows of X, one column per model FAP), all of one
   // gender and intensity: the same results as Classify row by row. `out`
   // is resized to X.rows().
-  virtual void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const = 0;
+  virtual void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const = 0;
   // Only the most probable emotion of each row (what scikit-learn's predict gives).
-  virtual std::vector<Emotion> PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const = 0;
+  virtual std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const = 0;
 
   virtual Covariance covariance() const = 0;
   // "naive Bayes (diagonal covariance)", for reports.

@@ -114,7 +114,7 @@ Eigen::VectorXd GaussianNaiveBayes::LogLikelihoods(CellGender g, Intensity i, co
   return ll;
 }
 
-void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const {
+void GaussianNaiveBayes::ScoreTile(const SampleMatrix& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const {
   const Eigen::Index C = static_cast<Eigen::Index>(classes().size()), F = X.cols();
   const CellGender g = ToCellGender(gender);
   tile.rows = std::min(tile.capacity, X.rows() - r0);
@@ -152,7 +152,7 @@ void GaussianNaiveBayes::ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Ge
   }
 }
 
-std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given) const {
+std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const SampleMatrix& X, Gender gender, Intensity given) const {
   const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "GaussianNaiveBayes::PredictBatch");
   const Eigen::Index C = static_cast<Eigen::Index>(classes().size());
@@ -170,7 +170,7 @@ std::vector<Emotion> GaussianNaiveBayes::PredictBatch(const Eigen::MatrixXd& X, 
   return out;
 }
 
-void GaussianNaiveBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
+void GaussianNaiveBayes::ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
   const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "GaussianNaiveBayes::ClassifyBatch");
   out.resize(static_cast<std::size_t>(X.rows()));

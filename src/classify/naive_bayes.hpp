@@ -27,8 +27,8 @@ class GaussianNaiveBayes : public Classifier {
   // or when trained priors are asked of a model without counts.
   GaussianNaiveBayes(const Model& model, ClassifierOptions options, const std::string& where = "model");
 
-  void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
-  std::vector<Emotion> PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const override;
+  void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
+  std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const override;
   Covariance covariance() const override { return Covariance::kDiagonal; }
 
   // The Gaussian used for class e (after fallbacks, background and floor)
@@ -60,7 +60,7 @@ class GaussianNaiveBayes : public Classifier {
   Table BuildTable(CellGender g, Intensity i) const;
   // Joint log-likelihoods (with the priors) of rows [r0, r0 + tile size)
   // of X into `tile`; per intensity, the weighted log-likelihoods too.
-  void ScoreTile(const Eigen::MatrixXd& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const;
+  void ScoreTile(const SampleMatrix& X, Eigen::Index r0, Gender gender, Intensity intensity, Tile& tile) const;
 
   std::map<std::pair<CellGender, Intensity>, Table> tables_;
 };

@@ -19,12 +19,20 @@ inline double MulAdd(double a, double b, double c) {
 }
 }  // namespace
 
-const double* Lanes(const Eigen::MatrixXd& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld) {
-  const double* x = X.data() + n0;
+const double* Lanes(const SampleMatrix& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld) {
+  const double* x = X.data() + n0 * X.innerStride();
   ld = X.outerStride();
-  if (lanes == kLanes) return x;
+  if (lanes == kLanes && X.innerStride() == 1) return x;
   pad.assign(static_cast<std::size_t>(X.cols() * kLanes), 0.0);
-  for (Eigen::Index f = 0; f < X.cols(); ++f) std::copy(x + f * ld, x + f * ld + lanes, pad.begin() + f * kLanes);
+  if (X.innerStride() == 1) {
+    for (Eigen::Index f = 0; f < X.cols(); ++f) std::copy(x + f * ld, x + f * ld + lanes, pad.begin() + f * kLanes);
+  } else {  // rows not contiguous (a row-major matrix): gather the tile
+    const Eigen::Index step = X.innerStride();
+    for (Eigen::Index n = 0; n < lanes; ++n) {
+      const double* row = x + n * step;
+      for (Eigen::Index f = 0; f < X.cols(); ++f) pad[static_cast<std::size_t>(f * kLanes + n)] = row[f * ld];
+    }
+  }
   ld = kLanes;
   return pad.data();
 }

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "classify/sample_matrix.hpp"
 #include "core/labels.hpp"
 
 namespace fapbayes::nb_kernel {
@@ -22,9 +23,10 @@ inline Eigen::Index TileRows(Eigen::Index faps) {
 }
 
 // The kLanes rows of X from row n0 as the kernels read them: a pointer into
-// X (leading dimension X.outerStride()), or for the last, shorter group
-// (lanes < kLanes) a copy padded with zeros in `pad` (leading dimension kLanes).
-const double* Lanes(const Eigen::MatrixXd& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld);
+// X (leading dimension X.outerStride()) when X's columns are contiguous, or
+// for the last, shorter group (lanes < kLanes) and for row-major X, a copy
+// (padded with zeros) in `pad`, leading dimension kLanes.
+const double* Lanes(const SampleMatrix& X, Eigen::Index n0, Eigen::Index lanes, std::vector<double>& pad, Eigen::Index& ld);
 
 // acc[c][n] += sum_f x_nf * (lin_cf + x_nf * quad_cf) for kLanes rows of a
 // column-major block x (leading dimension ld, F columns), with

@@ -108,7 +108,7 @@ Eigen::VectorXd SharedCovarianceBayes::LogLikelihoods(CellGender g, Intensity i,
   return ll;
 }
 
-void SharedCovarianceBayes::ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
+void SharedCovarianceBayes::ScoreBlock(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
                                        std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const {
   scored = {false, false};
   const auto block = X.middleRows(r0, rows);
@@ -130,7 +130,7 @@ void SharedCovarianceBayes::ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0
 }
 
 template <typename Emit>
-void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& t, Emit&& emit) const {
+void SharedCovarianceBayes::LinearScores(const SampleMatrix& X, const Table& t, Emit&& emit) const {
   using nb_kernel::kLanes;
   using nb_kernel::kMaxClasses;
   const auto C = static_cast<Eigen::Index>(classes().size()), F = X.cols();
@@ -155,7 +155,7 @@ void SharedCovarianceBayes::LinearScores(const Eigen::MatrixXd& X, const Table& 
   });
 }
 
-void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
+void SharedCovarianceBayes::ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
   const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "SharedCovarianceBayes::ClassifyBatch");
   const CellGender g = ToCellGender(gender);
@@ -204,7 +204,7 @@ void SharedCovarianceBayes::ClassifyBatch(const Eigen::MatrixXd& X, Gender gende
   }
 }
 
-std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity given) const {
+std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const SampleMatrix& X, Gender gender, Intensity given) const {
   const Intensity intensity = AsGiven(given);
   CheckColumns(X.cols(), "SharedCovarianceBayes::PredictBatch");
   std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));

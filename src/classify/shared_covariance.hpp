@@ -48,8 +48,8 @@ class SharedCovarianceBayes : public Classifier {
   // matrices, or none at an intensity it has cells of.
   SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where = "model");
 
-  void ClassifyBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
-  std::vector<Emotion> PredictBatch(const Eigen::MatrixXd& X, Gender gender, Intensity intensity) const override;
+  void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
+  std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const override;
   Covariance covariance() const override { return Covariance::kShared; }
 
   // The shrunk covariance of an intensity (FAPU^2) and its OAS coefficient.
@@ -81,7 +81,7 @@ class SharedCovarianceBayes : public Classifier {
   const Table& TableFor(CellGender g, Intensity i) const;
   // Per class and intensity k, the weighted log-likelihoods of rows
   // [r0, r0 + rows) into ll[k] (rows x C); which intensities were scored.
-  void ScoreBlock(const Eigen::MatrixXd& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
+  void ScoreBlock(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
                   std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const;
 
   // Linear discriminants (with the priors) of every row of X, 8 rows at a
@@ -89,7 +89,7 @@ class SharedCovarianceBayes : public Classifier {
   // class c; finite is false for rows with a NaN or infinite value.
   // (A template defined in the .cpp, its only user: emit is inlined in the row loop.)
   template <typename Emit>
-  void LinearScores(const Eigen::MatrixXd& X, const Table& t, Emit&& emit) const;
+  void LinearScores(const SampleMatrix& X, const Table& t, Emit&& emit) const;
 
   std::map<Intensity, Gaussian> gaussians_;
   std::map<std::pair<CellGender, Intensity>, Table> tables_;

@@ -1,9 +1,38 @@
 #include "eval/classify_rows.hpp"
 
+#include "core/error.hpp"
+
 namespace fapbayes {
 
 namespace {
 std::string WrongReference(Reference row, Reference model, const std::string& model_name);
+}
+
+RowPredictions ClassifyFaces(const Classifier& classifier, const std::vector<LandmarkSet>& faces, const LandmarkSet& mean_face,
+                             const MeasureOptions& measurement, const ColumnSelection& columns, const std::string& where) {
+  RowPredictions out;
+  out.Reset(faces.size());
+  std::vector<Eigen::VectorXd> values(faces.size());
+  std::vector<ClassifierInput> inputs;
+  std::vector<std::size_t> measured;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    try {
+      values[k] = columns.Select(MeasureFaps(mean_face, faces[k], measurement, where + " face " + std::to_string(k + 1)).values);
+      measured.push_back(k);
+    } catch (const InputError& e) {
+      out.SetError(k, e.what());
+    }
+  }
+  for (std::size_t k : measured) inputs.push_back({&values[k], Gender::kUnknown, Intensity::kUnknown});
+  const RowPredictions p = ClassifyMany(classifier, inputs);
+  for (std::size_t j = 0; j < measured.size(); ++j) {
+    if (p.ok(j)) {
+      out.mutable_predictions()[measured[j]] = p.prediction(j);
+    } else {
+      out.SetError(measured[j], p.error(j));
+    }
+  }
+  return out;
 }
 
 RowPredictions ClassifyFapRows(const Classifier& classifier, const std::vector<FapRow>& rows, const std::vector<std::size_t>* indices,

@@ -9,6 +9,7 @@
 #include "classify/classifier.hpp"
 #include "measure/fap_source.hpp"
 #include "measure/fap_table.hpp"
+#include "measure/measure.hpp"
 
 namespace fapbayes {
 
@@ -26,5 +27,13 @@ RowPredictions ClassifyFapRows(const Classifier& classifier, const std::vector<F
 // fails, naming the models there are (`names`) and the row's reference.
 RowPredictions ClassifyByReference(const std::map<Reference, std::unique_ptr<Classifier>>& classifiers, const std::map<Reference, std::string>& names,
                                    const std::map<Reference, ColumnSelection>& columns, const std::vector<FapRow>& rows);
+
+// Faces without a neutral frame (e.g. detected in a photograph), each
+// measured against `mean_face` (MeanFaceReference) and classified with
+// gender and intensity unknown; `columns` picks the model's FAP columns
+// out of the measurement's. Face k is named "<where> face <k + 1>" in
+// errors; a face that cannot be measured or classified carries the reason.
+RowPredictions ClassifyFaces(const Classifier& classifier, const std::vector<LandmarkSet>& faces, const LandmarkSet& mean_face,
+                             const MeasureOptions& measurement, const ColumnSelection& columns, const std::string& where);
 
 }  // namespace fapbayes
