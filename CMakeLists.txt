@@ -23,6 +23,11 @@ option(FAPBAYES_BUILD_TESTS "Build the tests" ON)
 # libFuzzer targets for every parser (needs clang): only the library and the fuzzers are built.
 option(FAPBAYES_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
+# The stages also link into the Python module, a shared library.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(FAPBAYES_PYTHON AUTO CACHE STRING "Build the Python module: ON, OFF, or AUTO (when pybind11 and Python's headers are found)")
+set_property(CACHE FAPBAYES_PYTHON PROPERTY STRINGS ON OFF AUTO)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(pugixml REQUIRED)
@@ -130,6 +135,30 @@ target_include_directories(fapbayes_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(fapbayes_cli PUBLIC fapbayes_lib fapbayes_detect Boost::program_options PRIVATE fapbayes_warnings)
 add_executable(fapbayes cli/main.cpp)
 target_link_libraries(fapbayes PRIVATE fapbayes_cli fapbayes_warnings)
+
+# The Python module (src/python/): pybind11 for Debian's python3 (the
+# interpreter that has Debian's numpy and scikit-learn), unless
+# -DPython_EXECUTABLE=... says otherwise.
+set(FAPBAYES_PYTHON_BUILT OFF)
+if(NOT FAPBAYES_PYTHON STREQUAL "OFF")
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(python_required)
+  if(FAPBAYES_PYTHON STREQUAL "ON")
+    set(python_required REQUIRED)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module ${python_required})
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG ${python_required})
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(src/python)
+    set(FAPBAYES_PYTHON_BUILT ON)
+  else()
+    message(STATUS "fapbayes: the Python module is not built (it needs pybind11-dev and python3-dev)")
+  endif()
+endif()
 
 if(FAPBAYES_BUILD_TESTS)
   enable_testing()

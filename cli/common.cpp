@@ -162,13 +162,6 @@ void CheckRequestedLabels(const std::string& command, const po::variables_map& v
   }
 }
 
-std::string Today() {
-  const std::time_t now = std::time(nullptr);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&now));
-  return buf;
-}
-
 void AddDatasetOptions(po::options_description& options, bool pairs) {
   options.add_options()
       ("dataset", po::value<std::string>(), "a CK+ root directory, a manifest CSV (subject,emotion,intensity,gender,neutral,expressive) or, where FAPs are read, a FAP table from extract");

@@ -84,8 +84,6 @@ inline void RequireFlag(bool ok, const std::string& flag, const std::string& exp
   if (!ok) throw UsageError(flag + " must be " + expected);
 }
 
-// Today's date (UTC), ISO 8601, for provenance.
-std::string Today();
 
 // ParseArgs with the dataset as the positional argument.
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage);

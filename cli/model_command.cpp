@@ -6,6 +6,7 @@
 
 #include "classify/shared_covariance.hpp"
 #include "common.hpp"
+#include "core/version.hpp"
 #include "model/import.hpp"
 #include "model/model_io.hpp"
 #include "core/text.hpp"

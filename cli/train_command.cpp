@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "common.hpp"
+#include "core/version.hpp"
 #include "model/model_io.hpp"
 #include "model/train.hpp"
 

@@ -3,8 +3,12 @@
 // models and reports record it.
 #pragma once
 
+#include <string>
+
 namespace fapbayes {
 
 const char* Version();
+// Today's date (UTC), ISO 8601, for provenance.
+std::string Today();
 
 }  // namespace fapbayes
