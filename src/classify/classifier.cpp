@@ -8,6 +8,7 @@
 #include "classify/shared_covariance.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "mpeg4/faps.hpp"
 
 namespace fapbayes {
 
@@ -218,6 +219,12 @@ std::size_t Classifier::Normalise(const double* jll, std::ptrdiff_t stride, Pred
 Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensity given) const {
   const Intensity intensity = AsGiven(given);
   CheckColumns(x.size(), "Classifier::Classify");
+  for (Eigen::Index f = 0; f < x.size(); ++f) {
+    if (std::isinf(x[f])) {
+      throw InputError(where_, "the value of " + FapColumnName(model_.faps()[static_cast<std::size_t>(f)]) + " is " + (x[f] > 0 ? "+inf" : "-inf") +
+                                   ": expected a finite number of FAPU, or NaN where the FAP is unavailable");
+    }
+  }
   const CellGender g = ToCellGender(gender);
   const std::size_t C = classes_.size();
   std::array<double, kNumEmotions> jll;

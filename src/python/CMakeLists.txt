@@ -18,6 +18,7 @@ if(NOT DEFINED FAPBAYES_PYTHON_INSTALL_DIR)
 endif()
 set(FAPBAYES_PYTHON_INSTALL_DIR ${FAPBAYES_PYTHON_INSTALL_DIR} CACHE PATH "Where cmake --install puts the fapbayes Python package")
 install(TARGETS fapbayes_python LIBRARY DESTINATION ${FAPBAYES_PYTHON_INSTALL_DIR}/fapbayes)
+install(TARGETS fapbayes_codecs LIBRARY DESTINATION ${FAPBAYES_PYTHON_INSTALL_DIR}/fapbayes/share)
 list(TRANSFORM package_files PREPEND fapbayes/)
 install(FILES ${package_files} DESTINATION ${FAPBAYES_PYTHON_INSTALL_DIR}/fapbayes)
 install(FILES ${PROJECT_SOURCE_DIR}/models/ckplus.json ${PROJECT_SOURCE_DIR}/models/ckplus-mean-neutral.json ${PROJECT_SOURCE_DIR}/models/paper-table2.json

@@ -32,6 +32,7 @@
 #include "core/random.hpp"
 #include "core/version.hpp"
 #include "detect/detect.hpp"
+#include "detect/image_io.hpp"
 #include "eval/classify_rows.hpp"
 #include "landmarks/dataset.hpp"
 #include "landmarks/landmark_io.hpp"
@@ -770,6 +771,17 @@ PYBIND11_MODULE(_fapbayes, m) {
             return out;
           },
           py::arg("image"), py::arg("name") = "image");
+
+  m.def("read_image", [](const std::string& path) {
+    cv::Mat rgb;
+    {
+      py::gil_scoped_release release;
+      cv::cvtColor(ReadImage(path), rgb, cv::COLOR_BGR2RGB);
+    }
+    py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(rgb.rows), static_cast<py::ssize_t>(rgb.cols), py::ssize_t{3}});
+    for (int r = 0; r < rgb.rows; ++r) std::copy(rgb.ptr<std::uint8_t>(r), rgb.ptr<std::uint8_t>(r) + rgb.cols * 3, out.mutable_data() + static_cast<std::size_t>(r) * rgb.cols * 3);
+    return out;
+  });
 
   // --- synthesis
   m.def(

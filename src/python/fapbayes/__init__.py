@@ -35,7 +35,7 @@ from ._fapbayes import FaceLandmarker, InputError, Model
 __all__ = [
     "EMOTIONS", "FAPS", "InputError", "Model", "FaceLandmarker", "Classifier", "FapBayesClassifier", "Predictions", "Dataset", "FapTable",
     "Faces", "fap_names", "read_landmarks", "read_dataset", "extract", "measure_faps", "load_model", "import_model", "train", "merge",
-    "detect_faces", "classify_image", "sample_faps", "synthesize", "__version__",
+    "read_image", "detect_faces", "classify_image", "sample_faps", "synthesize", "__version__",
 ]
 
 __version__ = _native.version()
@@ -52,6 +52,9 @@ _INTENSITY_OF_CODE = _np.array(_INTENSITIES + ("",), dtype=object)
 # An installed package carries its models and data in share/; from the
 # build tree, the library's defaults (the source tree's models/ and data/).
 _SHARE = _pathlib.Path(__file__).with_name("share")
+if _SHARE.is_dir():
+    import os as _os
+    _os.environ.setdefault("FAPBAYES_CODECS", str(_SHARE / "libfapbayes_codecs.so"))
 
 
 def _default_model_path(reference="own-neutral"):
@@ -354,6 +357,12 @@ class Faces:
 
     def __repr__(self):
         return f"<fapbayes.Faces: {len(self)}>"
+
+
+def read_image(path):
+    """A JPEG, PNG or BMP photograph as an RGB uint8 array (H, W, 3), as the
+    command line reads it (EXIF orientation applied; at most 200 megapixels)."""
+    return _native.read_image(str(path))
 
 
 _landmarker = None

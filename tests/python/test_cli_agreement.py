@@ -1,0 +1,95 @@
+"""The module gives the command line's numbers on the same inputs: FAPs,
+models, predictions and posteriors (posteriors to 1e-12 relative)."""
+import csv
+
+import numpy as np
+import pytest
+
+import fapbayes
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def posteriors(rows, columns):
+    return np.array([[float(r["p_" + c]) for c in columns] for r in rows])
+
+
+def test_faps_equal_cli_extract(cli, manifest, tmp_path):
+    out = tmp_path / "faps.csv"
+    cli("extract", "--dataset", manifest, "-o", out)
+    rows = read_csv(out)
+    names = fapbayes.fap_names()
+    expected = np.array([[float(r[n]) if r[n] else np.nan for n in names] for r in rows])
+    d = fapbayes.read_dataset(manifest)
+    assert [r["id"] for r in rows] == d.id
+    X = fapbayes.measure_faps(d.expressive, d.neutral)
+    assert X.shape == (len(rows), 33)
+    np.testing.assert_allclose(X, expected, rtol=1e-12, atol=0)
+    t = fapbayes.extract(manifest)
+    np.testing.assert_array_equal(t.values, X)
+    assert list(t.to_pandas().columns) == list(rows[0].keys())
+
+
+@pytest.mark.parametrize("covariance", ["shared", "diagonal"])
+def test_posteriors_equal_cli_classify(cli, manifest, tmp_path, covariance):
+    out = tmp_path / "p.csv"
+    model = fapbayes._default_model_path()
+    cli("classify", "--dataset", manifest, "--model", model, "--covariance", covariance, "--precision", "0", "-o", out)
+    rows = read_csv(out)
+    d = fapbayes.read_dataset(manifest)
+    X = fapbayes.measure_faps(d.expressive, d.neutral)
+    c = fapbayes.Classifier(model, covariance=covariance)
+    p = c.classify(X, gender=d.gender, intensity=d.intensity, ids=d.id, true=d.emotion)
+    assert p.columns == ["anger", "disgust", "fear", "joy", "sadness", "surprise"]
+    np.testing.assert_allclose(p.posterior, posteriors(rows, p.columns), rtol=1e-12, atol=1e-300)
+    assert list(p.emotion) == [r["predicted"] for r in rows]
+    assert list(p.intensity) == [r["intensity"] for r in rows]
+    frame = p.to_pandas()
+    assert list(frame.columns) == [k for k in rows[0].keys() if k != "p_neutral"]
+    assert list(frame["id"]) == [r["id"] for r in rows]
+    # predict (labels only, the batch kernel) agrees with the posteriors
+    assert list(c.predict(X, gender=d.gender, intensity=d.intensity)) == list(p.emotion)
+
+
+def test_generated_data_agrees_with_cli(cli, tmp_path):
+    out_dir = tmp_path / "synth"
+    cli("synth", "--per-class", 5, "--subjects", 4, "--seed", 11, "--noise", 0.5, "--pose", "-o", out_dir)
+    manifest = out_dir / "synthetic-manifest.csv"
+    out = tmp_path / "p.csv"
+    cli("classify", "--dataset", manifest, "--model", fapbayes._default_model_path(), "--precision", "0", "-o", out)
+    rows = read_csv(out)
+    d = fapbayes.read_dataset(manifest)
+    assert len(d) == 30 == len(rows)
+    p = fapbayes.Classifier().classify(fapbayes.measure_faps(d.expressive, d.neutral), gender=d.gender, intensity=d.intensity)
+    np.testing.assert_allclose(p.posterior, posteriors(rows, p.columns), rtol=1e-12, atol=1e-300)
+    # the same draw in process: the same FAPs as the landmarks the CLI wrote give back
+    s = fapbayes.synthesize(per_class=5, subjects=4, seed=11, noise=0.5, pose=True)
+    assert s.id == d.id and list(s.emotion) == list(d.emotion)
+
+
+def test_trained_model_equals_cli_train(cli, manifest, tmp_path):
+    out = tmp_path / "m.json"
+    cli("train", "--dataset", manifest, "-o", out)
+    expected = fapbayes.Model.load(str(out))
+    t = fapbayes.extract(manifest)
+    got = fapbayes.train(t.values, t.emotion, gender=t.gender, intensity=t.intensity)
+    a, b = expected.cells(), got.cells()
+    assert a["keys"] == b["keys"]
+    for k in ("n", "mean", "m2"):
+        np.testing.assert_allclose(b[k], a[k], rtol=1e-12)
+    for key in a["keys"]:
+        np.testing.assert_allclose(got.scatter(*key), expected.scatter(*key), rtol=1e-9, atol=1e-9)
+
+
+def test_photographs_agree_with_cli(cli, source, tmp_path):
+    photo = source / "data" / "photos" / "2008_002506.jpg"
+    out = tmp_path / "p.csv"
+    cli("classify", "--images", photo, "--precision", "0", "-o", out)
+    rows = read_csv(out)
+    p = fapbayes.classify_image(fapbayes.read_image(photo), name=str(photo))
+    assert len(p) == len(rows) >= 1
+    np.testing.assert_allclose(p.posterior, posteriors(rows, p.columns), rtol=1e-12, atol=1e-300)
+    assert list(p.emotion) == [r["predicted"] for r in rows]
