@@ -40,3 +40,26 @@ if(FAPBAYES_SANITIZE)
 endif()
 add_dependencies(fapbayes_tests fapbayes)
 gtest_discover_tests(fapbayes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# The Python module's tests (pytest, Debian's python3-pytest), one ctest per
+# file, importing the package from the build tree. Under the sanitizers the
+# interpreter is not instrumented: the sanitizer runtimes are preloaded, and
+# leaks (the interpreter's own, at exit) are not checked.
+if(FAPBAYES_PYTHON_BUILT)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "FAPBAYES_CLI=$<TARGET_FILE:fapbayes>" "PYTHONDONTWRITEBYTECODE=1")
+  if(FAPBAYES_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan}:${ubsan}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  foreach(t ${python_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME Python.${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${python_env}")
+  endforeach()
+  if(NOT FAPBAYES_SANITIZE)
+    add_test(NAME Python.InstallIntoSitePackages COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/python/install_check.sh ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE}
+                                                         ${PROJECT_SOURCE_DIR})
+  endif()
+endif()

@@ -729,12 +729,11 @@ PYBIND11_MODULE(_fapbayes, m) {
       .def(
           "detect",
           [](const FaceLandmarker& landmarker, py::handle image, const std::string& name) {
-            const py::array_t<std::uint8_t> a = py::array_t<std::uint8_t, py::array::c_style>::ensure(image);
-            if (!a || !py::isinstance<py::array>(image) || py::array(py::reinterpret_borrow<py::object>(image)).dtype().kind() != 'u' ||
-                py::array(py::reinterpret_borrow<py::object>(image)).itemsize() != 1) {
-              PyErr_Clear();
+            if (!py::isinstance<py::array>(image) || py::reinterpret_borrow<py::array>(image).dtype().kind() != 'u' ||
+                py::reinterpret_borrow<py::array>(image).itemsize() != 1) {
               ValueError("image: expected a numpy array of dtype uint8, shape (H, W) or (H, W, 3)");
             }
+            const py::array_t<std::uint8_t> a = py::array_t<std::uint8_t, py::array::c_style>::ensure(image);  // copies a strided view
             if (!((a.ndim() == 2) || (a.ndim() == 3 && a.shape(2) == 3)) || a.shape(0) < 1 || a.shape(1) < 1) {
               ValueError("image: expected shape (H, W) or (H, W, 3), found " + ShapeText(a));
             }

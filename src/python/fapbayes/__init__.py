@@ -54,7 +54,8 @@ _INTENSITY_OF_CODE = _np.array(_INTENSITIES + ("",), dtype=object)
 _SHARE = _pathlib.Path(__file__).with_name("share")
 if _SHARE.is_dir():
     import os as _os
-    _os.environ.setdefault("FAPBAYES_CODECS", str(_SHARE / "libfapbayes_codecs.so"))
+    if not _os.environ.get("FAPBAYES_CODECS"):
+        _os.environ["FAPBAYES_CODECS"] = str(_SHARE / "libfapbayes_codecs.so")
 
 
 def _default_model_path(reference="own-neutral"):
