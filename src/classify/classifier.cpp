@@ -83,6 +83,15 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     const double sum = w[0] + w[1];
     for (std::size_t k = 0; k < 2; ++k) log_intensity_weight_[c][k] = sum > 0 && w[k] > 0 ? std::log(w[k] / sum) : kNegInf;
   }
+  std::vector<Intensity> usable;
+  for (Intensity i : kCellIntensities) {
+    if (UsableIntensity(i)) usable.push_back(i);
+  }
+  if (usable.size() == 1) {
+    bool all_one = true;
+    for (std::size_t c = 0; c < classes_.size(); ++c) all_one = all_one && log_intensity_weight_[c][IntensityIndex(usable[0])] == 0.0;
+    if (all_one) sole_intensity_ = usable[0];
+  }
 }
 
 const Model::Cell* Classifier::ClassCell(Emotion e, CellGender g, Intensity i) const {

@@ -134,7 +134,13 @@ class Classifier {
   // can score the sample. The caller sets p.intensity (PredictedIntensity).
   std::size_t Normalise(const double* jll, std::ptrdiff_t stride, Prediction& p) const;
   // The intensity to score at: none counts as unknown (see Classify).
-  static Intensity AsGiven(Intensity i) { return i == Intensity::kNone ? Intensity::kUnknown : i; }
+  // Unknown becomes the model's only usable intensity when it has one and
+  // every class's mixture weight there is 1: the same numbers, scored by
+  // the batch kernels' faster path for a given intensity.
+  Intensity AsGiven(Intensity i) const {
+    if (i == Intensity::kNone) i = Intensity::kUnknown;
+    return i == Intensity::kUnknown && sole_intensity_ ? *sole_intensity_ : i;
+  }
   // The intensity predicted with class `best`: none for a class without
   // intensity (neutral), else the given intensity, or (unknown) the one
   // under which the class's weighted log-likelihood is higher.
@@ -161,6 +167,7 @@ class Classifier {
   std::array<double, kNumEmotions> log_prior_{};
   std::vector<std::array<double, 2>> log_intensity_weight_;  // [class][mild, strong]
   std::vector<bool> intensityless_;                          // [class]: cells of intensity none only
+  std::optional<Intensity> sole_intensity_;                   // see AsGiven
 };
 
 // The classifier that `options.covariance` names (or the model's default).

@@ -288,21 +288,13 @@ PyClassifier MakePyClassifier(const Model& model, const std::string& covariance,
   return {std::shared_ptr<const Classifier>(MakeClassifier(model, o, "the model")), covariance, priors, var_smoothing, variance};
 }
 
-// One gender and intensity for every row: the batch entry point on the
-// array as it is; per-row labels: grouped (ClassifyMany).
+// Labels per row (or one for every row): samples grouped by gender and
+// intensity (ClassifyMany), each row's failure kept.
 RowPredictions ClassifyArray(const Classifier& c, const Samples& X, py::handle gender, py::handle intensity) {
   const auto n = static_cast<std::size_t>(X.rows);
-  const bool uniform = (gender.is_none() || py::isinstance<py::str>(gender)) && (intensity.is_none() || py::isinstance<py::str>(intensity));
-  const std::vector<Gender> g = Labels<Gender>(gender, uniform ? 1 : n, "gender", Gender::kUnknown, ParseGenderLabel, "female, male or unknown");
-  const std::vector<Intensity> i =
-      Labels<Intensity>(intensity, uniform ? 1 : n, "intensity", Intensity::kUnknown, ParseIntensityLabel, "mild, strong, none or unknown");
-  RowPredictions out;
+  const std::vector<Gender> g = Labels<Gender>(gender, n, "gender", Gender::kUnknown, ParseGenderLabel, "female, male or unknown");
+  const std::vector<Intensity> i = Labels<Intensity>(intensity, n, "intensity", Intensity::kUnknown, ParseIntensityLabel, "mild, strong, none or unknown");
   py::gil_scoped_release release;
-  if (uniform) {
-    out.Reset(n);
-    c.ClassifyBatch(X.Map(), g[0], i[0], out.mutable_predictions());
-    return out;
-  }
   std::vector<Eigen::VectorXd> rows(n);
   std::vector<ClassifierInput> inputs(n);
   const ConstMap m = X.Map();
@@ -311,6 +303,58 @@ RowPredictions ClassifyArray(const Classifier& c, const Samples& X, py::handle g
     inputs[k] = {&rows[k], g[k], i[k]};
   }
   return ClassifyMany(c, inputs);
+}
+
+// One gender and intensity for every row: the batch entry point on chunks
+// of rows (on every core), each chunk's predictions written straight into
+// the arrays while they are in cache.
+py::dict ClassifyUniform(const Classifier& c, const Samples& X, Gender gender, Intensity intensity, const std::vector<Emotion>& columns) {
+  const auto n = static_cast<py::ssize_t>(X.rows), K = static_cast<py::ssize_t>(columns.size());
+  py::array_t<std::int8_t> emotion(n), predicted_intensity(n);
+  py::array_t<double> posterior({n, K}), log_posterior({n, K});
+  std::int8_t* e = emotion.mutable_data();
+  std::int8_t* in = predicted_intensity.mutable_data();
+  double* post = posterior.mutable_data();
+  double* logp = log_posterior.mutable_data();
+  {
+    py::gil_scoped_release release;
+    constexpr Eigen::Index kChunk = 4096;
+    const ConstMap m = X.Map();
+    const auto chunks = static_cast<std::size_t>((X.rows + kChunk - 1) / kChunk);
+    ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
+      const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, X.rows - r0);
+      thread_local std::vector<Prediction> buffer;
+      c.ClassifyBatch(m.middleRows(r0, rows), gender, intensity, buffer);
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        const Prediction& p = buffer[static_cast<std::size_t>(r)];
+        const Eigen::Index row = r0 + r;
+        e[row] = static_cast<std::int8_t>(p.emotion);
+        in[row] = static_cast<std::int8_t>(p.intensity);
+        for (py::ssize_t col = 0; col < K; ++col) {
+          const auto slot = static_cast<std::size_t>(columns[static_cast<std::size_t>(col)]);
+          post[row * K + col] = p.posterior[slot];
+          logp[row * K + col] = p.log_posterior[slot];
+        }
+      }
+    });
+  }
+  py::dict out;
+  out["emotion"] = emotion;
+  out["intensity"] = predicted_intensity;
+  out["posterior"] = posterior;
+  out["log_posterior"] = log_posterior;
+  out["columns"] = Names(columns);
+  out["errors"] = py::list();
+  return out;
+}
+
+bool UniformLabels(py::handle gender, py::handle intensity) {
+  return (gender.is_none() || py::isinstance<py::str>(gender)) && (intensity.is_none() || py::isinstance<py::str>(intensity));
+}
+
+Gender OneGender(py::handle gender) { return Labels<Gender>(gender, 1, "gender", Gender::kUnknown, ParseGenderLabel, "female, male or unknown")[0]; }
+Intensity OneIntensity(py::handle intensity) {
+  return Labels<Intensity>(intensity, 1, "intensity", Intensity::kUnknown, ParseIntensityLabel, "mild, strong, none or unknown")[0];
 }
 
 py::dict DatasetArrays(const std::vector<SampleRef>& refs, const std::vector<const LandmarkSet*>& neutral, const std::vector<const LandmarkSet*>& expressive) {
@@ -665,6 +709,7 @@ PYBIND11_MODULE(_fapbayes, m) {
           [](const PyClassifier& c, py::handle X, py::handle gender, py::handle intensity, py::handle columns) {
             const Samples s = AsSamples(X, "X", c.classifier->model().num_faps());
             const std::vector<Emotion> cols = ColumnsFrom(columns, *c.classifier);
+            if (UniformLabels(gender, intensity)) return ClassifyUniform(*c.classifier, s, OneGender(gender), OneIntensity(intensity), cols);
             return PredictionArrays(ClassifyArray(*c.classifier, s, gender, intensity), cols);
           },
           py::arg("X"), py::arg("gender") = py::none(), py::arg("intensity") = py::none(), py::arg("columns") = py::none())
@@ -672,7 +717,7 @@ PYBIND11_MODULE(_fapbayes, m) {
           "predict",
           [](const PyClassifier& c, py::handle X, py::handle gender, py::handle intensity) {
             const Samples s = AsSamples(X, "X", c.classifier->model().num_faps());
-            const bool uniform = (gender.is_none() || py::isinstance<py::str>(gender)) && (intensity.is_none() || py::isinstance<py::str>(intensity));
+            const bool uniform = UniformLabels(gender, intensity);
             py::array_t<std::int8_t> out(static_cast<py::ssize_t>(s.rows));
             std::int8_t* d = out.mutable_data();
             if (!uniform) {
@@ -683,11 +728,18 @@ PYBIND11_MODULE(_fapbayes, m) {
               }
               return out;
             }
-            const Gender g = Labels<Gender>(gender, 1, "gender", Gender::kUnknown, ParseGenderLabel, "female, male or unknown")[0];
-            const Intensity i = Labels<Intensity>(intensity, 1, "intensity", Intensity::kUnknown, ParseIntensityLabel, "mild, strong, none or unknown")[0];
+            const Gender g = OneGender(gender);
+            const Intensity i = OneIntensity(intensity);
             py::gil_scoped_release release;
-            const std::vector<Emotion> labels = c.classifier->PredictBatch(s.Map(), g, i);
-            for (std::size_t k = 0; k < labels.size(); ++k) d[k] = static_cast<std::int8_t>(labels[k]);
+            // Chunks of rows on every core, as ClassifyUniform.
+            constexpr Eigen::Index kChunk = 8192;
+            const ConstMap m = s.Map();
+            const auto chunks = static_cast<std::size_t>((s.rows + kChunk - 1) / kChunk);
+            ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
+              const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, s.rows - r0);
+              const std::vector<Emotion> labels = c.classifier->PredictBatch(m.middleRows(r0, rows), g, i);
+              for (Eigen::Index r = 0; r < rows; ++r) d[r0 + r] = static_cast<std::int8_t>(labels[static_cast<std::size_t>(r)]);
+            });
             return out;
           },
           py::arg("X"), py::arg("gender") = py::none(), py::arg("intensity") = py::none())

@@ -79,7 +79,7 @@ def main():
     tmp = tempfile.mkdtemp(prefix="fapbayes_compare_")
     data = os.path.join(tmp, "d100k")
     run([FAPBAYES, "synth", "--model", MODEL, "--format", "fapcsv", "--per-class", "16667", "--subjects", "500", "--out", data, "--seed", "3"])
-    csv_path = os.path.join(data, "faps.csv")
+    csv_path = data  # fapcsv: --out is the table itself
 
     # In-process.
     ours = json.loads(subprocess.run([os.path.join(BUILD, "tests", "bench", "fapcsv_bench"), csv_path], check=True, capture_output=True, text=True).stdout)
