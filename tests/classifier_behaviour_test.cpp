@@ -56,6 +56,30 @@ TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureDiagonal) {
   EXPECT_EQ(mild.posterior[static_cast<int>(Emotion::kJoy)], 0.0);
 }
 
+// A model of strong cells and a neutral cell (intensity none, which serves
+// mild too): with intensity unknown only strong can be scored, so every
+// class's mixture is its strong Gaussian alone, weight 1, the neutral
+// class's too: p(x | joy) = N(x; 2, 1), p(x | neutral) = N(x; 0, 4).
+TEST(ClassifierPolicy, UnknownIntensityInAModelOfOneIntensityWeighsItOne) {
+  Model m(std::vector<int>{12});
+  m.SetStats({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong}, 0, FapStats::FromMeanSd(20, 2.0, 1.0));
+  m.SetStats({Emotion::kNeutral, CellGender::kMixt, Intensity::kNone}, 0, FapStats::FromMeanSd(20, 0.0, 2.0));
+  ClassifierOptions o;
+  o.var_smoothing = 0;
+  const GaussianNaiveBayes nb(m, o);
+  for (double x : {-2.0, 0.7, 1.5, 4.0}) {
+    const double joy = Normal(x, 2, 1), neutral = Normal(x, 0, 4);
+    const Eigen::MatrixXd X = Eigen::MatrixXd::Constant(1, 1, x);
+    std::vector<Prediction> batch;
+    nb.ClassifyBatch(X, Gender::kUnknown, Intensity::kUnknown, batch);
+    const Prediction one = nb.Classify(X.row(0).transpose(), Gender::kUnknown, Intensity::kUnknown);
+    for (const Prediction& p : {batch[0], one}) {
+      EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kJoy)], joy / (joy + neutral), 1e-12) << x;
+      EXPECT_EQ(p.intensity, p.emotion == Emotion::kNeutral ? Intensity::kNone : Intensity::kStrong) << x;
+    }
+  }
+}
+
 TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureShared) {
   ClassifierOptions o;
   o.var_smoothing = 0;

@@ -353,6 +353,23 @@ TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
         }
       }
       EXPECT_EQ(mismatches, 0) << Name(g) << " " << Name(i);
+      // The same samples in row-major memory (a C-order numpy array), read in place: the same results.
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> R = X;
+      const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>> view(R.data(), R.rows(), R.cols(),
+                                                                                                   Eigen::Stride<Eigen::Dynamic, Eigen::Dynamic>(1, F));
+      std::vector<Prediction> from_rows;
+      nb.ClassifyBatch(view, g, i, from_rows);
+      const std::vector<Emotion> row_labels = nb.PredictBatch(view, g, i);
+      int row_mismatches = 0;
+      for (Eigen::Index r = 0; r < X.rows(); ++r) {
+        const Prediction& a = from_rows[static_cast<std::size_t>(r)];
+        const Prediction& b = batch[static_cast<std::size_t>(r)];
+        row_mismatches += a.emotion != b.emotion || row_labels[static_cast<std::size_t>(r)] != labels[static_cast<std::size_t>(r)];
+        for (std::size_t e = 0; e < kNumEmotions; ++e) {
+          row_mismatches += std::abs(a.log_posterior[e] - b.log_posterior[e]) > 1e-9 * std::max(1.0, std::abs(b.log_posterior[e]));
+        }
+      }
+      EXPECT_EQ(row_mismatches, 0) << "row-major " << Name(g) << " " << Name(i);
     }
   }
   // Gender cells are used: male and female means differ by 6 on every FAP.

@@ -69,7 +69,8 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     for (Intensity i : kCellIntensities) {
       bool has = false;
       for (CellGender g : kCellGenders) has = has || ClassCell(classes_[c], g, i) != nullptr;
-      w[IntensityIndex(i)] = has ? 1.0 : 0.0;
+      // only the intensities the model can score (a neutral cell serves a mild that no other class has)
+      w[IntensityIndex(i)] = has && UsableIntensity(i) ? 1.0 : 0.0;
     }
     // Trained weights for a class with intensities; a class without (its
     // one cell serves both) weighs them equally.

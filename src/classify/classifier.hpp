@@ -21,7 +21,7 @@
 //    every class that lacks it: the mean and variance of the equal-weight
 //    mixture of the classes that have f. A FAP no class has is ignored;
 //  - intensity unknown: p(x | e) = sum_i w_ei p(x | e, i), a mixture over
-//    the intensities at which e has cells, weighted by the model's training
+//    the intensities at which e has cells and the model has usable ones, weighted by the model's training
 //    counts when it records them, equally otherwise. The predicted
 //    intensity is the most probable one for the predicted emotion.
 //    Intensity given: classes without a cell at that intensity are left out

@@ -114,4 +114,49 @@ void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::I
 #endif
 }
 
+void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
+                     double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
+  static_assert(kRowSlots == 8 && kMaxClasses <= kRowSlots, "one row's classes in two registers");
+  Eigen::Index n = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  // Four rows at a time: 8 accumulators, 2 weight registers, a broadcast.
+  for (; n + 4 <= rows; n += 4) {
+    __m256d a[4][2];
+    for (int r = 0; r < 4; ++r) {
+      double start[kRowSlots] = {};
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) start[c] = acc[c][n + r];
+      a[r][0] = _mm256_loadu_pd(start);
+      a[r][1] = _mm256_loadu_pd(start + 4);
+    }
+    const double* xr = x + n * row_step;
+    const double* w = w8;
+    for (Eigen::Index f = 0; f < F; ++f, w += kRowSlots) {
+      const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4);
+      for (int r = 0; r < 4; ++r) {
+        const __m256d v = _mm256_broadcast_sd(xr + r * row_step + f);
+        a[r][0] = _mm256_fmadd_pd(v, w0, a[r][0]);
+        a[r][1] = _mm256_fmadd_pd(v, w1, a[r][1]);
+      }
+    }
+    for (int r = 0; r < 4; ++r) {
+      double out[kRowSlots];
+      _mm256_storeu_pd(out, a[r][0]);
+      _mm256_storeu_pd(out + 4, a[r][1]);
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n + r] = out[c];
+    }
+  }
+#endif
+  for (; n < rows; ++n) {
+    const double* xr = x + n * row_step;
+    for (Eigen::Index f = 0; f < F; ++f) {
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n] = MulAdd(xr[f], w8[f * kRowSlots + c], acc[c][n]);
+    }
+  }
+  for (n = 0; n < rows; ++n) {
+    for (Eigen::Index c = 0; c < std::min(classes, kMaxClasses); ++c) {
+      if (!std::isfinite(acc[c][n])) bad[n] = std::nan("");
+    }
+  }
+}
+
 }  // namespace fapbayes::nb_kernel

@@ -39,4 +39,14 @@ void ScoreLanes(const double* x, Eigen::Index ld, Eigen::Index F, const double* 
 void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::Index classes, const double* w, double (&acc)[kMaxClasses][kLanes],
                       double (&bad)[kLanes]);
 
+// The same scores straight from row-major samples (a C-order numpy array):
+// `rows` (at most kLanes) rows from x, row r at x + r * row_step, FAPs
+// contiguous; w8[f * kRowSlots + c] = w_fc with slot 7 zero. No NaN
+// detector: acc must start finite (zeros; add the biases after), and
+// bad[n] turns NaN when a score of row n ends non-finite (a NaN or an
+// infinite value makes it so; the caller then scores the row exactly).
+inline constexpr Eigen::Index kRowSlots = 8;
+void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
+                     double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
+
 }  // namespace fapbayes::nb_kernel

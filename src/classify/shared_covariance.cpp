@@ -51,8 +51,10 @@ SharedCovarianceBayes::SharedCovarianceBayes(const Model& model, ClassifierOptio
       }
       t.constant = t.bias.array() - 0.5 * gauss.log_det - 0.5 * static_cast<double>(F) * kLog2Pi;
       t.w_slots.assign(static_cast<std::size_t>(F * nb_kernel::kMaxClasses), 0.0);
+      t.w_rows.assign(static_cast<std::size_t>(F * nb_kernel::kRowSlots), 0.0);
       for (Eigen::Index f = 0; f < F; ++f) {
         for (Eigen::Index c = 0; c < t.w.cols(); ++c) t.w_slots[static_cast<std::size_t>(f * nb_kernel::kMaxClasses + c)] = t.w(f, c);
+        for (Eigen::Index c = 0; c < t.w.cols(); ++c) t.w_rows[static_cast<std::size_t>(f * nb_kernel::kRowSlots + c)] = t.w(f, c);
       }
       tables_.emplace(std::make_pair(g, i), std::move(t));
     }
@@ -140,16 +142,25 @@ void SharedCovarianceBayes::LinearScores(const SampleMatrix& X, const Table& t, 
   // Blocks of rows on every core for large batches (the kernel is bound by memory bandwidth, which both cores share better than one).
   const Eigen::Index block = 16384;
   const auto blocks = static_cast<std::size_t>((X.rows() + block - 1) / block);
+  const bool row_major = X.outerStride() == 1 && X.innerStride() >= F && X.rows() > 1;
   ParallelFor(blocks, X.rows() >= 2 * block ? 0 : 1, [&](std::size_t k) {
     const Eigen::Index r0 = static_cast<Eigen::Index>(k) * block, r1 = std::min(X.rows(), r0 + block);
     std::vector<double> pad;
     for (Eigen::Index n0 = r0; n0 < r1; n0 += kLanes) {
       const Eigen::Index lanes = std::min(kLanes, r1 - n0);
-      Eigen::Index ld = 0;
-      const double* x = nb_kernel::Lanes(X, n0, lanes, pad, ld);
       double acc[kMaxClasses][kLanes], bad[kLanes] = {};
-      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
-      nb_kernel::ScoreLinearLanes(x, ld, F, C, t.w_slots.data(), acc, bad);
+      if (row_major) {  // rows contiguous: read in place, no tile gathered
+        for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, 0.0);
+        nb_kernel::ScoreLinearRows(X.data() + n0 * X.innerStride(), X.innerStride(), F, lanes, C, t.w_rows.data(), acc, bad);
+        for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+          for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] += bias[static_cast<std::size_t>(c)];
+        }
+      } else {
+        Eigen::Index ld = 0;
+        const double* x = nb_kernel::Lanes(X, n0, lanes, pad, ld);
+        for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
+        nb_kernel::ScoreLinearLanes(x, ld, F, C, t.w_slots.data(), acc, bad);
+      }
       for (Eigen::Index n = 0; n < lanes; ++n) emit(n0 + n, &acc[0][n], !std::isnan(bad[n]));
     }
   });

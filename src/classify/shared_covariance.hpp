@@ -75,6 +75,7 @@ class SharedCovarianceBayes : public Classifier {
     Eigen::RowVectorXd constant;   // -|u_c|^2 / 2 - log det / 2 - F log(2 pi) / 2; -inf without the class
     Eigen::RowVectorXd bias;       // -|u_c|^2 / 2; -inf without the class
     std::vector<double> w_slots;   // w per FAP for the kernel's class slots: [f * kMaxClasses + c], 0 past the classes
+    std::vector<double> w_rows;    // the same for the row-major kernel: [f * kRowSlots + c]
     std::vector<bool> has_class;
   };
   const Gaussian& GaussianFor(Intensity i) const;
