@@ -101,6 +101,7 @@ fapbayes_stage(codec PUBLIC fapbayes_core opencv_core PRIVATE ${CMAKE_DL_LIBS})
 target_include_directories(fapbayes_codec SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 fapbayes_stage(plot PUBLIC fapbayes_core Eigen3::Eigen PRIVATE fapbayes_codec opencv_core opencv_imgproc)
 target_include_directories(fapbayes_plot SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+fapbayes_stage(timeline PUBLIC fapbayes_classify fapbayes_measure fapbayes_landmarks fapbayes_model fapbayes_mpeg4 fapbayes_core Eigen3::Eigen)
 fapbayes_stage(eval PUBLIC fapbayes_classify fapbayes_measure fapbayes_model fapbayes_plot fapbayes_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 # Where the shipped data (data/neutral-face.csv), models and the codec module are found by default.
 target_compile_definitions(fapbayes_measure PRIVATE FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -115,7 +116,7 @@ add_dependencies(fapbayes_codec fapbayes_codecs)
 
 # Every stage but detection, for the fuzz targets, benchmarks and tests that use several.
 add_library(fapbayes_lib INTERFACE)
-target_link_libraries(fapbayes_lib INTERFACE fapbayes_eval fapbayes_synth fapbayes_classify fapbayes_measure fapbayes_landmarks fapbayes_model
+target_link_libraries(fapbayes_lib INTERFACE fapbayes_eval fapbayes_timeline fapbayes_synth fapbayes_classify fapbayes_measure fapbayes_landmarks fapbayes_model
                                              fapbayes_plot fapbayes_codec fapbayes_mpeg4 fapbayes_core)
 
 if(FAPBAYES_FUZZ)

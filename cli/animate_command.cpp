@@ -1,5 +1,7 @@
 // fapbayes animate: key frames of emotions -> an MPEG-4 .fap animation.
 #include "common.hpp"
+#include "measure/neutral_face.hpp"
+#include "synth/sequence_synth.hpp"
 #include "core/output.hpp"
 #include "core/text.hpp"
 #include "model/model_io.hpp"
@@ -40,7 +42,10 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
       ("slope", po::value<double>()->default_value(8.0), "sigmoid slope a of y = 1 / (1 + exp(-a (x + b))), x in [-1, 1] over a transition")
       ("delay", po::value<double>()->default_value(0.0), "sigmoid delay b (shifts the steepest point; 0 = the middle)")
       ("name", po::value<std::string>()->default_value("fapbayes"), "the animation's name in the .fap header (one token)")
-      ("plot", po::value<std::string>(), "also draw the FAP curves over time to this PNG file");
+      ("plot", po::value<std::string>(), "also draw the FAP curves over time to this PNG file")
+      ("landmarks", po::value<std::string>(), "also write the animation as a landmark sequence (an OpenFace-style CSV with the true label of each frame): a synthetic face, head motion and noise")
+      ("noise", po::value<double>()->default_value(0.5), "--landmarks: landmark noise (pixels)")
+      ("no-motion", "--landmarks: no head motion");
   po::positional_options_description positional;
   positional.add("keys", -1);
   po::variables_map vm;
@@ -52,7 +57,7 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
                 "exactly at the key values. Neutral is all zeros.")) {
     return 0;
   }
-  if (!vm.count("output")) throw UsageError("animate needs -o OUT.fap");
+  if (!vm.count("output") && !vm.count("landmarks")) throw UsageError("animate needs -o OUT.fap or --landmarks SEQUENCE.csv");
   if (vm.count("keys") == vm.count("script")) throw UsageError("give the key frames either on the command line or with --script FILE");
   std::vector<KeyFrame> keys;
   if (vm.count("script")) {
@@ -84,10 +89,19 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   const Animation animation = Animate(model, keys, o, model_path);
   const std::string name = vm["name"].as<std::string>();
   // The animation and its plot are written together, or neither.
-  std::vector<std::pair<std::string, std::string>> files = {{vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name))}};
+  std::vector<std::pair<std::string, std::string>> files;
+  if (vm.count("output")) files.emplace_back(vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name)));
+  if (vm.count("landmarks")) {
+    SequenceSynthOptions so;
+    so.noise = vm["noise"].as<double>();
+    RequireFlag(so.noise >= 0, "--noise", ">= 0");
+    so.head_motion = vm.count("no-motion") == 0;
+    so.seed = o.seed;
+    files.emplace_back(vm["landmarks"].as<std::string>(), FormatSequenceCsv(SynthesizeSequence(animation, ReadNeutralFace(DefaultNeutralFacePath()), so)));
+  }
   if (vm.count("plot")) files.emplace_back(vm["plot"].as<std::string>(), RenderCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>()));
   WriteFilesAtomically(files);
-  err << "fapbayes animate: wrote " << animation.values.rows() << " frames at " << o.fps << " fps to " << vm["output"].as<std::string>() << "\n";
+  err << "fapbayes animate: wrote " << animation.values.rows() << " frames at " << o.fps << " fps to " << files.front().first << (files.size() > 1 ? " (and more)" : "") << "\n";
   return 0;
 }
 

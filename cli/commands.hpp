@@ -34,5 +34,6 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err);
 int RunAnimate(const Args& args, std::ostream& out, std::ostream& err);
 int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err);
 int RunDetect(const Args& args, std::ostream& out, std::ostream& err);
+int RunTimeline(const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace fapbayes::cli

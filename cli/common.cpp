@@ -40,7 +40,7 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
   }
   po::notify(vm);
   // Every output file is checked before any work: a folder, a missing folder or no permission is a usage error.
-  for (const char* flag : {"output", "json", "csv", "plot", "plot-calibration", "folds-out"}) {
+  for (const char* flag : {"output", "json", "csv", "plot", "plot-calibration", "folds-out", "landmarks", "events"}) {
     if (!vm.count(flag) || (output_is_folder && std::string(flag) == "output")) continue;
     const std::string path = vm[flag].as<std::string>();
     const std::string problem = OutputFileProblem(path);
@@ -183,6 +183,26 @@ void AddDatasetOptions(po::options_description& options, bool pairs) {
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")
       ("strict", "stop at the first bad sample")
       ("threads", po::value<int>()->default_value(0), "threads reading landmark files (0 = every core); results keep the dataset's order");
+}
+
+std::vector<std::string> Shard(const std::vector<std::string>& items, const std::string& spec) {
+  const auto slash = spec.find('/');
+  int k = 0, n = 0;
+  std::size_t used_k = 0, used_n = 0;
+  try {
+    if (slash != std::string::npos) {
+      k = std::stoi(spec.substr(0, slash), &used_k);
+      n = std::stoi(spec.substr(slash + 1), &used_n);
+    }
+  } catch (const std::exception&) {
+    used_k = 0;
+  }
+  if (slash == std::string::npos || used_k != slash || used_n != spec.size() - slash - 1 || n < 1 || k < 1 || k > n) {
+    throw UsageError("--shard must be k/N with 1 <= k <= N, found \"" + spec + "\"");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = static_cast<std::size_t>(k - 1); i < items.size(); i += static_cast<std::size_t>(n)) out.push_back(items[i]);
+  return out;
 }
 
 DetectOptions DetectOptionsFrom(const po::variables_map& vm) {

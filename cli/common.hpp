@@ -103,6 +103,11 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
 // order) and "-" (one path per line of `in`). InputError for a folder without photographs.
 std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in);
 
+// The k-th of N interleaved parts of a list ("k/N", 1 <= k <= N): items
+// k - 1, k - 1 + N, ... (UsageError otherwise), so that N processes of a
+// cluster share a list and their outputs together are the whole.
+std::vector<std::string> Shard(const std::vector<std::string>& items, const std::string& spec);
+
 // --predictor and --upsample (checked), for the commands that detect faces.
 DetectOptions DetectOptionsFrom(const po::variables_map& vm);
 

@@ -13,6 +13,7 @@ const std::vector<Command>& Commands() {
       {"detect", RunDetect, "find faces and their 68 landmarks in photographs (dlib)"},
       {"extract", RunExtract, "measure FAPs from neutral/expressive landmark pairs"},
       {"classify", RunClassify, "recognise the emotion of pairs, datasets or FAP tables"},
+      {"timeline", RunTimeline, "per-frame emotion timelines of landmark sequences (OpenFace CSVs, frame folders)"},
       {"evaluate", RunEvaluate, "cross-validate by subject: accuracy, confusion matrices, reports"},
       {"train", RunTrain, "train a model from labelled data"},
       {"synth", RunSynth, "make labelled synthetic datasets from a model"},

@@ -166,10 +166,14 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
   if (h == lines.size()) throw InputError(where, "empty file: expected an OpenFace CSV header");
   const auto header = SplitCsvLine(lines[h], {where, h + 1});
   std::vector<int> x_col(kNumIbugPoints, -1), y_col(kNumIbugPoints, -1);
-  int success_col = -1;
+  int success_col = -1, frame_col = -1, face_col = -1, time_col = -1, confidence_col = -1;
   for (std::size_t c = 0; c < header.size(); ++c) {
     const std::string& name = header[c];
     if (name == "success") success_col = static_cast<int>(c);
+    if (name == "frame") frame_col = static_cast<int>(c);
+    if (name == "face_id") face_col = static_cast<int>(c);
+    if (name == "timestamp") time_col = static_cast<int>(c);
+    if (name == "confidence") confidence_col = static_cast<int>(c);
     if (name.size() > 2 && (name[0] == 'x' || name[0] == 'y') && name[1] == '_') {
       int k = -1;
       const auto [p, ec] = std::from_chars(name.data() + 2, name.data() + name.size(), k);
@@ -192,10 +196,24 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     if (fields.size() != header.size()) {
       Fail(at, "expected " + std::to_string(header.size()) + " fields as in the header, found " + std::to_string(fields.size()));
     }
-    if (success_col >= 0 && ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)") == 0.0) {
+    OpenFaceRow info;
+    const auto optional = [&](int col, const char* what) {
+      if (col < 0) return std::nan("");
+      const std::string& f = fields[static_cast<std::size_t>(col)];
+      return f.empty() ? std::nan("") : ParseDouble(f, at, what);
+    };
+    info.frame = optional(frame_col, "a frame number");
+    info.face_id = optional(face_col, "a face id");
+    info.timestamp = optional(time_col, "a timestamp (seconds)");
+    info.confidence = optional(confidence_col, "a confidence");
+    info.success = !(success_col >= 0 && ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)") == 0.0);
+    if (!info.success) {
       ++file.skipped;
+      file.rows.push_back(info);
       continue;
     }
+    info.set = static_cast<int>(file.sets.size());
+    file.rows.push_back(info);
     LandmarkSet set;
     set.source = where + ":" + std::to_string(r + 1);
     set.points.resize(2, kNumIbugPoints);

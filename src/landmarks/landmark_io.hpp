@@ -27,10 +27,19 @@ namespace fapbayes {
 enum class LandmarkFormat { kCkplus, kPts, kOpenFaceCsv, kImglabXml, kFpFile };
 std::string_view Name(LandmarkFormat f);  // ckplus, pts, openface-csv, imglab-xml, fp
 
+// One data row of an OpenFace CSV, success 0 included (a frame without a
+// face: a gap of a video's timeline). NaN where the file has no such column.
+struct OpenFaceRow {
+  double frame = 0, face_id = 0, timestamp = 0, confidence = 0;
+  bool success = true;
+  int set = -1;  // index into LandmarkFile::sets; -1 for success 0
+};
+
 struct LandmarkFile {
   LandmarkFormat format;
   std::vector<LandmarkSet> sets;
   int skipped = 0;  // OpenFace rows with success = 0; imglab boxes without parts
+  std::vector<OpenFaceRow> rows;  // OpenFace CSVs: every data row, in file order
 };
 
 // Recognises the format of `text` (named `where` in messages).

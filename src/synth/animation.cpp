@@ -72,15 +72,21 @@ Animation Animate(const Model& model, const std::vector<KeyFrame>& keys, const A
     a.key_labels.push_back(k.text);
     if (!k.emotion) {
       key_values.push_back(Eigen::VectorXd::Zero(model.num_faps()));
+      a.key_emotions.push_back(Emotion::kNeutral);
+      a.key_intensities.push_back(Intensity::kNone);
       continue;
     }
     Intensity i = k.intensity ? *k.intensity : model.HasIntensity(Intensity::kStrong) ? Intensity::kStrong : Intensity::kMild;
+    a.key_emotions.push_back(*k.emotion);
+    a.key_intensities.push_back(i);
     const FapDistribution d = DistributionFor(model, *k.emotion, options.gender, i, model_name);
     key_values.push_back(options.sample ? SampleFaps(d, rng, false) : d.mean);
   }
   const auto frames = static_cast<Eigen::Index>(std::floor(keys.back().time * options.fps + 1e-9)) + 1;
   if (frames > 10'000'000) throw UsageError("the animation would have more than 10000000 frames");
   a.values.resize(frames, model.num_faps());
+  a.segment.assign(static_cast<std::size_t>(frames), 0);
+  a.progress.assign(static_cast<std::size_t>(frames), 0.0);
   std::size_t seg = 0;
   for (Eigen::Index f = 0; f < frames; ++f) {
     const double t = static_cast<double>(f) / options.fps;
@@ -93,6 +99,8 @@ Animation Animate(const Model& model, const std::vector<KeyFrame>& keys, const A
     const double u = std::min(1.0, std::max(0.0, (t - t0) / (t1 - t0)));
     const double s = options.sigmoid(u);
     a.values.row(f) = (key_values[seg] + s * (key_values[seg + 1] - key_values[seg])).transpose();
+    a.segment[static_cast<std::size_t>(f)] = seg;
+    a.progress[static_cast<std::size_t>(f)] = s;
   }
   return a;
 }

@@ -59,6 +59,13 @@ struct Animation {
   std::vector<double> key_times;  // seconds
   std::vector<std::string> key_labels;
   double fps = 25;
+  // Per frame: the transition it is in (keys segment and segment + 1) and
+  // how far (the rescaled sigmoid, 0 at the first key, 1 at the second).
+  std::vector<std::size_t> segment;
+  std::vector<double> progress;
+  // The classes and intensities of the keys (neutral: kNeutral, none).
+  std::vector<Emotion> key_emotions;
+  std::vector<Intensity> key_intensities;
 };
 
 // Throws InputError (naming `model_name`) when the model lacks a key's cell.

@@ -1,0 +1,201 @@
+// fapbayes timeline: landmark sequences (OpenFace CSVs, folders of landmark files) -> per-frame emotion timelines.
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "common.hpp"
+#include "core/output.hpp"
+#include "core/parallel.hpp"
+#include "measure/neutral_face.hpp"
+#include "model/model_io.hpp"
+#include "timeline/timeline.hpp"
+
+namespace fapbayes::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Files and folders; a folder holding CSV files stands for each of them
+// (in name order), any other folder for one sequence of landmark files.
+std::vector<std::string> SequenceInputs(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (!fs::is_directory(a, ec)) {
+      out.push_back(a);
+      continue;
+    }
+    std::vector<std::string> csvs;
+    for (const auto& e : fs::directory_iterator(a, ec)) {
+      if (e.is_regular_file() && e.path().extension() == ".csv") csvs.push_back(e.path().string());
+    }
+    std::sort(csvs.begin(), csvs.end());
+    if (csvs.empty()) {
+      out.push_back(a);
+    } else {
+      out.insert(out.end(), csvs.begin(), csvs.end());
+    }
+  }
+  return out;
+}
+
+struct Result {
+  std::vector<Timeline> timelines;
+  std::string error;
+  std::size_t frames = 0;
+};
+
+}  // namespace
+
+int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
+  po::options_description options("timeline options", 110, 50);
+  options.add_options()("help,h", "show this help")
+      ("inputs", po::value<std::vector<std::string>>()->multitoken(), "OpenFace CSVs, folders of landmark files (one sequence each) or folders of CSVs")
+      ("output,o", po::value<std::string>()->default_value("-"), "the timeline of every input, one file (written whole or not at all); - = stdout")
+      ("out-dir", po::value<std::string>(), "instead: one timeline file per input, named after it, and timelines.csv mapping inputs to files")
+      ("events", po::value<std::string>(), "also write the events (runs of one emotion: onset, apex, offset) to this CSV file")
+      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
+      ("faps", "add the measured FAPs to every frame")
+      ("neutral", po::value<std::string>()->default_value("auto"), "the neutral face: auto (estimated from the sequence), first, first:K (median of the first K frames), mean (the mean neutral face) or a landmark file")
+      ("stay", po::value<double>()->default_value(0.9), "probability of keeping the same emotion over one second (the filter's stickiness), in (0, 1)")
+      ("lag", po::value<int>()->default_value(-1), "-1: smooth over the whole sequence (offline); N >= 0: as a stream would, with a delay of N frames")
+      ("fps", po::value<double>()->default_value(25.0), "frame rate of inputs without timestamps (folders)")
+      ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the own-neutral model (frames against the person's neutral)")
+      ("mean-model", po::value<std::string>()->default_value(DefaultMeanNeutralModelPath()), "the mean-neutral model (--neutral mean and auto)")
+      ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "the FAP measurement")
+      ("threads", po::value<int>()->default_value(0), "inputs processed at once (0 = every core)")
+      ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters");
+  AddClassifierOptions(options);
+  po::positional_options_description positional;
+  positional.add("inputs", -1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes timeline VIDEO.csv|FRAMES_DIR|CSV_DIR ... [-o FILE | --out-dir DIR] [--events FILE]\n"
+                "                         [--neutral auto|first|first:K|mean|FILE] [--stay P] [--lag N] [--faps] [--shard k/N]\n\n"
+                "Per-frame emotion timelines of landmark sequences: each frame is measured against the neutral face,\n"
+                "classified (the six emotions and neutral), and the posteriors are smoothed over time by a hidden Markov\n"
+                "model with sticky transitions. One row per frame: source, face_id, frame, time, status, fit, the filtered\n"
+                "emotion and intensity, the filtered posteriors p_*, the classifier's raw_*, and with --faps the FAPs.\n"
+                "Exit status: 0 all good, 1 some inputs failed (each reported on stderr), 2 usage error.")) {
+    return 0;
+  }
+  if (!vm.count("inputs")) throw UsageError("timeline needs at least one input (an OpenFace CSV or a folder)");
+  TimelineOptions o;
+  o.neutral = ParseNeutralSpec(vm["neutral"].as<std::string>());
+  o.filter.stay = vm["stay"].as<double>();
+  RequireFlag(o.filter.stay > 0 && o.filter.stay < 1, "--stay", "in (0, 1)");
+  o.lag = vm["lag"].as<int>();
+  RequireFlag(o.lag >= -1, "--lag", "-1 or a number of frames >= 0");
+  const double fps = vm["fps"].as<double>();
+  RequireFlag(fps > 0 && fps <= 10000, "--fps", "in (0, 10000]");
+  o.measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
+  const std::string fmt = vm["format"].as<std::string>();
+  if (fmt != "csv" && fmt != "jsonl") throw UsageError("--format must be csv or jsonl, found \"" + fmt + "\"");
+  const TimelineFormat format = fmt == "csv" ? TimelineFormat::kCsv : TimelineFormat::kJsonl;
+  std::vector<std::string> inputs = SequenceInputs(vm["inputs"].as<std::vector<std::string>>());
+  if (vm.count("shard")) inputs = Shard(inputs, vm["shard"].as<std::string>());
+  const bool per_input = vm.count("out-dir") > 0;
+  if (per_input && !vm["output"].defaulted()) throw UsageError("give -o FILE or --out-dir DIR, not both");
+  std::string out_dir;
+  if (per_input) {
+    out_dir = vm["out-dir"].as<std::string>();
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (!fs::is_directory(out_dir)) throw UsageError("--out-dir: cannot create the folder " + out_dir);
+  }
+
+  // The models, checked before any work.
+  const ClassifierOptions co = ClassifierOptionsFrom(vm);
+  std::unique_ptr<Classifier> own, mean;
+  if (o.neutral.kind != NeutralSpec::Kind::kMean) {
+    const std::string path = vm["model"].as<std::string>();
+    const Model m = ReadModel(path);
+    if (m.provenance.reference != Reference::kOwnNeutral) {
+      throw UsageError("--model " + path + " holds " + std::string(Name(m.provenance.reference)) + " statistics; the own-neutral model is needed here");
+    }
+    own = MakeClassifier(WithNeutralAtRest(m, path), co, path);
+  }
+  LandmarkSet mean_face;
+  if (o.neutral.kind == NeutralSpec::Kind::kMean || o.neutral.kind == NeutralSpec::Kind::kAuto) {
+    const std::string path = vm["mean-model"].as<std::string>();
+    const Model m = ReadModel(path);
+    if (m.provenance.reference != Reference::kMeanNeutral) {
+      throw UsageError("--mean-model " + path + " holds " + std::string(Name(m.provenance.reference)) + " statistics; the mean-neutral model is needed here");
+    }
+    mean = MakeClassifier(m, co, path);
+    mean_face = MeanFaceReference().landmarks();
+  }
+
+  const std::vector<int>* faps = vm.count("faps") ? &o.measure.faps : nullptr;
+  std::vector<Result> results(inputs.size());
+  Progress progress(err, "timeline", "input", inputs.size());
+  std::mutex mutex;
+  std::size_t done = 0;
+  ParallelFor(inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) {
+    try {
+      for (const Sequence& s : ReadSequences(inputs[i], fps)) {
+        results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
+        results[i].frames += s.frames.size();
+      }
+    } catch (const InputError& e) {
+      results[i].error = e.what();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    progress.Update(++done);
+  });
+  progress.Clear();
+
+  std::size_t failed = 0, frames = 0, events = 0;
+  std::ostringstream all, all_events, mapping;
+  WriteTimelineHeader(all, format, faps);
+  WriteEventsHeader(all_events);
+  mapping << "input,output,faces,frames,events,status\n";
+  std::vector<std::pair<std::string, std::string>> files;
+  const std::vector<std::string> stems = UniqueStems(inputs);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const Result& r = results[i];
+    if (!r.error.empty()) {
+      err << "fapbayes timeline: " << r.error << "\n";
+      ++failed;
+      mapping << inputs[i] << ",,0,0,0,failed\n";
+      continue;
+    }
+    std::ostringstream one;
+    WriteTimelineHeader(one, format, faps);
+    std::size_t n_events = 0;
+    for (const Timeline& t : r.timelines) {
+      WriteTimeline(per_input ? one : all, t, format, faps);
+      WriteEvents(all_events, t);
+      n_events += t.events.size();
+    }
+    frames += r.frames;
+    events += n_events;
+    if (per_input) {
+      const std::string path = (fs::path(out_dir) / (stems[i] + (format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
+      files.emplace_back(path, one.str());
+      mapping << inputs[i] << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
+    }
+  }
+  if (failed == inputs.size()) {
+    err << "fapbayes timeline: no input could be read: nothing was written\n";
+    return 1;
+  }
+  if (per_input) {
+    files.emplace_back((fs::path(out_dir) / "timelines.csv").string(), mapping.str());
+  } else {
+    AtomicOutput output(vm["output"].as<std::string>(), &out);
+    output.stream() << all.str();
+    CheckWritten(output.stream(), output.path() == "-" ? "standard output" : output.path());
+    output.Commit();
+  }
+  if (vm.count("events")) files.emplace_back(vm["events"].as<std::string>(), all_events.str());
+  WriteFilesAtomically(files);
+  err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(frames, "frame") << ", " << Counted(events, "event");
+  if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";
+  err << "\n";
+  return failed ? 1 : 0;
+}
+
+}  // namespace fapbayes::cli

@@ -1,0 +1,365 @@
+#include "timeline/timeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "landmarks/landmark_io.hpp"
+#include "measure/fap_source.hpp"
+#include "model/covariance.hpp"
+#include "mpeg4/faps.hpp"
+#include "mpeg4/ibug68.hpp"
+
+namespace fapbayes {
+
+NeutralSpec ParseNeutralSpec(const std::string& text) {
+  NeutralSpec s;
+  if (text == "auto") return s;
+  if (text == "mean") {
+    s.kind = NeutralSpec::Kind::kMean;
+    return s;
+  }
+  if (text == "first") {
+    s.kind = NeutralSpec::Kind::kFirst;
+    return s;
+  }
+  if (text.rfind("first:", 0) == 0) {
+    const std::string k = text.substr(6);
+    int n = 0;
+    std::size_t used = 0;
+    try {
+      n = std::stoi(k, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != k.size() || n < 1) throw UsageError("the neutral reference first:K needs a whole number K >= 1, found \"" + k + "\"");
+    s.kind = NeutralSpec::Kind::kFirst;
+    s.first = n;
+    return s;
+  }
+  if (text.empty()) throw UsageError("the neutral reference: expected first, first:K, mean, auto or a landmark file, found nothing");
+  s.kind = NeutralSpec::Kind::kFile;
+  s.file = text;
+  return s;
+}
+
+std::string ToString(const NeutralSpec& spec) {
+  switch (spec.kind) {
+    case NeutralSpec::Kind::kAuto: return "auto";
+    case NeutralSpec::Kind::kMean: return "mean";
+    case NeutralSpec::Kind::kFirst: return spec.first == 1 ? "first" : "first:" + std::to_string(spec.first);
+    case NeutralSpec::Kind::kFile: return spec.file;
+  }
+  return "?";
+}
+
+Model WithNeutralAtRest(const Model& model, const std::string& where) {
+  for (const auto& [key, cell] : model.cells()) {
+    if (key.emotion == Emotion::kNeutral) return model;
+  }
+  const Intensity i = model.HasIntensity(Intensity::kMild) ? Intensity::kMild : Intensity::kStrong;
+  const PooledCovariance pooled = PoolCovariance(model, i, VarianceEstimate::kSample, where);
+  // Two samples' worth: the class's spread is the pool's, and adding it to the pool leaves the pool of i as it was.
+  constexpr double n = 2;
+  Model out = model;
+  const CellKey key{Emotion::kNeutral, CellGender::kMixt, Intensity::kNone};
+  for (int f = 0; f < model.num_faps(); ++f) {
+    const double var = pooled.covariance(f, f);
+    out.SetStats(key, f, FapStats{n, 0.0, var * (n - 1), std::sqrt(var)});
+  }
+  out.SetScatter(key, pooled.covariance * (n - 1));
+  if (model.has_counts()) {  // trained priors: as many as an average emotion
+    double total = 0;
+    std::vector<Emotion> emotions = model.Emotions();
+    for (const auto& [k, c] : model.counts()) total += c;
+    out.SetCount(Emotion::kNeutral, Intensity::kNone, total / static_cast<double>(std::max<std::size_t>(1, emotions.size())));
+  }
+  return out;
+}
+
+namespace {
+
+// The per-point median of faces aligned (similarity, 68 points) onto the first.
+LandmarkSet MedianAligned(const std::vector<const LandmarkSet*>& faces, const std::string& source) {
+  const Eigen::Matrix2Xd& target = faces.front()->points;
+  std::vector<Eigen::Matrix2Xd> aligned;
+  for (const LandmarkSet* f : faces) {
+    const Similarity s = FitSimilarity(f->points, target);
+    aligned.push_back((s.linear * f->points).colwise() + s.translation);
+  }
+  LandmarkSet out;
+  out.points.resize(2, target.cols());
+  out.source = source;
+  std::vector<double> v(aligned.size());
+  for (Eigen::Index p = 0; p < target.cols(); ++p) {
+    for (int c = 0; c < 2; ++c) {
+      for (std::size_t k = 0; k < aligned.size(); ++k) v[k] = aligned[k](c, p);
+      std::sort(v.begin(), v.end());
+      const std::size_t m = v.size() / 2;
+      out.points(c, p) = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    }
+  }
+  return out;
+}
+
+struct Classified {
+  std::vector<Eigen::VectorXd> values;  // per frame (empty when not measured)
+  RowPredictions predictions;           // per frame
+};
+
+// Every frame with a face measured against `neutral` and classified; frames without fail with a reason.
+Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const Classifier& c, const MeasureOptions& measure) {
+  const ColumnSelection columns(measure.faps, c.model().faps(), "the measurement");
+  Classified out;
+  const std::size_t T = seq.frames.size();
+  out.values.resize(T);
+  std::vector<std::string> errors(T);
+  std::vector<ClassifierInput> inputs;
+  std::vector<std::size_t> at;
+  for (std::size_t k = 0; k < T; ++k) {
+    const SequenceFrame& f = seq.frames[k];
+    if (!f.has_face()) {
+      errors[k] = "no face in the frame";
+      continue;
+    }
+    try {
+      out.values[k] = columns.Select(MeasureFaps(neutral, f.landmarks, measure, seq.source + " frame " + std::to_string(f.frame)).values);
+      at.push_back(k);
+    } catch (const InputError& e) {
+      errors[k] = e.what();
+    }
+  }
+  for (std::size_t k : at) inputs.push_back({&out.values[k], Gender::kUnknown, Intensity::kUnknown});
+  const RowPredictions p = ClassifyMany(c, inputs);
+  out.predictions.Reset(T);
+  for (std::size_t k = 0; k < T; ++k) out.predictions.SetError(k, errors[k]);
+  for (std::size_t j = 0; j < at.size(); ++j) {
+    if (p.ok(j)) {
+      out.predictions.mutable_predictions()[at[j]] = p.prediction(j);
+    } else {
+      out.predictions.SetError(at[j], p.error(j));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames) {
+  std::vector<TimelineEvent> events;
+  for (std::size_t k = 0; k < frames.size();) {
+    const Emotion e = frames[k].emotion;
+    std::size_t end = k;
+    while (end + 1 < frames.size() && frames[end + 1].emotion == e) ++end;
+    if (e != Emotion::kNeutral) {
+      // Apex: the frame of the largest FAP norm (the expression's peak; the
+      // posteriors saturate near 1 over most of a run), or of the highest
+      // filtered posterior when no frame of the run was measured.
+      TimelineEvent ev{e, k, k, end, 0.0};
+      double norm = -1;
+      for (std::size_t j = k; j <= end; ++j) {
+        const double p = frames[j].filtered[static_cast<std::size_t>(e)];
+        const double size = frames[j].classified ? frames[j].faps.array().isNaN().select(0.0, frames[j].faps.array()).matrix().norm() : -1.0;
+        if (size > norm || (norm < 0 && p > frames[ev.apex].filtered[static_cast<std::size_t>(e)])) {
+          norm = std::max(norm, size);
+          ev.apex = j;
+        }
+      }
+      ev.peak = frames[ev.apex].filtered[static_cast<std::size_t>(e)];
+      events.push_back(ev);
+    }
+    k = end + 1;
+  }
+  return events;
+}
+
+Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options) {
+  Timeline t;
+  t.source = seq.source;
+  t.face_id = seq.face_id;
+  std::vector<std::size_t> faces;
+  for (std::size_t k = 0; k < seq.frames.size(); ++k) {
+    if (seq.frames[k].has_face()) faces.push_back(k);
+  }
+  if (faces.empty()) throw InputError(seq.source, "no frame of face " + std::to_string(seq.face_id) + " has a face: there is nothing to measure");
+  const NeutralSpec& spec = options.neutral;
+  if (spec.kind != NeutralSpec::Kind::kMean && !own) throw std::invalid_argument("RunTimeline: an own-neutral classifier is needed");
+  if ((spec.kind == NeutralSpec::Kind::kMean || spec.kind == NeutralSpec::Kind::kAuto) && !mean) {
+    throw std::invalid_argument("RunTimeline: a mean-neutral classifier is needed");
+  }
+  LandmarkSet neutral;
+  const Classifier* classifier = own;
+  const auto median_of = [&](const std::vector<std::size_t>& chosen) {
+    std::vector<const LandmarkSet*> sets;
+    for (std::size_t k : chosen) {
+      sets.push_back(&seq.frames[k].landmarks);
+      t.neutral_frames.push_back(seq.frames[k].frame);
+    }
+    return MedianAligned(sets, seq.source + " (neutral)");
+  };
+  switch (spec.kind) {
+    case NeutralSpec::Kind::kMean:
+      neutral = mean_face;
+      classifier = mean;
+      t.reference = Reference::kMeanNeutral;
+      break;
+    case NeutralSpec::Kind::kFile:
+      neutral = ReadOneLandmarkSet(spec.file);
+      if (neutral.size() != kNumIbugPoints) throw InputError(spec.file, "the neutral face must have the 68 landmarks");
+      break;
+    case NeutralSpec::Kind::kFirst:
+      neutral = median_of(std::vector<std::size_t>(faces.begin(), faces.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(faces.size(), static_cast<std::size_t>(spec.first)))));
+      break;
+    case NeutralSpec::Kind::kAuto: {
+      const Classified against_mean = ClassifyFrames(seq, mean_face, *mean, options.measure);
+      std::vector<std::pair<double, std::size_t>> scored;
+      for (std::size_t k : faces) {
+        if (against_mean.predictions.ok(k)) scored.push_back({against_mean.predictions.prediction(k).posterior[static_cast<std::size_t>(Emotion::kNeutral)], k});
+      }
+      if (scored.empty()) throw InputError(seq.source, "no frame could be measured against the mean neutral face to find the neutral frames");
+      std::vector<std::size_t> chosen;
+      for (const auto& [p, k] : scored) {
+        if (p >= 0.5) chosen.push_back(k);
+      }
+      if (chosen.empty()) {
+        std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+        const std::size_t n = std::max<std::size_t>(1, scored.size() / 10);
+        for (std::size_t j = 0; j < n; ++j) chosen.push_back(scored[j].second);
+        std::sort(chosen.begin(), chosen.end());
+      }
+      neutral = median_of(chosen);
+      break;
+    }
+  }
+  const Classified c = ClassifyFrames(seq, neutral, *classifier, options.measure);
+  const std::vector<Emotion> columns = PosteriorColumns(true);
+  const auto T = static_cast<Eigen::Index>(seq.frames.size()), K = static_cast<Eigen::Index>(columns.size());
+  Eigen::MatrixXd log_emission = Eigen::MatrixXd::Constant(T, K, std::nan(""));
+  std::vector<double> times(seq.frames.size());
+  t.frames.resize(seq.frames.size());
+  for (Eigen::Index k = 0; k < T; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const SequenceFrame& f = seq.frames[ku];
+    TimelineFrame& out = t.frames[ku];
+    out.frame = f.frame;
+    out.time = f.time;
+    out.status = f.status;
+    out.fit = f.fit;
+    times[ku] = f.time;
+    if (!c.predictions.ok(ku)) {
+      out.error = c.predictions.error(ku);
+      continue;
+    }
+    const Prediction& p = c.predictions.prediction(ku);
+    out.classified = true;
+    out.faps = c.values[ku];
+    out.raw = p.posterior;
+    for (Eigen::Index j = 0; j < K; ++j) log_emission(k, j) = p.log_posterior[static_cast<std::size_t>(columns[static_cast<std::size_t>(j)])];
+  }
+  const Eigen::MatrixXd post =
+      options.lag < 0 ? SmoothPosteriors(log_emission, times, options.filter) : FixedLagPosteriors(log_emission, times, options.filter, options.lag);
+  for (Eigen::Index k = 0; k < T; ++k) {
+    TimelineFrame& out = t.frames[static_cast<std::size_t>(k)];
+    Eigen::Index best = 0;
+    for (Eigen::Index j = 0; j < K; ++j) {
+      out.filtered[static_cast<std::size_t>(columns[static_cast<std::size_t>(j)])] = post(k, j);
+      if (post(k, j) > post(k, best)) best = j;
+    }
+    out.emotion = columns[static_cast<std::size_t>(best)];
+    const bool same = out.classified && c.predictions.prediction(static_cast<std::size_t>(k)).emotion == out.emotion;
+    out.intensity = out.emotion == Emotion::kNeutral ? Intensity::kNone
+                    : same                          ? c.predictions.prediction(static_cast<std::size_t>(k)).intensity
+                                                    : Intensity::kUnknown;
+  }
+  t.events = FindEvents(t.frames);
+  return t;
+}
+
+namespace {
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+std::string Number(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
+}  // namespace
+
+void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps) {
+  if (format != TimelineFormat::kCsv) return;
+  out << "source,face_id,frame,time,status,fit,emotion,intensity";
+  for (Emotion e : PosteriorColumns(true)) out << ",p_" << Name(e);
+  for (Emotion e : PosteriorColumns(true)) out << ",raw_" << Name(e);
+  if (faps) {
+    for (int f : *faps) out << ',' << FapColumnName(f);
+  }
+  out << '\n';
+}
+
+void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, const std::vector<int>* faps) {
+  const std::vector<Emotion> columns = PosteriorColumns(true);
+  for (const TimelineFrame& f : t.frames) {
+    if (format == TimelineFormat::kCsv) {
+      out << CsvField(t.source) << ',' << t.face_id << ',' << f.frame << ',' << FormatNumber(f.time) << ',' << Name(f.status) << ',' << Number(f.fit) << ','
+          << Name(f.emotion) << ',' << Name(f.intensity);
+      for (Emotion e : columns) out << ',' << FormatNumber(f.filtered[static_cast<std::size_t>(e)]);
+      for (Emotion e : columns) out << ',' << (f.classified ? FormatNumber(f.raw[static_cast<std::size_t>(e)]) : std::string());
+      if (faps) {
+        for (std::size_t j = 0; j < faps->size(); ++j) out << ',' << (f.classified ? Number(f.faps[static_cast<Eigen::Index>(j)]) : std::string());
+      }
+      out << '\n';
+      continue;
+    }
+    out << "{\"source\":" << JsonString(t.source) << ",\"face_id\":" << t.face_id << ",\"frame\":" << f.frame << ",\"time\":" << FormatNumber(f.time)
+        << ",\"status\":\"" << Name(f.status) << "\",\"fit\":" << (std::isfinite(f.fit) ? FormatNumber(f.fit) : "null") << ",\"emotion\":\""
+        << Name(f.emotion) << "\",\"intensity\":\"" << Name(f.intensity) << "\",\"posteriors\":{";
+    for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << '"' << Name(columns[j]) << "\":" << FormatNumber(f.filtered[static_cast<std::size_t>(columns[j])]);
+    out << "},\"raw\":";
+    if (!f.classified) {
+      out << "null";
+    } else {
+      out << '{';
+      for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << '"' << Name(columns[j]) << "\":" << FormatNumber(f.raw[static_cast<std::size_t>(columns[j])]);
+      out << '}';
+    }
+    if (!f.error.empty()) out << ",\"error\":" << JsonString(f.error);
+    if (faps && f.classified) {
+      out << ",\"faps\":{";
+      for (std::size_t j = 0; j < faps->size(); ++j) {
+        const double v = f.faps[static_cast<Eigen::Index>(j)];
+        out << (j ? "," : "") << '"' << FapColumnName((*faps)[j]) << "\":" << (std::isfinite(v) ? FormatNumber(v) : "null");
+      }
+      out << '}';
+    }
+    out << "}\n";
+  }
+}
+
+void WriteEventsHeader(std::ostream& out) { out << "source,face_id,emotion,onset,apex,offset,onset_frame,apex_frame,offset_frame,peak\n"; }
+
+void WriteEvents(std::ostream& out, const Timeline& t) {
+  for (const TimelineEvent& e : t.events) {
+    const TimelineFrame &a = t.frames[e.onset], &b = t.frames[e.apex], &c = t.frames[e.offset];
+    out << CsvField(t.source) << ',' << t.face_id << ',' << Name(e.emotion) << ',' << FormatNumber(a.time) << ',' << FormatNumber(b.time) << ','
+        << FormatNumber(c.time) << ',' << a.frame << ',' << b.frame << ',' << c.frame << ',' << FormatNumber(e.peak) << '\n';
+  }
+}
+
+}  // namespace fapbayes

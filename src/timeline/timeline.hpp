@@ -1,0 +1,120 @@
+// Per-frame emotion timelines of landmark sequences.
+//
+// Each frame with a face is measured against a neutral reference (FAPU),
+// classified (posteriors of the six emotions and neutral), and the
+// posteriors are filtered over time (timeline/hmm.hpp). The output per
+// frame: the raw and the filtered posteriors, the filtered emotion and
+// intensity; and the events: each maximal run of one emotion (not neutral)
+// in the filtered labels, with its onset (first frame), apex (the frame of
+// its largest FAP norm, the expression's peak; of its highest filtered
+// posterior when no frame of the run was measured) and offset (last frame).
+//
+// The neutral reference of a sequence (NeutralSpec):
+//  - first: the first frame with a face; first:K: the per-point median of
+//    the first K frames with a face, each rigidly aligned (a similarity on
+//    the 68 points) onto the first;
+//  - a landmark file: that face;
+//  - mean: the mean neutral face; frames are classified with the
+//    mean-neutral model (which has a neutral class);
+//  - auto (the default): the person's own neutral, estimated from the
+//    sequence: every frame is classified against the mean neutral face
+//    with the mean-neutral model; the frames whose neutral posterior is at
+//    least 0.5 (or, when there are none, the tenth of the frames with the
+//    highest one, at least one frame) are aligned onto the first of them
+//    and their per-point median is the neutral. The frames used are
+//    reported. (OpenFace's dynamic models use a median-based neutral too.)
+// With an own neutral (every kind but mean) frames are classified with
+// the own-neutral model, which has no neutral class: the timeline adds one
+// (WithNeutralAtRest): a frame at rest measured against its own neutral
+// has FAPs 0, so the class's mean is 0, and its spread is the model's
+// pooled within-class covariance at the mild intensity (a mild
+// expression's distance from rest is then what tells them apart).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "classify/classifier.hpp"
+#include "measure/measure.hpp"
+#include "timeline/hmm.hpp"
+#include "timeline/sequence.hpp"
+
+namespace fapbayes {
+
+struct NeutralSpec {
+  enum class Kind { kFirst, kMean, kAuto, kFile } kind = Kind::kAuto;
+  int first = 1;     // kFirst: the number of first frames whose median is the neutral
+  std::string file;  // kFile
+};
+// "first", "first:K" (K >= 1), "mean", "auto", or a path; UsageError otherwise.
+NeutralSpec ParseNeutralSpec(const std::string& text);
+std::string ToString(const NeutralSpec& spec);
+
+// The own-neutral model with a neutral class at rest (see above). The model
+// must have scatter matrices at mild (else strong); InputError naming `where` otherwise.
+Model WithNeutralAtRest(const Model& model, const std::string& where);
+
+struct TimelineFrame {
+  long frame = 0;
+  double time = 0;
+  FrameStatus status = FrameStatus::kRead;
+  double fit = 0;
+  bool classified = false;   // false: no face, or it could not be measured (error says why)
+  std::string error;
+  Eigen::VectorXd faps;      // the measured FAPs (FAPU) when classified
+  std::array<double, kNumEmotions> raw{};       // the classifier's posteriors (0 when not classified)
+  std::array<double, kNumEmotions> filtered{};  // the filter's
+  Emotion emotion = Emotion::kNeutral;          // the filtered class
+  Intensity intensity = Intensity::kUnknown;    // the classifier's intensity for that class (unknown when not classified)
+};
+
+struct TimelineEvent {
+  Emotion emotion;
+  std::size_t onset, apex, offset;  // frame indices into Timeline::frames
+  double peak = 0;                  // the filtered posterior at the apex
+};
+
+struct Timeline {
+  std::string source;
+  int face_id = 0;
+  Reference reference = Reference::kOwnNeutral;
+  std::vector<long> neutral_frames;  // the frames the neutral was made of (empty: a file or the mean face)
+  std::vector<TimelineFrame> frames;
+  std::vector<TimelineEvent> events;
+};
+
+struct TimelineOptions {
+  NeutralSpec neutral;
+  FilterOptions filter;
+  int lag = -1;  // -1: offline smoothing (forward-backward); >= 0: a stream's bounded delay in frames
+  MeasureOptions measure;
+};
+
+// The timeline of one sequence. `own`: a classifier of an own-neutral model
+// with the neutral class (WithNeutralAtRest), used unless the spec is mean;
+// `mean`: of a mean-neutral model, for mean and auto (may be null otherwise);
+// `mean_face`: the mean neutral face's landmarks. Frames that fail (a face
+// that cannot be measured) are kept, unclassified, with the reason.
+// InputError when the neutral cannot be made (no frame with a face, a bad file).
+Timeline RunTimeline(const Sequence& sequence, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options);
+
+// The maximal runs of one emotion (neutral runs are not events) of the filtered labels.
+std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames);
+
+// Writers: CSV (a header, then one row per frame) or JSON lines.
+// Columns: source, face_id, frame, time, status, fit, emotion, intensity,
+// p_<class> (filtered, the six and neutral), raw_<class>, and with faps the
+// FAP columns (f3_open_jaw, ...; empty where not classified).
+enum class TimelineFormat { kCsv, kJsonl };
+void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps);
+void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, const std::vector<int>* faps);
+// Events as CSV: source, face_id, emotion, onset, apex, offset (seconds), onset_frame, apex_frame, offset_frame, peak.
+void WriteEventsHeader(std::ostream& out);
+void WriteEvents(std::ostream& out, const Timeline& t);
+
+}  // namespace fapbayes
