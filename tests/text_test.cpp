@@ -5,7 +5,13 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "core/error.hpp"
+#include "core/output.hpp"
 #include "core/text.hpp"
 #include "measure/fap_source.hpp"
 #include "test_util.hpp"
@@ -142,6 +148,38 @@ TEST(FapTableSource, ParallelBlocksKeepRowsErrorsAndLineNumbersInOrder) {
   std::size_t seen = 0;
   test::ExpectInputError([&] { FapSource::Open(dir / "t.csv", MeasureOptions{})->ForEach(strict, [&](const FapRow&) { ++seen; }); }, {":6: "});
   EXPECT_EQ(seen, 4u);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// Outputs through links: the standard streams' names write to the streams
+// (a rename over /dev/stdout would replace the link with a file), and a
+// link elsewhere keeps being a link to the replaced file.
+TEST(AtomicOutputLinks, DevStdoutIsStandardOutputAndOtherLinksAreKept) {
+  std::ostringstream standard;
+  {
+    AtomicOutput out("/dev/stdout", &standard);
+    out.stream() << "to standard output\n";
+    out.Commit();
+  }
+  EXPECT_EQ(standard.str(), "to standard output\n");
+  EXPECT_TRUE(std::filesystem::is_symlink("/dev/stdout"));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fapbayes_links_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "real");
+  const auto target = dir / "real" / "file.csv", link = dir / "link.csv";
+  { std::ofstream(target) << "old\n"; }
+  std::filesystem::create_symlink(target, link);
+  WriteFileAtomically(link.string(), "new\n");
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  std::ifstream in(target);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "new");
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

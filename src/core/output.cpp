@@ -25,12 +25,25 @@ std::string TempPathFor(const std::string& path) {
 
 AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output)
     : path_(std::move(path)), standard_output_(standard_output ? standard_output : &std::cout) {
+  // The names of the process's own standard streams are those streams
+  // (a rename over /dev/stdout would replace the link itself).
+  if (path_ == "/dev/stdout" || path_ == "/dev/fd/1" || path_ == "/proc/self/fd/1") path_ = "-";
+  if (path_ == "/dev/stderr" || path_ == "/dev/fd/2" || path_ == "/proc/self/fd/2") {
+    path_ = "-";
+    standard_output_ = &std::cerr;
+  }
   if (path_ == "-") return;
   std::error_code ec;
   const auto status = std::filesystem::status(path_, ec);
   if (std::filesystem::is_directory(status)) throw InputError(path_, "cannot write the output: this is a folder; expected a file name");
-  direct_ = std::filesystem::exists(status) && !std::filesystem::is_regular_file(status);
-  temp_path_ = direct_ ? path_ : TempPathFor(path_);
+  const bool system = path_.rfind("/dev/", 0) == 0 || path_.rfind("/proc/", 0) == 0;
+  direct_ = std::filesystem::exists(status) && (system || !std::filesystem::is_regular_file(status));
+  // A link elsewhere: its target is replaced (atomically), the link kept.
+  if (!direct_ && std::filesystem::is_symlink(std::filesystem::symlink_status(path_, ec))) {
+    const auto target = std::filesystem::weakly_canonical(path_, ec);
+    if (!ec) target_ = target.string();
+  }
+  temp_path_ = direct_ ? path_ : TempPathFor(target_.empty() ? path_ : target_);
   file_.open(temp_path_, direct_ ? std::ios::binary : std::ios::binary | std::ios::trunc);
   if (!file_) throw InputError(path_, std::string("cannot create output file: ") + std::strerror(errno));
 }
@@ -60,7 +73,7 @@ void AtomicOutput::Commit() {
     return;
   }
   if (!ok || file_.fail()) throw InputError(path_, "write error (disk full?); nothing was written");
-  if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
+  if (std::rename(temp_path_.c_str(), (target_.empty() ? path_ : target_).c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(temp_path_.c_str());
     throw InputError(path_, "cannot create output file: " + reason);

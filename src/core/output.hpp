@@ -3,10 +3,13 @@
 // AtomicOutput writes to a temporary file beside the target and renames it
 // over the target in Commit(); if Commit() is never reached (an exception,
 // a crash of the batch), the temporary file is removed and the target is
-// left as it was. The path "-" means standard output (written directly);
-// so is a target that exists and is not a regular file (a device such as
-// /dev/stdout or /dev/full, a named pipe): it cannot be replaced, only
-// written to. Every write is checked at Commit.
+// left as it was. The path "-" means standard output (written directly),
+// and so do /dev/stdout, /dev/fd/1 and /proc/self/fd/1 (/dev/stderr and
+// its kin: standard error), whatever they lead to. A target that exists
+// under /dev or /proc, or is not a regular file (a device such as
+// /dev/full, a named pipe), cannot be replaced, only written to. A
+// symbolic link elsewhere is kept: its target is replaced. Every write is
+// checked at Commit.
 #pragma once
 
 #include <fstream>
@@ -39,6 +42,7 @@ class AtomicOutput {
   std::ostream* standard_output_;
   bool committed_ = false;
   bool direct_ = false;  // a device or pipe: written in place
+  std::string target_;   // what a symbolic link path leads to (replaced instead of the link)
 };
 
 // Writes a whole string atomically.
