@@ -59,7 +59,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
       ("faps", "add the measured FAPs to every frame")
       ("neutral", po::value<std::string>()->default_value("auto"), "the neutral face: auto (estimated from the sequence), first, first:K (median of the first K frames), mean (the mean neutral face) or a landmark file")
-      ("stay", po::value<double>()->default_value(0.9), "probability of keeping the same emotion over one second (the filter's stickiness), in (0, 1)")
+      ("stay", po::value<double>()->default_value(0.5), "probability of keeping the same emotion over one second (the filter's stickiness), in (0, 1)")
       ("lag", po::value<int>()->default_value(-1), "-1: smooth over the whole sequence (offline); N >= 0: as a stream would, with a delay of N frames")
       ("fps", po::value<double>()->default_value(25.0), "frame rate of inputs without timestamps (folders)")
       ("model", po::value<std::string>()->default_value(DefaultModelPath()), "the own-neutral model (frames against the person's neutral)")

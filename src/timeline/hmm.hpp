@@ -30,7 +30,7 @@
 namespace fapbayes {
 
 struct FilterOptions {
-  double stay = 0.9;  // probability of keeping the state for one second, in (0, 1)
+  double stay = 0.5;  // probability of keeping the state for one second, in (0, 1) (the default: README, Timelines)
 };
 
 // Offline: the smoothed posteriors P(state_t = c | every frame), T x K,

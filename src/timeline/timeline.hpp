@@ -6,8 +6,9 @@
 // frame: the raw and the filtered posteriors, the filtered emotion and
 // intensity; and the events: each maximal run of one emotion (not neutral)
 // in the filtered labels, with its onset (first frame), apex (the frame of
-// its largest FAP norm, the expression's peak; of its highest filtered
-// posterior when no frame of the run was measured) and offset (last frame).
+// its largest FAP norm averaged over 5 frames, the expression's peak; of its
+// highest filtered posterior when no frame of the run was measured) and
+// offset (last frame).
 //
 // The neutral reference of a sequence (NeutralSpec):
 //  - first: the first frame with a face; first:K: the per-point median of

@@ -1,0 +1,265 @@
+// Timelines: the sticky HMM against hand computations, events, OpenFace
+// sequences with gaps, and synthetic sequences from scripts end to end
+// (the labels of the script against the filtered timeline).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "measure/neutral_face.hpp"
+#include "model/model_io.hpp"
+#include "synth/animation.hpp"
+#include "synth/sequence_synth.hpp"
+#include "test_util.hpp"
+#include "timeline/hmm.hpp"
+#include "timeline/sequence.hpp"
+#include "timeline/timeline.hpp"
+
+namespace fapbayes {
+namespace {
+
+using test::RunCli;
+using test::TempDir;
+using test::WriteText;
+
+Eigen::MatrixXd Log(std::initializer_list<std::initializer_list<double>> rows) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.begin()->size()));
+  Eigen::Index r = 0;
+  for (const auto& row : rows) {
+    Eigen::Index c = 0;
+    for (double v : row) m(r, c++) = std::log(v);
+    ++r;
+  }
+  return m;
+}
+
+// Two states, stay 0.9 per second, frames at 0 and 1 s; emissions (0.8, 0.2) and (0.3, 0.7).
+// Forward: a0 = (0.8, 0.2); predicted (0.74, 0.26); times e1 = (0.222, 0.182) -> (0.5495, 0.4505).
+// Backward into frame 0: A e1 = (0.9*0.3 + 0.1*0.7, 0.1*0.3 + 0.9*0.7) = (0.34, 0.66);
+// smoothed frame 0 = (0.8*0.34, 0.2*0.66) / 0.404 = (0.6733, 0.3267).
+TEST(TemporalFilter, ForwardBackwardOfTwoFramesByHand) {
+  const Eigen::MatrixXd e = Log({{0.8, 0.2}, {0.3, 0.7}});
+  const Eigen::MatrixXd p = SmoothPosteriors(e, {0.0, 1.0}, {0.9});
+  EXPECT_NEAR(p(0, 0), 0.272 / 0.404, 1e-12);
+  EXPECT_NEAR(p(1, 0), 0.222 / 0.404, 1e-12);
+  EXPECT_NEAR(p(0, 1) + p(0, 0), 1.0, 1e-12);
+  // Half a second apart: stay 0.9^0.5 = 0.948683.
+  const double s = std::sqrt(0.9);
+  const Eigen::MatrixXd h = SmoothPosteriors(e, {0.0, 0.5}, {0.9});
+  const double b0 = s * 0.3 + (1 - s) * 0.7, b1 = (1 - s) * 0.3 + s * 0.7;
+  EXPECT_NEAR(h(0, 0), 0.8 * b0 / (0.8 * b0 + 0.2 * b1), 1e-12);
+  // The forward filter (lag 0) at frame 1 is the smoothed one; at frame 0 it is the emission alone.
+  const Eigen::MatrixXd f = FixedLagPosteriors(e, {0.0, 1.0}, {0.9}, 0);
+  EXPECT_NEAR(f(0, 0), 0.8, 1e-12);
+  EXPECT_NEAR(f(1, 0), 0.222 / 0.404, 1e-12);
+  const Eigen::MatrixXd whole = FixedLagPosteriors(e, {0.0, 1.0}, {0.9}, 5);
+  EXPECT_NEAR((whole - p).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+}
+
+// Three states: leaving a state goes to each other one with (1 - stay) / 2.
+// A flat first frame, then a certain second one: P(state_0) = A row of the second's state.
+TEST(TemporalFilter, TheOtherStatesShareWhatIsLeftAndGapsCarryTheState) {
+  Eigen::MatrixXd e(2, 3);
+  e.row(0).setConstant(std::nan(""));  // a frame without a face
+  e.row(1) << std::log(1.0), -INFINITY, -INFINITY;
+  const Eigen::MatrixXd p = SmoothPosteriors(e, {0.0, 2.0}, {0.8});
+  const double stay = 0.8 * 0.8;
+  EXPECT_NEAR(p(0, 0), stay, 1e-12);
+  EXPECT_NEAR(p(0, 1), (1 - stay) / 2, 1e-12);
+  EXPECT_NEAR(p(0, 2), (1 - stay) / 2, 1e-12);
+  EXPECT_NEAR(p(1, 0), 1.0, 1e-12);
+  EXPECT_THROW(SmoothPosteriors(e, {1.0, 0.5}, {0.8}), std::invalid_argument);
+  EXPECT_THROW(SmoothPosteriors(e, {0.0, 1.0}, {1.0}), std::invalid_argument);
+}
+
+TEST(TemporalFilter, EventsAreRunsOfOneEmotionWithTheirApex) {
+  std::vector<TimelineFrame> f(9);
+  const Emotion N = Emotion::kNeutral, J = Emotion::kJoy, S = Emotion::kSurprise;
+  const std::vector<Emotion> labels = {N, N, J, J, J, J, N, S, S};
+  const std::vector<double> norm = {0, 0, 10, 30, 50, 20, 0, 5, 9};
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    f[k].time = 0.1 * static_cast<double>(k);
+    f[k].emotion = labels[k];
+    f[k].classified = true;
+    f[k].faps = Eigen::VectorXd::Constant(4, norm[k] / 2);  // norm = value * 2
+    f[k].filtered[static_cast<std::size_t>(labels[k])] = 0.9;
+  }
+  const std::vector<TimelineEvent> ev = FindEvents(f);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].emotion, J);
+  EXPECT_EQ(ev[0].onset, 2u);
+  EXPECT_EQ(ev[0].offset, 5u);
+  // the 5-frame averages of the norms within the run: 30, 27.5, 27.5, 33.3 at frames 2..5 -> frame 5
+  EXPECT_EQ(ev[0].apex, 5u);
+  EXPECT_EQ(ev[1].emotion, S);
+  EXPECT_EQ(ev[1].onset, 7u);
+  EXPECT_EQ(ev[1].offset, 8u);
+}
+
+TEST(Sequences, OpenFaceCsvKeepsGapsAndUsesTimestamps) {
+  TempDir dir;
+  std::string csv = "frame, face_id, timestamp, confidence, success";
+  for (int k = 0; k < 68; ++k) csv += ", x_" + std::to_string(k);
+  for (int k = 0; k < 68; ++k) csv += ", y_" + std::to_string(k);
+  csv += "\n";
+  const auto row = [&](int frame, double t, int success) {
+    std::string r = std::to_string(frame) + ", 0, " + std::to_string(t) + ", 0.97, " + std::to_string(success);
+    for (int k = 0; k < 68; ++k) r += ", " + std::to_string(100 + k);
+    for (int k = 0; k < 68; ++k) r += ", " + std::to_string(200 + (k % 7));
+    return r + "\n";
+  };
+  csv += row(1, 0.0, 1) + row(2, 0.04, 0) + row(3, 0.08, 0) + row(4, 0.125, 1);
+  WriteText(dir / "video.csv", csv);
+  const std::vector<Sequence> s = ReadSequences(dir / "video.csv", 30.0);
+  ASSERT_EQ(s.size(), 1u);
+  ASSERT_EQ(s[0].frames.size(), 4u);
+  EXPECT_TRUE(s[0].timestamps);
+  EXPECT_EQ(s[0].frames[1].status, FrameStatus::kMissing);
+  EXPECT_FALSE(s[0].frames[2].has_face());
+  EXPECT_TRUE(s[0].frames[3].has_face());
+  EXPECT_DOUBLE_EQ(s[0].frames[3].time, 0.125);  // the file's, not 3 / 30
+  EXPECT_DOUBLE_EQ(s[0].frames[3].fit, 0.97);
+  EXPECT_DOUBLE_EQ(s[0].frames[3].landmarks.points(0, 5), 105.0);
+  // The CLI's timeline reports the gaps as rows with status missing and no raw posteriors.
+  const auto r = RunCli({"timeline", dir / "video.csv", "--neutral", "first", "-o", dir / "t.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(test::ReadAll(dir / "t.csv"));
+  std::string header, line;
+  std::getline(lines, header);
+  std::vector<std::string> statuses;
+  while (std::getline(lines, line)) statuses.push_back(line);
+  ASSERT_EQ(statuses.size(), 4u);
+  EXPECT_NE(statuses[1].find(",2,0.04,missing,"), std::string::npos) << statuses[1];
+  EXPECT_NE(statuses[3].find(",4,0.125,read,0.97,"), std::string::npos) << statuses[3];
+  // A file that goes back in time is an error naming it and the frame.
+  WriteText(dir / "back.csv", csv.substr(0, csv.find('\n') + 1) + row(1, 0.5, 1) + row(2, 0.25, 1));
+  test::ExpectInputError([&] { ReadSequences(dir / "back.csv", 30.0); }, {"back.csv", "frame 2", "back in time"});
+}
+
+struct Scored {
+  double filtered = 0, raw = 0;
+  std::vector<TimelineEvent> events;
+  Timeline timeline;
+};
+
+// A script's sequence through the timeline; accuracy over the frames
+// outside the transitions' central halves.
+Scored RunScript(const std::string& script, const NeutralSpec& neutral, std::uint64_t seed) {
+  const Model own = ReadModel(DefaultModelPath());
+  const Model mean = ReadModel(DefaultMeanNeutralModelPath());
+  AnimationOptions ao;
+  ao.seed = seed;
+  const Animation a = Animate(own, ParseScript(script, "script"), ao, "model");
+  SequenceSynthOptions so;
+  so.seed = seed;
+  so.noise = 0.5;
+  const SyntheticSequence s = SynthesizeSequence(a, ReadNeutralFace(DefaultNeutralFacePath()), so);
+  Sequence seq;
+  seq.source = "synthetic";
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    SequenceFrame f;
+    f.frame = static_cast<long>(k) + 1;
+    f.time = s.times[k];
+    f.landmarks = s.frames[k];
+    seq.frames.push_back(f);
+  }
+  const auto own_c = MakeClassifier(WithNeutralAtRest(own, "own"), {}, "own");
+  const auto mean_c = MakeClassifier(mean, {}, "mean");
+  TimelineOptions o;
+  o.neutral = neutral;
+  Scored out;
+  out.timeline = RunTimeline(seq, own_c.get(), mean_c.get(), MeanFaceReference().landmarks(), o);
+  std::size_t n = 0, filtered = 0, raw = 0;
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    if (s.in_transition[k]) continue;
+    const TimelineFrame& f = out.timeline.frames[k];
+    ++n;
+    filtered += f.emotion == s.truth[k];
+    std::size_t best = 0;
+    for (std::size_t c = 1; c < kNumEmotions; ++c) best = f.raw[c] > f.raw[best] ? c : best;
+    raw += f.classified && static_cast<Emotion>(best) == s.truth[k];
+  }
+  out.filtered = static_cast<double>(filtered) / static_cast<double>(n);
+  out.raw = static_cast<double>(raw) / static_cast<double>(n);
+  out.events = out.timeline.events;
+  return out;
+}
+
+TEST(SyntheticSequences, TheFilteredTimelineFollowsTheScript) {
+  const std::string script =
+      "neutral@0 anger:strong@1 neutral@2 disgust:strong@3 neutral@4 fear:strong@5 neutral@6 joy:strong@7 neutral@8 "
+      "sadness:strong@9 neutral@10 surprise:strong@11 neutral@12";
+  // The scripted emotions and the times of their keys, typed from the script.
+  const std::vector<std::pair<Emotion, double>> keys = {{Emotion::kAnger, 1},   {Emotion::kDisgust, 3}, {Emotion::kFear, 5},
+                                                        {Emotion::kJoy, 7},     {Emotion::kSadness, 9}, {Emotion::kSurprise, 11}};
+  for (const std::string spec : {"auto", "first", "first:5", "mean"}) {
+    for (std::uint64_t seed : {1u, 2u}) {
+      const Scored r = RunScript(script, ParseNeutralSpec(spec), seed);
+      EXPECT_GE(r.filtered, 0.95) << spec << " seed " << seed;
+      EXPECT_GE(r.filtered, r.raw) << spec << " seed " << seed;
+      for (const auto& [emotion, time] : keys) {
+        bool found = false;
+        for (const TimelineEvent& e : r.events) {
+          const double apex = r.timeline.frames[e.apex].time;
+          found = found || (e.emotion == emotion && r.timeline.frames[e.onset].time < time && r.timeline.frames[e.offset].time > time &&
+                            std::abs(apex - time) <= 0.3);
+        }
+        EXPECT_TRUE(found) << Name(emotion) << " at " << time << " s, " << spec << " seed " << seed;
+      }
+      EXPECT_EQ(r.events.size(), keys.size()) << spec << " seed " << seed;
+      if (spec == "auto") EXPECT_FALSE(r.timeline.neutral_frames.empty());
+    }
+  }
+}
+
+// Mild expressions, against the person's own neutral (estimated, or the first frames).
+TEST(SyntheticSequences, MildExpressionsAgainstTheOwnNeutral) {
+  const std::string script = "neutral@0 joy:mild@1 neutral@2 sadness:mild@3 neutral@4 fear:mild@5 neutral@6 anger:mild@7 neutral@8";
+  for (const std::string spec : {"auto", "first:5"}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const Scored r = RunScript(script, ParseNeutralSpec(spec), seed);
+      EXPECT_GE(r.filtered, 0.95) << spec << " seed " << seed;
+      EXPECT_GE(r.filtered, r.raw) << spec << " seed " << seed;
+      EXPECT_EQ(r.events.size(), 4u) << spec << " seed " << seed;
+    }
+  }
+}
+
+// The CLI on many inputs: each sharded part is a subset, and the parts together are the whole.
+TEST(SyntheticSequences, ShardsTogetherAreTheWhole) {
+  TempDir dir;
+  std::filesystem::create_directories(dir / "in");
+  for (int k = 0; k < 5; ++k) {
+    const auto r = RunCli({"animate", "neutral@0", k % 2 ? "joy:strong@0.6" : "surprise:strong@0.6", "neutral@1.2", "--landmarks",
+                           dir / ("in/seq" + std::to_string(k) + ".csv"), "--seed", std::to_string(k + 1)});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const auto whole = RunCli({"timeline", dir / "in", "-o", dir / "whole.csv"});
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  std::multiset<std::string> parts;
+  std::string header;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string out = dir / ("part" + std::to_string(k) + ".csv");
+    const auto r = RunCli({"timeline", dir / "in", "--shard", std::to_string(k) + "/3", "-o", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::istringstream in(test::ReadAll(out));
+    std::string line;
+    std::getline(in, header);
+    while (std::getline(in, line)) parts.insert(line);
+  }
+  std::istringstream in(test::ReadAll(dir / "whole.csv"));
+  std::string line, whole_header;
+  std::getline(in, whole_header);
+  std::multiset<std::string> all;
+  while (std::getline(in, line)) all.insert(line);
+  EXPECT_EQ(header, whole_header);
+  EXPECT_EQ(all.size(), 5u * 31u);
+  EXPECT_TRUE(parts == all);
+  EXPECT_EQ(RunCli({"timeline", dir / "in", "--shard", "4/3"}).status, 2);
+  EXPECT_EQ(RunCli({"timeline", dir / "in", "--shard", "1"}).status, 2);
+}
+
+}  // namespace
+}  // namespace fapbayes
