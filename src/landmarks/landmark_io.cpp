@@ -189,17 +189,36 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     if (missing.size() > 60) break;
   }
   if (!missing.empty()) Fail({where, h + 1}, "expected OpenFace columns x_0..x_67 and y_0..y_67, missing:" + missing);
+  std::vector<std::string> names;  // for messages
+  for (int k = 0; k < kNumIbugPoints; ++k) names.push_back("x_" + std::to_string(k));
+  for (int k = 0; k < kNumIbugPoints; ++k) names.push_back("y_" + std::to_string(k));
+  std::vector<std::string> quoted;
+  std::vector<std::string_view> fields;
+  fields.reserve(header.size());
   for (std::size_t r = h + 1; r < lines.size(); ++r) {
     if (Trim(lines[r]).empty()) continue;
     const Location at{where, r + 1};
-    const auto fields = SplitCsvLine(lines[r], at);
+    // The fields as views of the line (OpenFace writes no quotes; a line with one is split the general way).
+    fields.clear();
+    if (lines[r].find('"') != std::string_view::npos) {
+      quoted = SplitCsvLine(lines[r], at);
+      for (const std::string& q : quoted) fields.emplace_back(q);
+    } else {
+      std::string_view rest = lines[r];
+      while (true) {
+        const auto comma = rest.find(',');
+        fields.push_back(Trim(rest.substr(0, comma)));
+        if (comma == std::string_view::npos) break;
+        rest.remove_prefix(comma + 1);
+      }
+    }
     if (fields.size() != header.size()) {
       Fail(at, "expected " + std::to_string(header.size()) + " fields as in the header, found " + std::to_string(fields.size()));
     }
     OpenFaceRow info;
     const auto optional = [&](int col, const char* what) {
       if (col < 0) return std::nan("");
-      const std::string& f = fields[static_cast<std::size_t>(col)];
+      const std::string_view f = fields[static_cast<std::size_t>(col)];
       return f.empty() ? std::nan("") : ParseDouble(f, at, what);
     };
     info.frame = optional(frame_col, "a frame number");
@@ -218,8 +237,8 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     set.source = where + ":" + std::to_string(r + 1);
     set.points.resize(2, kNumIbugPoints);
     for (int k = 0; k < kNumIbugPoints; ++k) {
-      set.points(0, k) = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, "x_" + std::to_string(k));
-      set.points(1, k) = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, "y_" + std::to_string(k));
+      set.points(0, k) = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, names[static_cast<std::size_t>(k)]);
+      set.points(1, k) = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, names[static_cast<std::size_t>(kNumIbugPoints + k)]);
     }
     file.sets.push_back(std::move(set));
   }

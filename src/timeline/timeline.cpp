@@ -95,9 +95,11 @@ LandmarkSet MedianAligned(const std::vector<const LandmarkSet*>& faces, const st
   for (Eigen::Index p = 0; p < target.cols(); ++p) {
     for (int c = 0; c < 2; ++c) {
       for (std::size_t k = 0; k < aligned.size(); ++k) v[k] = aligned[k](c, p);
-      std::sort(v.begin(), v.end());
       const std::size_t m = v.size() / 2;
-      out.points(c, p) = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+      const double upper = v[m];
+      // an even count: the mean of the two middle values (the lower one is the largest of the lower half)
+      out.points(c, p) = v.size() % 2 ? upper : 0.5 * (*std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)) + upper);
     }
   }
   return out;

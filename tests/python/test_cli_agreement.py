@@ -93,3 +93,22 @@ def test_photographs_agree_with_cli(cli, source, tmp_path):
     assert len(p) == len(rows) >= 1
     np.testing.assert_allclose(p.posterior, posteriors(rows, p.columns), rtol=1e-12, atol=1e-300)
     assert list(p.emotion) == [r["predicted"] for r in rows]
+
+
+@pytest.mark.parametrize("neutral", ["auto", "first:3", "mean"])
+def test_timeline_equals_cli_timeline(cli, tmp_path, neutral):
+    seq = tmp_path / "seq.csv"
+    cli("animate", "neutral@0", "joy:strong@0.8", "neutral@1.6", "fear:mild@2.4", "neutral@3.2", "--landmarks", seq, "--seed", 4)
+    out, events = tmp_path / "t.csv", tmp_path / "e.csv"
+    cli("timeline", seq, "--neutral", neutral, "--events", events, "-o", out)
+    rows = read_csv(out)
+    marks = fapbayes.read_landmarks(seq)
+    times = np.array([float(r["time"]) for r in rows])
+    t = fapbayes.timeline(marks, times=times, neutral=neutral, source=str(seq))
+    assert len(t) == len(rows) == 81
+    np.testing.assert_allclose(t.posterior, posteriors(rows, t.columns), rtol=1e-12, atol=1e-300)
+    assert list(t.emotion) == [r["emotion"] for r in rows]
+    expected = [(e["emotion"], int(e["apex_frame"])) for e in read_csv(events)]
+    assert [(e["emotion"], e["apex_frame"]) for e in t.events] == expected
+    assert [e for e, _ in expected] == ["joy", "fear"]
+    assert list(t.to_pandas().columns) == list(rows[0].keys())

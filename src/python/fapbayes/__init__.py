@@ -35,7 +35,7 @@ from ._fapbayes import FaceLandmarker, InputError, Model
 __all__ = [
     "EMOTIONS", "FAPS", "InputError", "Model", "FaceLandmarker", "Classifier", "FapBayesClassifier", "Predictions", "Dataset", "FapTable",
     "Faces", "fap_names", "read_landmarks", "read_dataset", "extract", "measure_faps", "load_model", "import_model", "train", "merge",
-    "read_image", "detect_faces", "classify_image", "sample_faps", "synthesize", "__version__",
+    "read_image", "detect_faces", "classify_image", "Timeline", "timeline", "sample_faps", "synthesize", "__version__",
 ]
 
 __version__ = _native.version()
@@ -394,6 +394,63 @@ def classify_image(image, landmarker=None, classifier=None, name="image"):
     p.boxes = faces.boxes
     p.ids = [f"{name} face {k + 1}" for k in range(len(faces))]
     return p
+
+
+# ------------------------------------------------------------------ timelines
+
+class Timeline:
+    """A per-frame emotion timeline, as ``fapbayes timeline`` makes it: per
+    frame ``time``, ``status`` (read or missing), ``emotion`` and
+    ``intensity`` (the filtered ones), ``posterior`` (T, 7: the filter's, in
+    ``columns`` order: the six emotions and neutral), ``raw`` (the
+    classifier's; NaN where a frame was not classified), ``faps`` (T, 33);
+    ``events``: runs of one emotion with onset, apex and offset (seconds and
+    frames); ``neutral_frames``: the frames the neutral was made of.
+    ``to_pandas()`` has the CLI's columns."""
+
+    def __init__(self, d, source):
+        self.source = source
+        self.time = d["time"]
+        self.emotion = _EMOTION_OF_CODE[d["emotion"]]
+        self.intensity = _INTENSITY_OF_CODE[d["intensity"]]
+        self.posterior = d["posterior"]
+        self.raw = d["raw"]
+        self.faps = d["faps"]
+        self.status = _np.array(d["status"], dtype=object)
+        self.errors = list(d["errors"])
+        self.events = list(d["events"])
+        self.columns = list(d["columns"])
+        self.neutral_frames = list(d["neutral_frames"])
+        self.reference = d["reference"]
+
+    def __len__(self):
+        return len(self.time)
+
+    def to_pandas(self, faps=False):
+        pd = _pandas()
+        n = len(self)
+        frame = pd.DataFrame({"source": [self.source] * n, "face_id": [0] * n, "frame": _np.arange(1, n + 1), "time": self.time,
+                              "status": self.status, "fit": [_np.nan] * n, "emotion": self.emotion, "intensity": self.intensity})
+        parts = [frame, pd.DataFrame(self.posterior, columns=["p_" + c for c in self.columns]),
+                 pd.DataFrame(self.raw, columns=["raw_" + c for c in self.columns])]
+        if faps:
+            parts.append(_fap_frame(self.faps, FAPS))
+        return pd.concat(parts, axis=1)
+
+    def __repr__(self):
+        return f"<fapbayes.Timeline of {len(self)} frames, {len(self.events)} events>"
+
+
+def timeline(landmarks, times=None, fps=25.0, neutral="auto", stay=0.5, lag=-1, model=None, mean_model=None, source="arrays"):
+    """The emotion timeline of a landmark sequence (frames, 68, 2) (a frame
+    all NaN: no face), with ``times`` (seconds, one per frame) or ``fps``.
+    ``neutral``: "auto", "first", "first:K", "mean" or a landmark file (see
+    the README); ``stay``: the probability of keeping an emotion over one
+    second; ``lag``: -1 smooths over the whole sequence, N >= 0 filters as
+    a stream with a delay of N frames. ``model``/``mean_model``: the
+    own-neutral and mean-neutral models (the shipped ones by default)."""
+    return Timeline(_native.timeline(landmarks, times, float(fps), str(neutral), float(stay), int(lag), model, mean_model,
+                                     "ckplus-reference", _mean_face_path(), source), source)
 
 
 # ------------------------------------------------------------------ synthesis
