@@ -9,6 +9,7 @@
 #include "core/parallel.hpp"
 #include "measure/neutral_face.hpp"
 #include "model/model_io.hpp"
+#include "plot/plot.hpp"
 #include "timeline/timeline.hpp"
 
 namespace fapbayes::cli {
@@ -41,6 +42,32 @@ std::vector<std::string> SequenceInputs(const std::vector<std::string>& args) {
   return out;
 }
 
+// The picture of timelines: the filtered posteriors stacked, the events above.
+BandPlot TimelinesPlot(const std::vector<const Timeline*>& timelines) {
+  BandPlot plot;
+  plot.title = "fapbayes timeline: filtered posteriors and events";
+  plot.x_label = "time (s)";
+  const std::vector<Emotion> columns = PosteriorColumns(true);
+  for (Emotion e : columns) plot.bands.emplace_back(Name(e));
+  for (const Timeline* t : timelines) {
+    BandPanel panel;
+    panel.title = t->source + " (face " + std::to_string(t->face_id) + ")";
+    panel.values.resize(static_cast<Eigen::Index>(t->frames.size()), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t k = 0; k < t->frames.size(); ++k) {
+      panel.x.push_back(t->frames[k].time);
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        panel.values(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)) = t->frames[k].filtered[static_cast<std::size_t>(columns[c])];
+      }
+    }
+    for (const TimelineEvent& e : t->events) {
+      const auto band = static_cast<std::size_t>(std::find(columns.begin(), columns.end(), e.emotion) - columns.begin());
+      panel.spans.push_back({t->frames[e.onset].time, t->frames[e.offset].time, t->frames[e.apex].time, band, std::string(Name(e.emotion))});
+    }
+    plot.panels.push_back(std::move(panel));
+  }
+  return plot;
+}
+
 struct Result {
   std::vector<Timeline> timelines;
   std::string error;
@@ -58,6 +85,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("events", po::value<std::string>(), "also write the events (runs of one emotion: onset, apex, offset) to this CSV file")
       ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
       ("faps", "add the measured FAPs to every frame")
+      ("plot", po::value<std::string>(), "also draw the timelines (stacked filtered posteriors, events above) to this PNG file, one panel per input and face (at most 16)")
       ("neutral", po::value<std::string>()->default_value("auto"), "the neutral face: auto (estimated from the sequence), first, first:K (median of the first K frames), mean (the mean neutral face) or a landmark file")
       ("stay", po::value<double>()->default_value(0.5), "probability of keeping the same emotion over one second (the filter's stickiness), in (0, 1)")
       ("lag", po::value<int>()->default_value(-1), "-1: smooth over the whole sequence (offline); N >= 0: as a stream would, with a delay of N frames")
@@ -96,6 +124,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   const TimelineFormat format = fmt == "csv" ? TimelineFormat::kCsv : TimelineFormat::kJsonl;
   std::vector<std::string> inputs = SequenceInputs(vm["inputs"].as<std::vector<std::string>>());
   if (vm.count("shard")) inputs = Shard(inputs, vm["shard"].as<std::string>());
+  if (vm.count("plot") && inputs.size() > 16) throw UsageError("--plot draws at most 16 timelines, " + std::to_string(inputs.size()) + " inputs given");
   const bool per_input = vm.count("out-dir") > 0;
   if (per_input && !vm["output"].defaulted()) throw UsageError("give -o FILE or --out-dir DIR, not both");
   std::string out_dir;
@@ -191,6 +220,16 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     output.Commit();
   }
   if (vm.count("events")) files.emplace_back(vm["events"].as<std::string>(), all_events.str());
+  if (vm.count("plot")) {
+    std::vector<const Timeline*> drawn;
+    for (const Result& r : results) {
+      for (const Timeline& t : r.timelines) drawn.push_back(&t);
+    }
+    if (drawn.size() > 16) {
+      throw UsageError("--plot draws at most 16 timelines, these inputs have " + std::to_string(drawn.size()) + ": plot fewer inputs at a time");
+    }
+    files.emplace_back(vm["plot"].as<std::string>(), RenderBands(TimelinesPlot(drawn), vm["plot"].as<std::string>()));
+  }
   WriteFilesAtomically(files);
   err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(frames, "frame") << ", " << Counted(events, "event");
   if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";

@@ -8,7 +8,10 @@
 #include <set>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "measure/neutral_face.hpp"
+#include "plot/plot.hpp"
 #include "model/model_io.hpp"
 #include "synth/animation.hpp"
 #include "synth/sequence_synth.hpp"
@@ -225,6 +228,29 @@ TEST(SyntheticSequences, MildExpressionsAgainstTheOwnNeutral) {
       EXPECT_EQ(r.events.size(), 4u) << spec << " seed " << seed;
     }
   }
+}
+
+// The picture: at each time the bands stack the filtered posteriors, so
+// the middle of the band area is joy's colour at joy's key and neutral's
+// at rest; the events are marked above.
+TEST(SyntheticSequences, ThePlotShowsTheClassOfEachTime) {
+  TempDir dir;
+  ASSERT_EQ(RunCli({"animate", "neutral@0", "joy:strong@1", "neutral@2", "--landmarks", dir / "seq.csv", "--no-motion"}).status, 0);
+  const auto r = RunCli({"timeline", dir / "seq.csv", "--plot", dir / "t.png", "-o", dir / "t.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cv::Mat img = cv::imread(dir / "t.png");
+  ASSERT_FALSE(img.empty());
+  ASSERT_EQ(img.cols, 1400);
+  // The band area: from x = 80 to 1370 for 0..2 s, rows 104..343 (title, legend, event row above).
+  const auto at = [&](double t) {
+    const int x = static_cast<int>(80 + t / 2.0 * (1370 - 80));
+    const cv::Vec3b p = img.at<cv::Vec3b>(104 + 120, x);
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  EXPECT_EQ(at(1.0), BandColour(3, 7));  // joy, the fourth class
+  EXPECT_EQ(at(0.1), BandColour(6, 7));  // neutral
+  EXPECT_EQ(at(1.9), BandColour(6, 7));
+  EXPECT_EQ(RunCli({"timeline", dir / "seq.csv", "--plot", dir / "no-such-folder/t.png"}).status, 2);
 }
 
 // The CLI on many inputs: each sharded part is a subset, and the parts together are the whole.

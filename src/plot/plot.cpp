@@ -116,6 +116,71 @@ std::string RenderCurves(const CurvePlot& plot, const std::string& png_path) {
   return EncodedPng(img, png_path);
 }
 
+std::array<int, 3> BandColour(std::size_t k, std::size_t n) {
+  const cv::Scalar c = Colour(k, n);
+  return {static_cast<int>(c[0]), static_cast<int>(c[1]), static_cast<int>(c[2])};
+}
+
+std::string RenderBands(const BandPlot& plot, const std::string& png_path) {
+  const std::size_t K = plot.bands.size();
+  const int legend = 30, top_margin = 40, bottom_margin = 45, events = 34;
+  const int height = top_margin + legend + static_cast<int>(plot.panels.size()) * (plot.panel_height + events) + bottom_margin;
+  cv::Mat img(height, plot.width, CV_8UC3, kWhite);
+  Text(img, plot.title, {20, 28}, 0.7, kBlack, 2);
+  const int left = 80, right = plot.width - 30;
+  int lx = left;
+  for (std::size_t k = 0; k < K; ++k) {  // the legend
+    const auto c = BandColour(k, K);
+    cv::rectangle(img, cv::Rect(lx, top_margin + 6, 18, 14), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+    Text(img, plot.bands[k], {lx + 24, top_margin + 18});
+    lx += 40 + TextWidth(plot.bands[k]);
+  }
+  int y0 = top_margin + legend;
+  for (const BandPanel& panel : plot.panels) {
+    const int band_top = y0 + events, band_bottom = band_top + plot.panel_height;
+    const double xmin = panel.x.empty() ? 0 : panel.x.front();
+    double xmax = panel.x.empty() ? 1 : panel.x.back();
+    if (xmax <= xmin) xmax = xmin + 1;
+    const auto px = [&](double x) { return static_cast<int>(std::lround(left + (x - xmin) / (xmax - xmin) * (right - left))); };
+    // Each pixel column shows the frame at or before its time.
+    for (int col = left; col < right && !panel.x.empty(); ++col) {
+      const double t = xmin + (col - left + 0.5) / (right - left) * (xmax - xmin);
+      const auto it = std::upper_bound(panel.x.begin(), panel.x.end(), t);
+      const auto frame = static_cast<Eigen::Index>(std::max<std::ptrdiff_t>(0, (it - panel.x.begin()) - 1));
+      double acc = 0;
+      for (std::size_t k = 0; k < K; ++k) {
+        const double v = std::max(0.0, panel.values(frame, static_cast<Eigen::Index>(k)));
+        const int ya = band_bottom - static_cast<int>(std::lround(acc * plot.panel_height));
+        acc += v;
+        const int yb = band_bottom - static_cast<int>(std::lround(std::min(1.0, acc) * plot.panel_height));
+        const auto c = BandColour(k, K);
+        if (ya > yb) cv::line(img, {col, yb}, {col, ya - 1}, cv::Scalar(c[0], c[1], c[2]));
+      }
+    }
+    cv::rectangle(img, cv::Rect(left, band_top, right - left, plot.panel_height), kBlack);
+    Text(img, "0", {left - 20, band_bottom + 5});
+    Text(img, "1", {left - 20, band_top + 5});
+    Text(img, panel.title, {right - TextWidth(panel.title, 0.45), y0 + 12}, 0.45, kGrey);
+    for (const BandSpan& s : panel.spans) {  // events above the bands
+      const auto c = BandColour(s.band, K);
+      const int a = px(s.from), b = std::max(px(s.to), a + 2), y = y0 + 18;
+      cv::rectangle(img, cv::Rect(a, y, b - a, 8), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+      const int apex = px(s.apex);
+      cv::line(img, {apex, y - 3}, {apex, y + 11}, kBlack, 2);
+      if (TextWidth(s.label, 0.4) < b - a) Text(img, s.label, {a + 2, y - 2}, 0.4);
+    }
+    // Time ticks.
+    const double step = NiceStep(xmax - xmin, 10);
+    for (double x = std::ceil(xmin / step) * step; x <= xmax + 1e-9; x += step) {
+      cv::line(img, {px(x), band_bottom}, {px(x), band_bottom + 5}, kBlack);
+      Text(img, Tick(x), {px(x) - 8, band_bottom + 18}, 0.4);
+    }
+    y0 = band_bottom + 24;
+  }
+  Text(img, plot.x_label, {plot.width / 2 - 30, height - 12});
+  return EncodedPng(img, png_path);
+}
+
 std::string RenderHeatMap(const HeatMap& map, const std::string& png_path) {
   const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
   const int cell = 90, left = 170, top = 130;

@@ -3,6 +3,8 @@
 // diagrams (calibration of posteriors).
 #pragma once
 
+#include <array>
+
 #include <string>
 #include <vector>
 
@@ -39,6 +41,32 @@ struct HeatMap {
 void DrawHeatMap(const HeatMap& map, const std::string& png_path);
 // The PNG file's bytes, for outputs committed together with others (`name` in error messages).
 std::string RenderHeatMap(const HeatMap& map, const std::string& name);
+
+// Stacked shares over time (a timeline's posteriors): per panel, at each
+// time the classes' values (summing to 1) stacked bottom to top in order,
+// each class a band of its colour (BandColour); spans (events) drawn as
+// bars above the bands, each with its label and a mark at its apex. One
+// panel per timeline, stacked vertically, with a shared legend.
+struct BandSpan {
+  double from, to, apex;
+  std::size_t band;  // whose colour
+  std::string label;
+};
+struct BandPanel {
+  std::string title;
+  std::vector<double> x;   // times, non-decreasing
+  Eigen::MatrixXd values;  // x.size() x bands
+  std::vector<BandSpan> spans;
+};
+struct BandPlot {
+  std::string title, x_label;
+  std::vector<std::string> bands;
+  std::vector<BandPanel> panels;
+  int width = 1400, panel_height = 240;
+};
+// The colour (B, G, R) of band k of n: the same for the same k and n in every picture.
+std::array<int, 3> BandColour(std::size_t k, std::size_t n);
+std::string RenderBands(const BandPlot& plot, const std::string& name);
 
 // One reliability diagram per panel, side by side: per equal-width bin of
 // the top posterior over [0, 1], a bar up to the bin's accuracy, a dot at
