@@ -128,6 +128,31 @@ TEST(LandmarkIo, OpenFaceCsvRejectsMissingColumnsAndShortRows) {
   ExpectInputError([&] { ParseOpenFaceCsv(text, "of.csv"); }, {"of.csv:3:", "fields as in the header"});
 }
 
+// Rows read in one pass where they are plain, split the general way when
+// they are not (a quoted field, "+1.5", an empty confidence): the same numbers.
+TEST(LandmarkIo, OpenFaceRowsOfEveryShapeGiveTheSameNumbers) {
+  const LandmarkSet face = Face();
+  const std::string plain = OpenFaceCsv(face, {1, 1, 1});
+  std::string odd = plain;
+  const auto row = [&](int r) { std::size_t at = 0; for (int k = 0; k <= r; ++k) at = odd.find('\n', at) + 1; return at; };
+  odd.replace(row(0), 3, "\"1\",");               // row 1: frame quoted
+  const std::size_t r2 = row(1);
+  odd.replace(odd.find(", 0.98,", r2), 7, ", ,");      // row 2: no confidence
+  const std::size_t r3 = row(2);
+  const std::size_t x0 = odd.find(", ", odd.find(", 1", odd.find(", 0.98", r3) + 6) + 1);  // row 3: after success, x_0 with a plus sign
+  odd.insert(x0 + 2, "+");
+  const LandmarkFile a = ParseOpenFaceCsv(plain, "a.csv"), b = ParseOpenFaceCsv(odd, "b.csv");
+  ASSERT_EQ(b.sets.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(a.sets[k].points, b.sets[k].points) << k;
+  EXPECT_EQ(b.rows[0].frame, 1.0);
+  EXPECT_TRUE(std::isnan(b.rows[1].confidence));
+  EXPECT_EQ(a.rows[1].confidence, 0.98);
+  // A bad number is named with its line and column, as before.
+  std::string bad = plain;
+  bad.replace(bad.find(", ", bad.find("0.98", row(1)) + 6), 2, ", x");
+  ExpectInputError([&] { ParseOpenFaceCsv(bad, "c.csv"); }, {"c.csv:3:", "x_0"});
+}
+
 TEST(LandmarkIo, ImglabXmlReadsBoxesAndParts) {
   std::string xml = "<?xml version='1.0'?>\n<dataset><images>\n<image file='a.jpg'>\n<box top='1' left='2' width='30' height='31'>\n";
   for (int k = 0; k < 68; ++k) xml += "<part name='" + std::string(k < 10 ? "0" : "") + std::to_string(k) + "' x='" + std::to_string(k) + "' y='" + std::to_string(2 * k) + "'/>\n";

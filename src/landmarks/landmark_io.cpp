@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -158,6 +159,38 @@ LandmarkSet ParsePts(std::string_view text, const std::string& where) {
   return set;
 }
 
+namespace {
+// One pass over an OpenFace data line: the needed fields (role[c] >= 0)
+// parsed where they are into values[role[c]]. False for anything unusual
+// (a quote, an empty or non-numeric needed field, a count other than the
+// header's): the caller then splits the line the general way, which names
+// the problem.
+bool FastOpenFaceRow(std::string_view line, const std::vector<int>& role, double* values) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  for (std::size_t c = 0;; ++c) {
+    if (c >= role.size()) return false;
+    if (role[c] >= 0) {
+      while (p < end && (*p == ' ' || *p == '\t')) ++p;
+      double v = 0;
+      const auto [q, ec] = std::from_chars(p, end, v);
+      if (ec != std::errc() || q == p || !std::isfinite(v)) return false;
+      values[role[c]] = v;
+      p = q;
+      while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      if (p < end && *p != ',') return false;
+    } else {
+      const void* comma = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+      const char* field_end = comma ? static_cast<const char*>(comma) : end;
+      if (std::memchr(p, '"', static_cast<std::size_t>(field_end - p))) return false;
+      p = field_end;
+    }
+    if (p == end) return c + 1 == role.size();
+    ++p;  // the comma
+  }
+}
+}  // namespace
+
 LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
   LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0};
   const auto lines = SplitLines(text);
@@ -195,8 +228,45 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
   std::vector<std::string> quoted;
   std::vector<std::string_view> fields;
   fields.reserve(header.size());
+  // Roles of the columns in the fast path: 0..67 x, 68..135 y, then frame, face_id, timestamp, confidence, success.
+  constexpr int kMeta = 2 * kNumIbugPoints;
+  std::vector<int> role(header.size(), -1);
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    role[static_cast<std::size_t>(x_col[k])] = k;
+    role[static_cast<std::size_t>(y_col[k])] = kNumIbugPoints + k;
+  }
+  const int meta_cols[5] = {frame_col, face_col, time_col, confidence_col, success_col};
+  for (int m = 0; m < 5; ++m) {
+    if (meta_cols[m] >= 0) role[static_cast<std::size_t>(meta_cols[m])] = kMeta + m;
+  }
+  double values[kMeta + 5];
   for (std::size_t r = h + 1; r < lines.size(); ++r) {
     if (Trim(lines[r]).empty()) continue;
+    if (FastOpenFaceRow(lines[r], role, values)) {
+      OpenFaceRow info;
+      const auto meta = [&](int m) { return meta_cols[m] >= 0 ? values[kMeta + m] : std::nan(""); };
+      info.frame = meta(0);
+      info.face_id = meta(1);
+      info.timestamp = meta(2);
+      info.confidence = meta(3);
+      info.success = !(success_col >= 0 && values[kMeta + 4] == 0.0);
+      if (!info.success) {
+        ++file.skipped;
+        file.rows.push_back(info);
+        continue;
+      }
+      info.set = static_cast<int>(file.sets.size());
+      file.rows.push_back(info);
+      LandmarkSet set;
+      set.source = where + ":" + std::to_string(r + 1);
+      set.points.resize(2, kNumIbugPoints);
+      for (int k = 0; k < kNumIbugPoints; ++k) {
+        set.points(0, k) = values[k];
+        set.points(1, k) = values[kNumIbugPoints + k];
+      }
+      file.sets.push_back(std::move(set));
+      continue;
+    }
     const Location at{where, r + 1};
     // The fields as views of the line (OpenFace writes no quotes; a line with one is split the general way).
     fields.clear();

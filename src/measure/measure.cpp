@@ -115,70 +115,76 @@ MeasureOptions MeasureOptionsByName(const std::string& name) {
   throw UsageError("unknown measurement \"" + name + "\": expected ckplus-reference, no-rigid or raw");
 }
 
-FapMeasurement MeasureFaps(const LandmarkSet& neutral, const LandmarkSet& expressive, const MeasureOptions& options,
-                           const std::string& sample) {
-  const std::string prefix = sample.empty() ? std::string() : "sample " + sample + ": ";
-  const auto fail = [&](const LandmarkSet& frame, const std::string& message) { throw InputError(frame.source, prefix + message); };
-  FeaturePoints n = ToFeaturePoints(neutral);
+PreparedNeutral::PreparedNeutral(const LandmarkSet& neutral, const MeasureOptions& options)
+    : options_(options), source_(neutral.source), is68_(neutral.scheme == LandmarkScheme::kIbug68), raw_(ToFeaturePoints(neutral)) {
+  if (options_.remove_rigid && is68_) {
+    const auto& idx = IbugStablePoints();
+    stable_.resize(2, static_cast<Eigen::Index>(idx.size()));
+    for (std::size_t k = 0; k < idx.size(); ++k) stable_.col(static_cast<Eigen::Index>(k)) = neutral.points.col(idx[k]);
+  }
+  eyes_ = raw_.Has(kLeftEye) && raw_.Has(kRightEye);
+  derolled_ = raw_;
+  if (!eyes_) return;  // Measure fails (after the checks that come first)
+  if (options_.deroll) {
+    const Eigen::Vector2d c = (raw_.At(kLeftEye) + raw_.At(kRightEye)) / 2.0;
+    const Eigen::Vector2d v = raw_.At(kLeftEye) - raw_.At(kRightEye);
+    const double angle = -std::atan2(v.y(), v.x());
+    Eigen::Matrix2d r;
+    r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    deroll_ = Similarity{r, c - r * c};
+    ApplyToAll(deroll_, derolled_);
+  }
+  try {
+    fapu_ = FapuFromNeutral(derolled_, RmsRadius(neutral.points), neutral.source);
+  } catch (const InputError& e) {
+    fapu_error_ = {e.where(), e.message()};
+  }
+}
+
+FapMeasurement PreparedNeutral::Measure(const LandmarkSet& expressive, const std::string& sample) const {
+  const auto prefix = [&] { return sample.empty() ? std::string() : "sample " + sample + ": "; };
+  const auto fail = [&](const std::string& source, const std::string& message) { throw InputError(source, prefix() + message); };
   FeaturePoints e = ToFeaturePoints(expressive);
 
-  if (options.remove_rigid) {
+  if (options_.remove_rigid) {
     Eigen::Matrix2Xd from, to;
-    const bool both68 = neutral.scheme == LandmarkScheme::kIbug68 && expressive.scheme == LandmarkScheme::kIbug68;
-    if (both68) {
+    if (is68_ && expressive.scheme == LandmarkScheme::kIbug68) {
       const auto& idx = IbugStablePoints();
       from.resize(2, static_cast<Eigen::Index>(idx.size()));
-      to.resize(2, static_cast<Eigen::Index>(idx.size()));
-      for (std::size_t k = 0; k < idx.size(); ++k) {
-        from.col(static_cast<Eigen::Index>(k)) = expressive.points.col(idx[k]);
-        to.col(static_cast<Eigen::Index>(k)) = neutral.points.col(idx[k]);
-      }
+      for (std::size_t k = 0; k < idx.size(); ++k) from.col(static_cast<Eigen::Index>(k)) = expressive.points.col(idx[k]);
+      to = stable_;
     } else {
       std::vector<FpId> common;
       for (FpId fp : StableFps()) {
-        if (n.Has(fp) && e.Has(fp)) common.push_back(fp);
+        if (raw_.Has(fp) && e.Has(fp)) common.push_back(fp);
       }
       if (common.size() < 2) {
-        fail(expressive, "cannot remove the head motion: expected at least 2 of the stable FPs 9.3, 3.12, 3.8, 3.11, 3.7 in both frames, found " +
-                             std::to_string(common.size()));
+        fail(expressive.source, "cannot remove the head motion: expected at least 2 of the stable FPs 9.3, 3.12, 3.8, 3.11, 3.7 in both frames, found " +
+                                    std::to_string(common.size()));
       }
       from.resize(2, static_cast<Eigen::Index>(common.size()));
       to.resize(2, static_cast<Eigen::Index>(common.size()));
       for (std::size_t k = 0; k < common.size(); ++k) {
         from.col(static_cast<Eigen::Index>(k)) = e.At(common[k]);
-        to.col(static_cast<Eigen::Index>(k)) = n.At(common[k]);
+        to.col(static_cast<Eigen::Index>(k)) = raw_.At(common[k]);
       }
     }
-    if (!(RmsRadius(to) > 1e-9 * (1.0 + MaxAbs(to)))) fail(neutral, "cannot remove the head motion: the stable points all coincide");
-    if (!(RmsRadius(from) > 1e-9 * (1.0 + MaxAbs(from)))) fail(expressive, "cannot remove the head motion: the stable points all coincide");
+    if (!(RmsRadius(to) > 1e-9 * (1.0 + MaxAbs(to)))) fail(source_, "cannot remove the head motion: the stable points all coincide");
+    if (!(RmsRadius(from) > 1e-9 * (1.0 + MaxAbs(from)))) fail(expressive.source, "cannot remove the head motion: the stable points all coincide");
     ApplyToAll(FitSimilarity(from, to), e);
   }
 
-  for (const auto* frame : {&n, &e}) {
-    if (!frame->Has(kLeftEye) || !frame->Has(kRightEye)) {
-      fail(frame == &n ? neutral : expressive, "expected the eye centres (FPs 3.5 and 3.6), found them missing");
-    }
-  }
-  if (options.deroll) {
-    const Eigen::Vector2d c = (n.At(kLeftEye) + n.At(kRightEye)) / 2.0;
-    const Eigen::Vector2d v = n.At(kLeftEye) - n.At(kRightEye);
-    const double angle = -std::atan2(v.y(), v.x());
-    Eigen::Matrix2d r;
-    r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
-    const Similarity deroll{r, c - r * c};
-    ApplyToAll(deroll, n);
-    ApplyToAll(deroll, e);
-  }
+  if (!eyes_) fail(source_, "expected the eye centres (FPs 3.5 and 3.6), found them missing");
+  if (!e.Has(kLeftEye) || !e.Has(kRightEye)) fail(expressive.source, "expected the eye centres (FPs 3.5 and 3.6), found them missing");
+  if (options_.deroll) ApplyToAll(deroll_, e);
+  if (fapu_error_) throw InputError(fapu_error_->first, prefix() + fapu_error_->second);
 
+  const FeaturePoints& n = derolled_;
   FapMeasurement out;
-  try {
-    out.fapu = FapuFromNeutral(n, RmsRadius(neutral.points), neutral.source);
-  } catch (const InputError& e) {
-    throw InputError(e.where(), prefix + e.message());
-  }
-  out.values.resize(static_cast<Eigen::Index>(options.faps.size()));
-  for (std::size_t k = 0; k < options.faps.size(); ++k) {
-    const FapInfo& fap = Fap(options.faps[k]);
+  out.fapu = fapu_;
+  out.values.resize(static_cast<Eigen::Index>(options_.faps.size()));
+  for (std::size_t k = 0; k < options_.faps.size(); ++k) {
+    const FapInfo& fap = Fap(options_.faps[k]);
     const auto axis = ImageAxisOf(fap);
     double value = kNaN;
     if (axis && n.Has(fap.fp) && e.Has(fap.fp)) {
@@ -189,6 +195,11 @@ FapMeasurement MeasureFaps(const LandmarkSet& neutral, const LandmarkSet& expres
     out.values[static_cast<Eigen::Index>(k)] = value;
   }
   return out;
+}
+
+FapMeasurement MeasureFaps(const LandmarkSet& neutral, const LandmarkSet& expressive, const MeasureOptions& options,
+                           const std::string& sample) {
+  return PreparedNeutral(neutral, options).Measure(expressive, sample);
 }
 
 }  // namespace fapbayes

@@ -19,6 +19,9 @@
 // without that point) is NaN: reported unavailable, never guessed.
 #pragma once
 
+#include <optional>
+#include <utility>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -79,5 +82,27 @@ struct Similarity {
   Eigen::Vector2d Apply(const Eigen::Vector2d& p) const { return linear * p + translation; }
 };
 Similarity FitSimilarity(const Eigen::Matrix2Xd& from, const Eigen::Matrix2Xd& to);
+
+// The neutral half of MeasureFaps, done once for many expressive frames of
+// one face (a sequence against its neutral): the neutral's FPs, stable
+// points, de-roll and FAPU. Measure(e, sample) gives exactly
+// MeasureFaps(neutral, e, options, sample), the same values and the same
+// errors in the same order (a bad neutral fails at Measure, where
+// MeasureFaps fails). Immutable: Measure may run on several threads.
+class PreparedNeutral {
+ public:
+  PreparedNeutral(const LandmarkSet& neutral, const MeasureOptions& options);
+  FapMeasurement Measure(const LandmarkSet& expressive, const std::string& sample) const;
+
+ private:
+  MeasureOptions options_;
+  std::string source_;
+  bool is68_ = false, eyes_ = false;
+  FeaturePoints raw_, derolled_;
+  Eigen::Matrix2Xd stable_;
+  Similarity deroll_;
+  Fapu fapu_;
+  std::optional<std::pair<std::string, std::string>> fapu_error_;  // where, message
+};
 
 }  // namespace fapbayes

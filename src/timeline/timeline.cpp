@@ -119,6 +119,7 @@ Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const
   std::vector<std::string> errors(T);
   std::vector<ClassifierInput> inputs;
   std::vector<std::size_t> at;
+  const PreparedNeutral prepared(neutral, measure);
   for (std::size_t k = 0; k < T; ++k) {
     const SequenceFrame& f = seq.frames[k];
     if (!f.has_face()) {
@@ -126,7 +127,7 @@ Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const
       continue;
     }
     try {
-      out.values[k] = columns.Select(MeasureFaps(neutral, f.landmarks, measure, seq.source + " frame " + std::to_string(f.frame)).values);
+      out.values[k] = columns.Select(prepared.Measure(f.landmarks, seq.source + " frame " + std::to_string(f.frame)).values);
       at.push_back(k);
     } catch (const InputError& e) {
       errors[k] = e.what();
