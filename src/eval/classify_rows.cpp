@@ -15,9 +15,10 @@ RowPredictions ClassifyFaces(const Classifier& classifier, const std::vector<Lan
   std::vector<Eigen::VectorXd> values(faces.size());
   std::vector<ClassifierInput> inputs;
   std::vector<std::size_t> measured;
+  const PreparedNeutral mean(mean_face, measurement);
   for (std::size_t k = 0; k < faces.size(); ++k) {
     try {
-      values[k] = columns.Select(MeasureFaps(mean_face, faces[k], measurement, where + " face " + std::to_string(k + 1)).values);
+      values[k] = columns.Select(mean.Measure(faces[k], where + " face " + std::to_string(k + 1)).values);
       measured.push_back(k);
     } catch (const InputError& e) {
       out.SetError(k, e.what());

@@ -494,11 +494,11 @@ PYBIND11_MODULE(_fapbayes, m) {
         {
           py::gil_scoped_release release;
           const MeanFaceReference reference(mean_face.empty() ? DefaultNeutralFacePath() : mean_face);
-          const LandmarkSet* mean = n.empty() ? &reference.landmarks() : nullptr;
+          const std::optional<PreparedNeutral> mean = n.empty() ? std::optional<PreparedNeutral>(std::in_place, reference.landmarks(), o) : std::nullopt;
           ParallelFor(e.size(), e.size() >= 256 ? 0 : 1, [&](std::size_t k) {
             try {
               const std::string name = "sample " + std::to_string(k);
-              const Eigen::VectorXd v = MeasureFaps(mean ? *mean : n[k], e[k], o, name).values;
+              const Eigen::VectorXd v = (mean ? mean->Measure(e[k], name) : MeasureFaps(n[k], e[k], o, name)).values;
               std::copy(v.data(), v.data() + F, d + static_cast<py::ssize_t>(k) * F);
             } catch (const InputError& err) {
               errors[k] = err.what();
