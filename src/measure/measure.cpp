@@ -138,6 +138,21 @@ PreparedNeutral::PreparedNeutral(const LandmarkSet& neutral, const MeasureOption
     fapu_ = FapuFromNeutral(derolled_, RmsRadius(neutral.points), neutral.source);
   } catch (const InputError& e) {
     fapu_error_ = {e.where(), e.message()};
+    return;
+  }
+  // Per measured FAP: the FP's slot, its axis and sign, the unit, and the neutral's coordinate.
+  for (int number : options_.faps) {
+    const FapInfo& fap = Fap(number);
+    const auto axis = ImageAxisOf(fap);
+    Column c;
+    if (axis && derolled_.Has(fap.fp)) {
+      c.slot = FeaturePoints::Slot(fap.fp);
+      c.axis = axis->axis;
+      c.sign = axis->sign;
+      c.unit = fapu_.Get(fap.unit);
+      c.neutral = derolled_.At(fap.fp)[axis->axis];
+    }
+    columns_.push_back(c);
   }
 }
 
@@ -179,18 +194,15 @@ FapMeasurement PreparedNeutral::Measure(const LandmarkSet& expressive, const std
   if (options_.deroll) ApplyToAll(deroll_, e);
   if (fapu_error_) throw InputError(fapu_error_->first, prefix() + fapu_error_->second);
 
-  const FeaturePoints& n = derolled_;
   FapMeasurement out;
   out.fapu = fapu_;
-  out.values.resize(static_cast<Eigen::Index>(options_.faps.size()));
-  for (std::size_t k = 0; k < options_.faps.size(); ++k) {
-    const FapInfo& fap = Fap(options_.faps[k]);
-    const auto axis = ImageAxisOf(fap);
+  out.values.resize(static_cast<Eigen::Index>(columns_.size()));
+  for (std::size_t k = 0; k < columns_.size(); ++k) {
+    const Column& c = columns_[k];
     double value = kNaN;
-    if (axis && n.Has(fap.fp) && e.Has(fap.fp)) {
-      const double unit = out.fapu.Get(fap.unit);
-      const double delta = e.At(fap.fp)[axis->axis] - n.At(fap.fp)[axis->axis];
-      value = axis->sign * delta / unit;  // NaN when the unit is unavailable
+    if (c.slot >= 0 && e.HasSlot(c.slot)) {
+      const double delta = e.AtSlot(c.slot)[c.axis] - c.neutral;
+      value = c.sign * delta / c.unit;  // NaN when the unit is unavailable
     }
     out.values[static_cast<Eigen::Index>(k)] = value;
   }

@@ -103,6 +103,12 @@ class PreparedNeutral {
   Similarity deroll_;
   Fapu fapu_;
   std::optional<std::pair<std::string, std::string>> fapu_error_;  // where, message
+  struct Column {
+    int slot = -1;  // -1: not measurable (no image axis, or the neutral lacks the FP)
+    int axis = 0, sign = 1;
+    double unit = 0, neutral = 0;
+  };
+  std::vector<Column> columns_;  // one per options_.faps
 };
 
 }  // namespace fapbayes
