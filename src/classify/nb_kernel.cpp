@@ -119,30 +119,39 @@ void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eig
   static_assert(kRowSlots == 8 && kMaxClasses <= kRowSlots, "one row's classes in two registers");
   Eigen::Index n = 0;
 #if defined(__AVX2__) && defined(__FMA__)
-  // Four rows at a time: 8 accumulators, 2 weight registers, a broadcast.
+  // Four rows at a time, four FAPs at a time: the 4 x 4 block of values
+  // transposed in registers (a FAP of 4 rows per register), then one
+  // accumulator per class slot for the 4 rows, weights broadcast: the
+  // column kernel's shape without copying the rows anywhere.
+  const Eigen::Index F4 = F / 4 * 4;
   for (; n + 4 <= rows; n += 4) {
-    __m256d a[4][2];
-    for (int r = 0; r < 4; ++r) {
-      double start[kRowSlots] = {};
-      for (Eigen::Index c = 0; c < kMaxClasses; ++c) start[c] = acc[c][n + r];
-      a[r][0] = _mm256_loadu_pd(start);
-      a[r][1] = _mm256_loadu_pd(start + 4);
-    }
-    const double* xr = x + n * row_step;
-    const double* w = w8;
-    for (Eigen::Index f = 0; f < F; ++f, w += kRowSlots) {
-      const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4);
-      for (int r = 0; r < 4; ++r) {
-        const __m256d v = _mm256_broadcast_sd(xr + r * row_step + f);
-        a[r][0] = _mm256_fmadd_pd(v, w0, a[r][0]);
-        a[r][1] = _mm256_fmadd_pd(v, w1, a[r][1]);
+    __m256d a[kMaxClasses];
+    for (Eigen::Index c = 0; c < kMaxClasses; ++c) a[c] = _mm256_setr_pd(acc[c][n], acc[c][n + 1], acc[c][n + 2], acc[c][n + 3]);
+    const double* r0 = x + n * row_step;
+    const double* r1 = r0 + row_step;
+    const double* r2 = r1 + row_step;
+    const double* r3 = r2 + row_step;
+    for (Eigen::Index f = 0; f < F4; f += 4) {
+      const __m256d v0 = _mm256_loadu_pd(r0 + f), v1 = _mm256_loadu_pd(r1 + f), v2 = _mm256_loadu_pd(r2 + f), v3 = _mm256_loadu_pd(r3 + f);
+      const __m256d lo01 = _mm256_unpacklo_pd(v0, v1), hi01 = _mm256_unpackhi_pd(v0, v1);
+      const __m256d lo23 = _mm256_unpacklo_pd(v2, v3), hi23 = _mm256_unpackhi_pd(v2, v3);
+      const __m256d t[4] = {_mm256_permute2f128_pd(lo01, lo23, 0x20), _mm256_permute2f128_pd(hi01, hi23, 0x20),
+                            _mm256_permute2f128_pd(lo01, lo23, 0x31), _mm256_permute2f128_pd(hi01, hi23, 0x31)};
+      for (int j = 0; j < 4; ++j) {
+        const double* w = w8 + (f + j) * kRowSlots;
+        for (Eigen::Index c = 0; c < kMaxClasses; ++c) a[c] = _mm256_fmadd_pd(t[j], _mm256_broadcast_sd(w + c), a[c]);
       }
     }
-    for (int r = 0; r < 4; ++r) {
-      double out[kRowSlots];
-      _mm256_storeu_pd(out, a[r][0]);
-      _mm256_storeu_pd(out + 4, a[r][1]);
-      for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n + r] = out[c];
+    for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
+      double out[4];
+      _mm256_storeu_pd(out, a[c]);
+      for (int r = 0; r < 4; ++r) acc[c][n + r] = out[r];
+    }
+    for (Eigen::Index f = F4; f < F; ++f) {  // the last FAPs, row by row
+      for (int r = 0; r < 4; ++r) {
+        const double v = x[(n + r) * row_step + f];
+        for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n + r] = MulAdd(v, w8[f * kRowSlots + c], acc[c][n + r]);
+      }
     }
   }
 #endif

@@ -128,6 +128,8 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
         self._class_of_code = np.full(_MAX_CLASSES + 1, -1, dtype=np.intp)
         for k, e in enumerate(self.emotions_):
             self._class_of_code[EMOTIONS.index(e)] = k
+        # Emotion code -> label, in one look-up per row (codes of classes the model lacks never come back).
+        self._label_of_code = self.classes_[np.maximum(self._class_of_code, 0)]
         return self
 
     def _check_X(self, X):
@@ -142,7 +144,7 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
     def predict(self, X, gender=None, intensity=None):
         """The most probable class of each row of X."""
         X = self._check_X(X)
-        return self.classes_[self._class_of_code[self.classifier_._native.predict(X, gender, intensity)]]
+        return self._label_of_code[self.classifier_._native.predict(X, gender, intensity)]
 
     def predict_log_proba(self, X, gender=None, intensity=None):
         """log p(class | x), columns in classes_ order."""
