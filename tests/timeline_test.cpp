@@ -212,7 +212,9 @@ TEST(SyntheticSequences, TheFilteredTimelineFollowsTheScript) {
         EXPECT_TRUE(found) << Name(emotion) << " at " << time << " s, " << spec << " seed " << seed;
       }
       EXPECT_EQ(r.events.size(), keys.size()) << spec << " seed " << seed;
-      if (spec == "auto") EXPECT_FALSE(r.timeline.neutral_frames.empty());
+      if (spec == "auto") {
+        EXPECT_FALSE(r.timeline.neutral_frames.empty());
+      }
     }
   }
 }

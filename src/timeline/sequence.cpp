@@ -63,14 +63,23 @@ std::vector<Sequence> ReadSequences(const std::string& path, double fps) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     std::vector<std::string> files;
+    std::size_t images = 0;
     for (const auto& entry : fs::directory_iterator(path, ec)) {
       if (!entry.is_regular_file()) continue;
       const std::string name = entry.path().filename().string();
-      if (name.empty() || name[0] == '.' || IsImagePath(name)) continue;
+      if (name.empty() || name[0] == '.') continue;
+      if (IsImagePath(name)) {
+        ++images;
+        continue;
+      }
       files.push_back(entry.path().string());
     }
     if (ec) throw InputError(path, "cannot list the folder: " + ec.message());
     std::sort(files.begin(), files.end());
+    if (images > 0) {
+      throw InputError(path, "the folder holds " + std::to_string(images) +
+                                 " image frames: sequences of photographs are not read yet (a folder of landmark files, one per frame, is)");
+    }
     if (files.empty()) throw InputError(path, "the folder holds no landmark files (one per frame, in name order)");
     Sequence s;
     s.source = path;
