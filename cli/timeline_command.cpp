@@ -7,6 +7,9 @@
 #include "common.hpp"
 #include "core/output.hpp"
 #include "core/parallel.hpp"
+#include "detect/detect.hpp"
+#include "detect/image_io.hpp"
+#include "landmarks/landmark_io.hpp"
 #include "measure/neutral_face.hpp"
 #include "model/model_io.hpp"
 #include "plot/plot.hpp"
@@ -68,6 +71,36 @@ BandPlot TimelinesPlot(const std::vector<const Timeline*>& timelines) {
   return plot;
 }
 
+// The photographs of a folder, in name order (none: not a folder of image frames).
+std::vector<std::string> ImageFrames(const std::string& path) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) return out;
+  for (const auto& e : fs::directory_iterator(path, ec)) {
+    if (e.is_regular_file() && IsImagePath(e.path().filename().string())) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A folder of image frames as a sequence: the largest face tracked through them (FaceTracker).
+Sequence TrackFrames(const std::string& path, const std::vector<std::string>& images, const FaceLandmarker& landmarker, const TrackOptions& track, double fps) {
+  Sequence s;
+  s.source = path;
+  FaceTracker tracker(landmarker, track);
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const TrackedFace t = tracker.Next(ReadImage(images[k]), images[k]);
+    SequenceFrame f;
+    f.frame = static_cast<long>(k) + 1;
+    f.time = static_cast<double>(k) / fps;
+    f.fit = t.fit;
+    f.status = t.status == TrackStatus::kDetected ? FrameStatus::kDetected : t.status == TrackStatus::kTracked ? FrameStatus::kTracked : FrameStatus::kLost;
+    f.landmarks = t.face;
+    s.frames.push_back(std::move(f));
+  }
+  return s;
+}
+
 struct Result {
   std::vector<Timeline> timelines;
   std::string error;
@@ -94,6 +127,9 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("mean-model", po::value<std::string>()->default_value(DefaultMeanNeutralModelPath()), "the mean-neutral model (--neutral mean and auto)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "the FAP measurement")
       ("threads", po::value<int>()->default_value(0), "inputs processed at once (0 = every core)")
+      ("redetect", po::value<int>()->default_value(0), "folders of image frames: detect the face again every N frames (0 = only when the track is lost)")
+      ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "folders of image frames: dlib's 68-point shape predictor")
+      ("upsample", po::value<int>()->default_value(1), "folders of image frames: upsample this many times to find small faces")
       ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters");
   AddClassifierOptions(options);
   po::positional_options_description positional;
@@ -157,6 +193,19 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     mean_face = MeanFaceReference().landmarks();
   }
 
+  // Folders of image frames are tracked with one landmarker, loaded only when there are some.
+  std::vector<std::vector<std::string>> image_frames(inputs.size());
+  bool any_images = false;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    image_frames[i] = ImageFrames(inputs[i]);
+    any_images = any_images || !image_frames[i].empty();
+  }
+  TrackOptions track;
+  track.redetect = vm["redetect"].as<int>();
+  RequireFlag(track.redetect >= 0, "--redetect", "a number of frames >= 0");
+  std::unique_ptr<FaceLandmarker> landmarker;
+  if (any_images) landmarker = std::make_unique<FaceLandmarker>(DetectOptionsFrom(vm));
+
   const std::vector<int>* faps = vm.count("faps") ? &o.measure.faps : nullptr;
   std::vector<Result> results(inputs.size());
   Progress progress(err, "timeline", "input", inputs.size());
@@ -164,7 +213,10 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   std::size_t done = 0;
   ParallelFor(inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) {
     try {
-      for (const Sequence& s : ReadSequences(inputs[i], fps)) {
+      const std::vector<Sequence> sequences = image_frames[i].empty()
+                                                  ? ReadSequences(inputs[i], fps)
+                                                  : std::vector<Sequence>{TrackFrames(inputs[i], image_frames[i], *landmarker, track, fps)};
+      for (const Sequence& s : sequences) {
         results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
         results[i].frames += s.frames.size();
       }

@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "codec/codec.hpp"
 #include "detect/detect.hpp"
@@ -255,6 +257,96 @@ TEST(CliClassify, FromTwoPhotographs) {
   const auto dogs = test::RunCli({"classify", "--neutral-image", shared + "/data/dlib-faces/dogs.jpg", "--image", tom});
   EXPECT_EQ(dogs.status, 1);
   EXPECT_NE(dogs.err.find("dogs.jpg: no face found in the photograph"), std::string::npos) << dogs.err;
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// A sequence made from a photograph moved by known offsets, one frame
+// blanked: the tracked landmarks follow the annotation moved the same way
+// (NME at most 0.05), detection runs on the first frame and after the loss
+// only, the blank frame is lost and the track recovers on the next.
+TEST(Track, FollowsAMovedPhotographAndRecoversAfterALostFrame) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const std::string dir = shared + "/data/dlib-faces/";
+  const cv::Mat photo = ReadImage(dir + "2008_002506.jpg");
+  const LandmarkFile annotations = ReadLandmarkFile(dir + "testing_with_face_landmarks.xml");
+  const FaceLandmarker landmarker(DetectOptions{});
+  FaceTracker tracker(landmarker, TrackOptions{});
+  const std::vector<std::pair<double, double>> offsets = {{0, 0}, {3, 2}, {6, 4}, {9, 1}, {12, -2}, {0, 0}, {15, 0}, {18, 3}, {16, 5}};
+  const LandmarkSet* truth = nullptr;
+  double iod = 0;
+  for (std::size_t f = 0; f < offsets.size(); ++f) {
+    cv::Mat frame;
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, offsets[f].first, 0, 1, offsets[f].second);
+    cv::warpAffine(photo, frame, shift, photo.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+    if (f == 5) frame.setTo(cv::Scalar(128, 128, 128));  // the face gone
+    const TrackedFace t = tracker.Next(frame, "frame " + std::to_string(f));
+    if (f == 5) {
+      EXPECT_EQ(t.status, TrackStatus::kLost);
+      EXPECT_EQ(t.face.size(), 0);
+      continue;
+    }
+    EXPECT_EQ(t.status, f == 0 || f == 6 ? TrackStatus::kDetected : TrackStatus::kTracked) << "frame " << f;
+    ASSERT_EQ(t.face.size(), 68) << "frame " << f;
+    if (!truth) {  // the tracked face (the largest the detector finds) is the annotated face its box overlaps most
+      for (const LandmarkSet& a : annotations.sets) {
+        if (a.image == "2008_002506.jpg" && (!truth || IoU(*a.box, *t.face.box) > IoU(*truth->box, *t.face.box))) truth = &a;
+      }
+      ASSERT_NE(truth, nullptr);
+      ASSERT_GT(IoU(*truth->box, *t.face.box), 0.5);
+      iod = (truth->points.col(36) - truth->points.col(45)).norm();
+    }
+    const Eigen::Matrix2Xd expected = truth->points.colwise() + Eigen::Vector2d(offsets[f].first, offsets[f].second);
+    const double nme = (t.face.points - expected).colwise().norm().mean() / iod;
+    EXPECT_LE(nme, 0.05) << "frame " << f;
+    EXPECT_TRUE(std::isfinite(t.fit)) << "frame " << f;
+    if (f == 4) EXPECT_EQ(tracker.detections(), 1u);
+  }
+  EXPECT_EQ(tracker.detections(), 2u);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// The timeline of a folder of image frames: tracked, the blank frame lost, each row saying so.
+TEST(Track, TheTimelineOfAFolderOfImageFramesReportsTheTrack) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const cv::Mat photo = ReadImage(shared + "/data/dlib-faces/2008_002506.jpg");
+  TempDir dir;
+  std::filesystem::create_directories(dir / "frames");
+  for (int f = 0; f < 6; ++f) {
+    cv::Mat frame;
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 2.0 * f, 0, 1, 1.0 * f);
+    cv::warpAffine(photo, frame, shift, photo.size());
+    if (f == 3) frame.setTo(cv::Scalar(128, 128, 128));
+    char name[32];
+    std::snprintf(name, sizeof name, "frame%03d.png", f);
+    ASSERT_TRUE(cv::imwrite(dir / ("frames/" + std::string(name)), frame));
+  }
+  const auto r = test::RunCli({"timeline", dir / "frames", "--neutral", "first", "-o", dir / "t.csv", "--fps", "10"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(test::ReadAll(dir / "t.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> status;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 6u);
+    status.push_back(f[4]);
+    if (status.size() == 3) EXPECT_EQ(f[3], "0.2");  // frame 3 at 10 frames per second
+  }
+  EXPECT_EQ(status, (std::vector<std::string>{"detected", "tracked", "tracked", "lost", "detected", "tracked"}));
 }
 
 }  // namespace

@@ -79,6 +79,111 @@ ImageFaces FaceLandmarker::DetectImage(const cv::Mat& bgr, const std::string& na
 
 ImageFaces FaceLandmarker::Detect(const std::string& image_path) const { return DetectImage(ReadImage(image_path), image_path); }
 
+LandmarkSet FaceLandmarker::FitShape(const cv::Mat& bgr, const FaceBox& box, const std::string& name) const {
+  const dlib::cv_image<dlib::bgr_pixel> image(bgr);
+  const dlib::rectangle r(static_cast<long>(std::lround(box.left)), static_cast<long>(std::lround(box.top)),
+                          static_cast<long>(std::lround(box.left + box.width)) - 1, static_cast<long>(std::lround(box.top + box.height)) - 1);
+  const dlib::full_object_detection shape = impl_->predictor(image, r);
+  LandmarkSet set;
+  set.points.resize(2, kNumIbugPoints);
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    set.points(0, k) = static_cast<double>(shape.part(static_cast<unsigned long>(k)).x());
+    set.points(1, k) = static_cast<double>(shape.part(static_cast<unsigned long>(k)).y());
+  }
+  set.box = box;
+  set.image = name;
+  set.source = name;
+  return set;
+}
+
+std::optional<double> FaceLandmarker::FaceScore(const cv::Mat& bgr, const FaceBox& box) const {
+  thread_local dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+  const cv::Rect wanted(static_cast<int>(box.left - box.width / 2), static_cast<int>(box.top - box.height / 2), static_cast<int>(2 * box.width),
+                        static_cast<int>(2 * box.height));
+  const cv::Rect crop = wanted & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (crop.width < 8 || crop.height < 8 || !(box.width > 0)) return std::nullopt;
+  const double scale = 100.0 / box.width;
+  cv::Mat small;
+  cv::resize(bgr(crop), small, cv::Size(), scale, scale, scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  const dlib::cv_image<dlib::bgr_pixel> image(small);
+  dlib::array2d<unsigned char> grey;
+  dlib::assign_image(grey, image);
+  std::vector<dlib::rect_detection> found;
+  detector(grey, found, -1.0);
+  std::optional<double> best;
+  const cv::Rect2d target((box.left - crop.x) * scale, (box.top - crop.y) * scale, box.width * scale, box.height * scale);
+  for (const auto& d : found) {
+    const cv::Rect2d r(static_cast<double>(d.rect.left()), static_cast<double>(d.rect.top()), static_cast<double>(d.rect.width()), static_cast<double>(d.rect.height()));
+    const double inter = (r & target).area(), uni = r.area() + target.area() - inter;
+    if (uni > 0 && inter / uni >= 0.3 && (!best || d.detection_confidence > *best)) best = d.detection_confidence;
+  }
+  return best;
+}
+
+TrackedFace FaceTracker::Next(const cv::Mat& bgr, const std::string& name) {
+  TrackedFace out;
+  const auto bounds = [](const LandmarkSet& s) {
+    const Eigen::Vector2d lo = s.points.rowwise().minCoeff(), hi = s.points.rowwise().maxCoeff();
+    return std::array<double, 4>{lo.x(), lo.y(), std::max(1.0, hi.x() - lo.x()), std::max(1.0, hi.y() - lo.y())};
+  };
+  if (!tracking_ || (options_.redetect > 0 && since_detection_ >= options_.redetect)) {
+    ImageFaces faces = landmarker_.DetectImage(bgr, name);
+    ++detections_;
+    since_detection_ = 0;
+    if (faces.faces.empty()) {
+      tracking_ = false;
+      out.fit = std::nan("");
+      return out;
+    }
+    // The face of the track when there was one (the detection overlapping its
+    // last box most), else the largest.
+    std::size_t pick = 0;
+    if (previous_.box) {
+      const FaceBox& last = *previous_.box;
+      double best = 0;
+      for (std::size_t k = 0; k < faces.faces.size(); ++k) {
+        const FaceBox& b = *faces.faces[k].box;
+        const double w = std::max(0.0, std::min(b.left + b.width, last.left + last.width) - std::max(b.left, last.left));
+        const double h = std::max(0.0, std::min(b.top + b.height, last.top + last.height) - std::max(b.top, last.top));
+        const double iou = w * h / (b.width * b.height + last.width * last.height - w * h);
+        if (iou > best) {
+          best = iou;
+          pick = k;
+        }
+      }
+    }
+    out.face = std::move(faces.faces[pick]);
+    out.face.source = name;
+    out.status = TrackStatus::kDetected;
+    out.fit = out.face.box->score.value_or(std::nan(""));
+    const auto b = bounds(out.face);
+    const FaceBox& d = *out.face.box;
+    rel_left_ = (d.left - b[0]) / b[2];
+    rel_top_ = (d.top - b[1]) / b[3];
+    rel_width_ = d.width / b[2];
+    rel_height_ = d.height / b[3];
+    previous_ = out.face;
+    tracking_ = true;
+    return out;
+  }
+  ++since_detection_;
+  const auto b = bounds(previous_);
+  const FaceBox box{b[0] + rel_left_ * b[2], b[1] + rel_top_ * b[3], rel_width_ * b[2], rel_height_ * b[3], std::nullopt};
+  LandmarkSet face = landmarker_.FitShape(bgr, box, name);
+  const std::optional<double> score = landmarker_.FaceScore(bgr, box);
+  if (!score || *score < options_.lost_below) {
+    tracking_ = false;  // the next frame detects again
+    out.fit = score.value_or(std::nan(""));
+    return out;
+  }
+  face.box->score = *score;
+  out.status = TrackStatus::kTracked;
+  out.fit = *score;
+  out.face = face;
+  previous_ = std::move(face);
+  return out;
+}
+
 LandmarkSet FaceLandmarker::LargestFace(const std::string& image_path) const {
   ImageFaces faces = Detect(image_path);
   if (faces.faces.empty()) throw InputError(image_path, "no face found in the photograph");

@@ -78,7 +78,7 @@ std::vector<Sequence> ReadSequences(const std::string& path, double fps) {
     std::sort(files.begin(), files.end());
     if (images > 0) {
       throw InputError(path, "the folder holds " + std::to_string(images) +
-                                 " image frames: sequences of photographs are not read yet (a folder of landmark files, one per frame, is)");
+                                 " image frames, which need face detection and tracking; this reads folders of landmark files, one per frame");
     }
     if (files.empty()) throw InputError(path, "the folder holds no landmark files (one per frame, in name order)");
     Sequence s;
