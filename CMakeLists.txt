@@ -32,7 +32,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
 
 add_library(fapbayes_warnings INTERFACE)
@@ -113,6 +113,13 @@ target_include_directories(fapbayes_codecs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS}
 target_link_libraries(fapbayes_codecs PRIVATE fapbayes_warnings opencv_core opencv_imgcodecs)
 target_compile_definitions(fapbayes_codec PRIVATE FAPBAYES_CODECS_MODULE="$<TARGET_FILE:fapbayes_codecs>")
 add_dependencies(fapbayes_codec fapbayes_codecs)
+# Video files and cameras (OpenCV's videoio, which brings FFmpeg and GStreamer): a module of its own, loaded on first use.
+add_library(fapbayes_video MODULE src/codec/module/video_module.cpp)
+target_include_directories(fapbayes_video PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/stage-include/codec)
+target_include_directories(fapbayes_video SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(fapbayes_video PRIVATE fapbayes_warnings opencv_core opencv_videoio)
+target_compile_definitions(fapbayes_codec PRIVATE FAPBAYES_VIDEO_MODULE="$<TARGET_FILE:fapbayes_video>")
+add_dependencies(fapbayes_codec fapbayes_video)
 
 # Every stage but detection, for the fuzz targets, benchmarks and tests that use several.
 add_library(fapbayes_lib INTERFACE)

@@ -1,11 +1,13 @@
 // fapbayes timeline: landmark sequences (OpenFace CSVs, folders of landmark files) -> per-frame emotion timelines.
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
 #include "common.hpp"
 #include "core/output.hpp"
+#include "codec/video.hpp"
 #include "core/parallel.hpp"
 #include "detect/detect.hpp"
 #include "detect/image_io.hpp"
@@ -83,21 +85,41 @@ std::vector<std::string> ImageFrames(const std::string& path) {
   return out;
 }
 
+// One more frame of a tracked sequence.
+void AddTracked(Sequence& s, FaceTracker& tracker, const cv::Mat& bgr, const std::string& name, double time) {
+  const TrackedFace t = tracker.Next(bgr, name);
+  SequenceFrame f;
+  f.frame = static_cast<long>(s.frames.size()) + 1;
+  f.time = time;
+  f.fit = t.fit;
+  f.status = t.status == TrackStatus::kDetected ? FrameStatus::kDetected : t.status == TrackStatus::kTracked ? FrameStatus::kTracked : FrameStatus::kLost;
+  f.landmarks = t.face;
+  s.frames.push_back(std::move(f));
+}
+
 // A folder of image frames as a sequence: the largest face tracked through them (FaceTracker).
 Sequence TrackFrames(const std::string& path, const std::vector<std::string>& images, const FaceLandmarker& landmarker, const TrackOptions& track, double fps) {
   Sequence s;
   s.source = path;
   FaceTracker tracker(landmarker, track);
-  for (std::size_t k = 0; k < images.size(); ++k) {
-    const TrackedFace t = tracker.Next(ReadImage(images[k]), images[k]);
-    SequenceFrame f;
-    f.frame = static_cast<long>(k) + 1;
-    f.time = static_cast<double>(k) / fps;
-    f.fit = t.fit;
-    f.status = t.status == TrackStatus::kDetected ? FrameStatus::kDetected : t.status == TrackStatus::kTracked ? FrameStatus::kTracked : FrameStatus::kLost;
-    f.landmarks = t.face;
-    s.frames.push_back(std::move(f));
+  for (std::size_t k = 0; k < images.size(); ++k) AddTracked(s, tracker, ReadImage(images[k]), images[k], static_cast<double>(k) / fps);
+  return s;
+}
+
+// A video file or a camera, tracked the same way; times from the video (its
+// frame rate, or `fps` when it does not say). A camera stops after `max_frames`.
+Sequence TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& track, double fps, std::size_t max_frames) {
+  Sequence s;
+  s.source = video.name();
+  s.timestamps = true;
+  FaceTracker tracker(landmarker, track);
+  const double rate = video.fps() > 0 ? video.fps() : fps;
+  cv::Mat frame;
+  while (s.frames.size() < max_frames && video.Read(frame)) {
+    const double k = static_cast<double>(s.frames.size());
+    AddTracked(s, tracker, frame, video.name() + " frame " + std::to_string(s.frames.size() + 1), k / rate);
   }
+  if (s.frames.empty()) throw InputError(video.name(), "the video has no frames that could be read");
   return s;
 }
 
@@ -127,7 +149,9 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("mean-model", po::value<std::string>()->default_value(DefaultMeanNeutralModelPath()), "the mean-neutral model (--neutral mean and auto)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "the FAP measurement")
       ("threads", po::value<int>()->default_value(0), "inputs processed at once (0 = every core)")
-      ("redetect", po::value<int>()->default_value(0), "folders of image frames: detect the face again every N frames (0 = only when the track is lost)")
+      ("camera", po::value<int>(), "also a camera (0 = the first), read for --frames frames, filtered with a bounded delay (--lag, 0 by default)")
+      ("frames", po::value<int>()->default_value(250), "--camera: the number of frames to read")
+      ("redetect", po::value<int>()->default_value(0), "videos and folders of image frames: detect the face again every N frames (0 = only when the track is lost)")
       ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "folders of image frames: dlib's 68-point shape predictor")
       ("upsample", po::value<int>()->default_value(1), "folders of image frames: upsample this many times to find small faces")
       ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters");
@@ -145,7 +169,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
                 "Exit status: 0 all good, 1 some inputs failed (each reported on stderr), 2 usage error.")) {
     return 0;
   }
-  if (!vm.count("inputs")) throw UsageError("timeline needs at least one input (an OpenFace CSV or a folder)");
+  if (!vm.count("inputs") && !vm.count("camera")) throw UsageError("timeline needs at least one input (an OpenFace CSV, a video, a folder) or --camera N");
   TimelineOptions o;
   o.neutral = ParseNeutralSpec(vm["neutral"].as<std::string>());
   o.filter.stay = vm["stay"].as<double>();
@@ -158,7 +182,13 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string fmt = vm["format"].as<std::string>();
   if (fmt != "csv" && fmt != "jsonl") throw UsageError("--format must be csv or jsonl, found \"" + fmt + "\"");
   const TimelineFormat format = fmt == "csv" ? TimelineFormat::kCsv : TimelineFormat::kJsonl;
-  std::vector<std::string> inputs = SequenceInputs(vm["inputs"].as<std::vector<std::string>>());
+  std::vector<std::string> inputs = SequenceInputs(vm.count("inputs") ? vm["inputs"].as<std::vector<std::string>>() : std::vector<std::string>{});
+  const int frames_wanted = vm["frames"].as<int>();
+  RequireFlag(frames_wanted >= 1, "--frames", ">= 1");
+  if (vm.count("camera")) {
+    RequireFlag(vm["camera"].as<int>() >= 0, "--camera", "a camera index >= 0");
+    if (vm["lag"].defaulted()) o.lag = 0;  // a stream: forward filtering
+  }
   if (vm.count("shard")) inputs = Shard(inputs, vm["shard"].as<std::string>());
   if (vm.count("plot") && inputs.size() > 16) throw UsageError("--plot draws at most 16 timelines, " + std::to_string(inputs.size()) + " inputs given");
   const bool per_input = vm.count("out-dir") > 0;
@@ -195,10 +225,10 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
 
   // Folders of image frames are tracked with one landmarker, loaded only when there are some.
   std::vector<std::vector<std::string>> image_frames(inputs.size());
-  bool any_images = false;
+  bool any_images = vm.count("camera") > 0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     image_frames[i] = ImageFrames(inputs[i]);
-    any_images = any_images || !image_frames[i].empty();
+    any_images = any_images || !image_frames[i].empty() || IsVideoPath(inputs[i]);
   }
   TrackOptions track;
   track.redetect = vm["redetect"].as<int>();
@@ -207,15 +237,26 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   if (any_images) landmarker = std::make_unique<FaceLandmarker>(DetectOptionsFrom(vm));
 
   const std::vector<int>* faps = vm.count("faps") ? &o.measure.faps : nullptr;
+  if (vm.count("camera")) inputs.push_back("camera " + std::to_string(vm["camera"].as<int>()));
+  image_frames.resize(inputs.size());
   std::vector<Result> results(inputs.size());
   Progress progress(err, "timeline", "input", inputs.size());
   std::mutex mutex;
   std::size_t done = 0;
   ParallelFor(inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) {
     try {
-      const std::vector<Sequence> sequences = image_frames[i].empty()
-                                                  ? ReadSequences(inputs[i], fps)
-                                                  : std::vector<Sequence>{TrackFrames(inputs[i], image_frames[i], *landmarker, track, fps)};
+      std::vector<Sequence> sequences;
+      if (vm.count("camera") && i + 1 == inputs.size()) {
+        const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
+        sequences.push_back(TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted)));
+      } else if (!image_frames[i].empty()) {
+        sequences.push_back(TrackFrames(inputs[i], image_frames[i], *landmarker, track, fps));
+      } else if (IsVideoPath(inputs[i])) {
+        const auto video = VideoReader::OpenFile(inputs[i]);
+        sequences.push_back(TrackVideo(*video, *landmarker, track, fps, std::numeric_limits<std::size_t>::max()));
+      } else {
+        sequences = ReadSequences(inputs[i], fps);
+      }
       for (const Sequence& s : sequences) {
         results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
         results[i].frames += s.frames.size();

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "codec/codec.hpp"
+#include "codec/video.hpp"
 #include "detect/detect.hpp"
 #include "detect/image_io.hpp"
 #include "landmarks/landmark_io.hpp"
@@ -347,6 +348,51 @@ TEST(Track, TheTimelineOfAFolderOfImageFramesReportsTheTrack) {
     if (status.size() == 3) EXPECT_EQ(f[3], "0.2");  // frame 3 at 10 frames per second
   }
   EXPECT_EQ(status, (std::vector<std::string>{"detected", "tracked", "tracked", "lost", "detected", "tracked"}));
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// A video (MJPG AVI, written through the video module) of a photograph
+// moving by known offsets, one frame blanked: the timeline reads it, tracks
+// the face (detected on the first frame only until the loss), and its
+// frame times come from the video's frame rate.
+TEST(Track, TheTimelineOfAVideo) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const cv::Mat photo = ReadImage(shared + "/data/dlib-faces/2008_002506.jpg");
+  TempDir dir;
+  {
+    VideoWriter video(dir / "moving.avi", 20.0, photo.cols, photo.rows);
+    for (int f = 0; f < 8; ++f) {
+      cv::Mat frame;
+      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 2.0 * f, 0, 1, -1.0 * f);
+      cv::warpAffine(photo, frame, shift, photo.size());
+      if (f == 4) frame.setTo(cv::Scalar(128, 128, 128));
+      video.Write(frame);
+    }
+  }
+  const auto r = test::RunCli({"timeline", dir / "moving.avi", "--neutral", "first", "-o", dir / "t.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(test::ReadAll(dir / "t.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> status, time;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 6u);
+    time.push_back(f[3]);
+    status.push_back(f[4]);
+  }
+  EXPECT_EQ(status, (std::vector<std::string>{"detected", "tracked", "tracked", "tracked", "lost", "detected", "tracked", "tracked"}));
+  ASSERT_EQ(time.size(), 8u);
+  EXPECT_EQ(time[2], "0.1");  // 20 frames per second
+  EXPECT_EQ(test::RunCli({"timeline", dir / "missing.avi"}).status, 1);
 }
 
 }  // namespace

@@ -30,15 +30,30 @@ std::string ExecutableDirectory() {
 }
 
 Codecs Load() {
+#ifdef FAPBAYES_CODECS_MODULE
+  const char* compiled = FAPBAYES_CODECS_MODULE;
+#else
+  const char* compiled = nullptr;
+#endif
+  Codecs c;
+  c.handle = OpenModule(kModuleName, "FAPBAYES_CODECS", compiled, "fapbayes_codecs_abi", FAPBAYES_CODECS_ABI, {"fapbayes_codecs_encode_png", "fapbayes_codecs_decode_colour"},
+                        "the image codecs module");
+  c.encode_png = reinterpret_cast<decltype(c.encode_png)>(::dlsym(c.handle, "fapbayes_codecs_encode_png"));
+  c.decode_colour = reinterpret_cast<decltype(c.decode_colour)>(::dlsym(c.handle, "fapbayes_codecs_decode_colour"));
+  return c;
+}
+
+}  // namespace
+
+void* OpenModule(const std::string& file_name, const char* env, const char* compiled, const char* abi_symbol, int abi_version,
+                 const std::vector<std::string>& symbols, const std::string& what) {
   std::vector<std::string> candidates;
-  if (const char* given = std::getenv("FAPBAYES_CODECS"); given && *given) {
+  if (const char* given = std::getenv(env); given && *given) {
     candidates.push_back(given);  // only that one
   } else {
     const std::string exe_dir = ExecutableDirectory();
-    if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + kModuleName);
-#ifdef FAPBAYES_CODECS_MODULE
-    if (candidates.empty() || candidates.front() != FAPBAYES_CODECS_MODULE) candidates.push_back(FAPBAYES_CODECS_MODULE);
-#endif
+    if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + file_name);
+    if (compiled && (candidates.empty() || candidates.front() != compiled)) candidates.push_back(compiled);
   }
   std::string tried;
   const auto failed = [&tried](const std::string& path, const std::string& why) { tried += (tried.empty() ? "" : ", ") + path + " (" + why + ")"; };
@@ -53,21 +68,20 @@ Codecs Load() {
       failed(path, why ? why : "dlopen failed");
       continue;
     }
-    const auto abi = reinterpret_cast<decltype(&fapbayes_codecs_abi)>(::dlsym(handle, "fapbayes_codecs_abi"));
-    Codecs c;
-    c.handle = handle;
-    c.encode_png = reinterpret_cast<decltype(c.encode_png)>(::dlsym(handle, "fapbayes_codecs_encode_png"));
-    c.decode_colour = reinterpret_cast<decltype(c.decode_colour)>(::dlsym(handle, "fapbayes_codecs_decode_colour"));
-    if (!abi || abi() != FAPBAYES_CODECS_ABI || !c.encode_png || !c.decode_colour) {
+    const auto abi = reinterpret_cast<int (*)()>(::dlsym(handle, abi_symbol));
+    bool complete = abi && abi() == abi_version;
+    for (const std::string& s : symbols) complete = complete && ::dlsym(handle, s.c_str()) != nullptr;
+    if (!complete) {
       failed(path, "from another version of fapbayes");
       ::dlclose(handle);
       continue;
     }
-    return c;
+    return handle;
   }
-  throw std::runtime_error(std::string("cannot load the image codecs module ") + kModuleName + ": tried " + tried);
+  throw std::runtime_error("cannot load " + what + " " + file_name + ": tried " + tried);
 }
 
+namespace {
 // A mutex rather than std::call_once: a failed load throws, and libstdc++'s
 // call_once with a throwing callable is unreliable on some targets (GCC bug
 // 66146: the flag stays locked and the next caller hangs; not seen on x86-64

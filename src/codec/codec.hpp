@@ -34,4 +34,13 @@ std::vector<unsigned char> EncodePng(const cv::Mat& image, const std::string& wh
 // `where` with `format` ("JPEG", ...) in the message.
 cv::Mat DecodeColourImage(const std::vector<unsigned char>& bytes, const std::string& format, const std::string& where);
 
+// The loader of the modules (this one and the video module, codec/video.hpp):
+// the path in the environment variable `env` if set (only that), else
+// `file_name` next to the executable, then `compiled` (where the build put
+// it). The module must export `abi_symbol` returning `abi_version` and every
+// name in `symbols`. Returns the dlopen handle (never closed); throws
+// std::runtime_error naming `what` and every place tried.
+void* OpenModule(const std::string& file_name, const char* env, const char* compiled, const char* abi_symbol, int abi_version,
+                 const std::vector<std::string>& symbols, const std::string& what);
+
 }  // namespace fapbayes

@@ -1,0 +1,63 @@
+// libfapbayes_video.so: OpenCV's videoio behind C entry points (video_module.hpp).
+#include "codec/module/video_module.hpp"
+
+#include <opencv2/videoio.hpp>
+
+extern "C" {
+
+int fapbayes_video_abi() { return FAPBAYES_VIDEO_ABI; }
+
+void* fapbayes_video_open(const char* path, int camera, std::string* error) {
+  try {
+    auto* v = new cv::VideoCapture();
+    const bool ok = camera >= 0 ? v->open(camera) : v->open(path);
+    if (ok && v->isOpened()) return v;
+    delete v;
+    *error = camera >= 0 ? "no such camera, or it cannot be opened" : "OpenCV cannot open it as a video (missing, unreadable or in a format it does not decode)";
+  } catch (const cv::Exception& e) {
+    *error = e.msg;
+  }
+  return nullptr;
+}
+
+bool fapbayes_video_read(void* video, cv::Mat* frame) {
+  try {
+    return static_cast<cv::VideoCapture*>(video)->read(*frame) && !frame->empty();
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+double fapbayes_video_fps(void* video) { return static_cast<cv::VideoCapture*>(video)->get(cv::CAP_PROP_FPS); }
+
+double fapbayes_video_position(void* video) {
+  const double ms = static_cast<cv::VideoCapture*>(video)->get(cv::CAP_PROP_POS_MSEC);
+  return ms >= 0 ? ms / 1000.0 : -1.0;
+}
+
+void fapbayes_video_close(void* video) { delete static_cast<cv::VideoCapture*>(video); }
+
+void* fapbayes_video_writer_open(const char* path, double fps, int width, int height, std::string* error) {
+  try {
+    auto* w = new cv::VideoWriter(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height), true);
+    if (w->isOpened()) return w;
+    delete w;
+    *error = "OpenCV cannot write an MJPG AVI there";
+  } catch (const cv::Exception& e) {
+    *error = e.msg;
+  }
+  return nullptr;
+}
+
+bool fapbayes_video_write(void* writer, const cv::Mat* frame) {
+  try {
+    static_cast<cv::VideoWriter*>(writer)->write(*frame);
+    return true;
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+void fapbayes_video_writer_close(void* writer) { delete static_cast<cv::VideoWriter*>(writer); }
+
+}  // extern "C"
