@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 
@@ -55,6 +56,8 @@ const Video& Get() {
 }  // namespace
 
 std::unique_ptr<VideoReader> VideoReader::OpenFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "no such video file");
   std::string error;
   void* h = Get().open(path.c_str(), -1, &error);
   if (!h) throw InputError(path, "cannot read the video: " + error);

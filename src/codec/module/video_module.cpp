@@ -9,8 +9,12 @@ int fapbayes_video_abi() { return FAPBAYES_VIDEO_ABI; }
 
 void* fapbayes_video_open(const char* path, int camera, std::string* error) {
   try {
+    // Files through FFmpeg (then OpenCV's own MJPEG reader), cameras through
+    // V4L2: never GStreamer, whose plugin registry leaks at exit (libusb) and
+    // makes every video read slow to start.
     auto* v = new cv::VideoCapture();
-    const bool ok = camera >= 0 ? v->open(camera) : v->open(path);
+    bool ok = camera >= 0 ? v->open(camera, cv::CAP_V4L2) : v->open(path, cv::CAP_FFMPEG);
+    if (!ok && camera < 0) ok = v->open(path, cv::CAP_OPENCV_MJPEG);
     if (ok && v->isOpened()) return v;
     delete v;
     *error = camera >= 0 ? "no such camera, or it cannot be opened" : "OpenCV cannot open it as a video (missing, unreadable or in a format it does not decode)";
@@ -39,7 +43,7 @@ void fapbayes_video_close(void* video) { delete static_cast<cv::VideoCapture*>(v
 
 void* fapbayes_video_writer_open(const char* path, double fps, int width, int height, std::string* error) {
   try {
-    auto* w = new cv::VideoWriter(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height), true);
+    auto* w = new cv::VideoWriter(path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps, cv::Size(width, height), true);
     if (w->isOpened()) return w;
     delete w;
     *error = "OpenCV cannot write an MJPG AVI there";
