@@ -240,31 +240,35 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     if (meta_cols[m] >= 0) role[static_cast<std::size_t>(meta_cols[m])] = kMeta + m;
   }
   double values[kMeta + 5];
+  // One data row from `values` (see role): its OpenFaceRow, and its landmarks when it has a face.
+  const auto add_row = [&](std::size_t r) {
+    OpenFaceRow info;
+    const auto meta = [&](int m) { return meta_cols[m] >= 0 ? values[kMeta + m] : std::nan(""); };
+    info.frame = meta(0);
+    info.face_id = meta(1);
+    info.timestamp = meta(2);
+    info.confidence = meta(3);
+    info.success = !(success_col >= 0 && values[kMeta + 4] == 0.0);
+    if (!info.success) {
+      ++file.skipped;
+      file.rows.push_back(info);
+      return;
+    }
+    info.set = static_cast<int>(file.sets.size());
+    file.rows.push_back(info);
+    LandmarkSet set;
+    set.source = where + ":" + std::to_string(r + 1);
+    set.points.resize(2, kNumIbugPoints);
+    for (int k = 0; k < kNumIbugPoints; ++k) {
+      set.points(0, k) = values[k];
+      set.points(1, k) = values[kNumIbugPoints + k];
+    }
+    file.sets.push_back(std::move(set));
+  };
   for (std::size_t r = h + 1; r < lines.size(); ++r) {
     if (Trim(lines[r]).empty()) continue;
     if (FastOpenFaceRow(lines[r], role, values)) {
-      OpenFaceRow info;
-      const auto meta = [&](int m) { return meta_cols[m] >= 0 ? values[kMeta + m] : std::nan(""); };
-      info.frame = meta(0);
-      info.face_id = meta(1);
-      info.timestamp = meta(2);
-      info.confidence = meta(3);
-      info.success = !(success_col >= 0 && values[kMeta + 4] == 0.0);
-      if (!info.success) {
-        ++file.skipped;
-        file.rows.push_back(info);
-        continue;
-      }
-      info.set = static_cast<int>(file.sets.size());
-      file.rows.push_back(info);
-      LandmarkSet set;
-      set.source = where + ":" + std::to_string(r + 1);
-      set.points.resize(2, kNumIbugPoints);
-      for (int k = 0; k < kNumIbugPoints; ++k) {
-        set.points(0, k) = values[k];
-        set.points(1, k) = values[kNumIbugPoints + k];
-      }
-      file.sets.push_back(std::move(set));
+      add_row(r);
       continue;
     }
     const Location at{where, r + 1};
@@ -285,32 +289,24 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     if (fields.size() != header.size()) {
       Fail(at, "expected " + std::to_string(header.size()) + " fields as in the header, found " + std::to_string(fields.size()));
     }
-    OpenFaceRow info;
+    // The same values the one-pass parse gives (coordinates only for a row with a face), or the error naming the field.
     const auto optional = [&](int col, const char* what) {
       if (col < 0) return std::nan("");
       const std::string_view f = fields[static_cast<std::size_t>(col)];
       return f.empty() ? std::nan("") : ParseDouble(f, at, what);
     };
-    info.frame = optional(frame_col, "a frame number");
-    info.face_id = optional(face_col, "a face id");
-    info.timestamp = optional(time_col, "a timestamp (seconds)");
-    info.confidence = optional(confidence_col, "a confidence");
-    info.success = !(success_col >= 0 && ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)") == 0.0);
-    if (!info.success) {
-      ++file.skipped;
-      file.rows.push_back(info);
-      continue;
+    values[kMeta + 0] = optional(frame_col, "a frame number");
+    values[kMeta + 1] = optional(face_col, "a face id");
+    values[kMeta + 2] = optional(time_col, "a timestamp (seconds)");
+    values[kMeta + 3] = optional(confidence_col, "a confidence");
+    if (success_col >= 0) values[kMeta + 4] = ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)");
+    if (!(success_col >= 0 && values[kMeta + 4] == 0.0)) {
+      for (int k = 0; k < kNumIbugPoints; ++k) {
+        values[k] = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, names[static_cast<std::size_t>(k)]);
+        values[kNumIbugPoints + k] = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, names[static_cast<std::size_t>(kNumIbugPoints + k)]);
+      }
     }
-    info.set = static_cast<int>(file.sets.size());
-    file.rows.push_back(info);
-    LandmarkSet set;
-    set.source = where + ":" + std::to_string(r + 1);
-    set.points.resize(2, kNumIbugPoints);
-    for (int k = 0; k < kNumIbugPoints; ++k) {
-      set.points(0, k) = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, names[static_cast<std::size_t>(k)]);
-      set.points(1, k) = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, names[static_cast<std::size_t>(kNumIbugPoints + k)]);
-    }
-    file.sets.push_back(std::move(set));
+    add_row(r);
   }
   return file;
 }
