@@ -320,10 +320,13 @@ TEST(SharedCovariance, ReachesTheBayesRateOnCorrelatedDataWhereNaiveBayesFallsSh
   EXPECT_EQ(MakeClassifier(m, diag)->covariance(), Covariance::kDiagonal);
 }
 
-TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
+// Six classes and seven (neutral too): the row-major kernel has a variant for each.
+class SharedBatches : public ::testing::TestWithParam<int> {};
+
+TEST_P(SharedBatches, EqualOneByOneWithTailsNanRowsGendersAndMixtures) {
   const int F = 33;
   Trainer t(Table1Faps());
-  const Eigen::MatrixXd means = RandomMeans(6, F, 2.0, 11);
+  const Eigen::MatrixXd means = RandomMeans(GetParam(), F, 2.0, 11);
   const Drawn d = Draw(means, PairMix(F, 0.6), 60, 12);
   for (std::size_t s = 0; s < d.x.size(); ++s) {
     const bool female = (s / 6) % 2 == 1;  // every class has both genders
@@ -333,6 +336,7 @@ TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
   const Model m = t.Finish({});
   ASSERT_TRUE(m.has_scatter());
   const SharedCovarianceBayes nb(m, {});
+  ASSERT_EQ(nb.classes().size(), static_cast<std::size_t>(GetParam()));
   Eigen::MatrixXd X(2 * 16384 + 37, F);  // two whole blocks of the threaded kernel and a tail
   for (Eigen::Index r = 0; r < X.rows(); ++r) X.row(r) = d.x[static_cast<std::size_t>(r) % d.x.size()].transpose();
   X(0, 4) = NAN;
@@ -375,7 +379,7 @@ TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
   // Gender cells are used: male and female means differ by 6 on every FAP.
   const Eigen::MatrixXd gap = nb.ClassMeans(Gender::kFemale, Intensity::kStrong) - nb.ClassMeans(Gender::kMale, Intensity::kStrong);
   EXPECT_NEAR(gap.mean(), 6.0, 1.0);
-  for (std::size_t c = 0; c < 6; ++c) {
+  for (std::size_t c = 0; c < 6; ++c) {  // the emotions (neutral has no strong cell)
     const auto& female = *m.FindCell({static_cast<Emotion>(c), CellGender::kFemale, Intensity::kStrong});
     const auto& mixt = *m.FindCell({static_cast<Emotion>(c), CellGender::kMixt, Intensity::kStrong});
     for (int f = 0; f < F; ++f) {
@@ -384,6 +388,8 @@ TEST(SharedCovariance, BatchesEqualOneByOneWithTailsNanRowsGendersAndMixtures) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Classes, SharedBatches, ::testing::Values(6, 7));
 
 TEST(SharedCovariance, ModelsWithoutScatterAreDiagonalOnly) {
   const Model paper = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/paper-table2.json");

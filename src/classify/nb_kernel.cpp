@@ -114,24 +114,29 @@ void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::I
 #endif
 }
 
-void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
-                     double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
-  static_assert(kRowSlots == 8 && kMaxClasses <= kRowSlots, "one row's classes in two registers");
-  Eigen::Index n = 0;
 #if defined(__AVX2__) && defined(__FMA__)
-  // Four rows at a time, four FAPs at a time: the 4 x 4 block of values
-  // transposed in registers (a FAP of 4 rows per register), then one
-  // accumulator per class slot for the 4 rows, weights broadcast: the
-  // column kernel's shape without copying the rows anywhere.
+namespace {
+// Four rows at a time, four FAPs at a time: the 4 x 4 block of values
+// transposed in registers (a FAP of 4 rows per register), then one
+// accumulator per class slot (NC of them) for the 4 rows, weights
+// broadcast: the column kernel's shape without copying the rows anywhere.
+// Returns the rows done (a multiple of 4).
+template <int NC>
+Eigen::Index LinearRowBlocks(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, const double* w8, double (&acc)[kMaxClasses][kLanes]) {
+  static_assert(NC <= kMaxClasses && NC <= kRowSlots, "a register per class slot");
   const Eigen::Index F4 = F / 4 * 4;
+  Eigen::Index n = 0;
   for (; n + 4 <= rows; n += 4) {
-    __m256d a[kMaxClasses];
-    for (Eigen::Index c = 0; c < kMaxClasses; ++c) a[c] = _mm256_setr_pd(acc[c][n], acc[c][n + 1], acc[c][n + 2], acc[c][n + 3]);
+    __m256d a[NC];
+    for (int c = 0; c < NC; ++c) a[c] = _mm256_loadu_pd(acc[c] + n);
     const double* r0 = x + n * row_step;
     const double* r1 = r0 + row_step;
     const double* r2 = r1 + row_step;
     const double* r3 = r2 + row_step;
+    const char* ahead = reinterpret_cast<const char*>(x + (n + 16) * row_step);  // 16 rows on: the stream ran 1.2x faster prefetched
     for (Eigen::Index f = 0; f < F4; f += 4) {
+      __builtin_prefetch(ahead + 32 * f);  // the 4 rows' 33 x 8 bytes: two cache lines per step of 4 FAPs
+      __builtin_prefetch(ahead + 32 * f + 64);
       const __m256d v0 = _mm256_loadu_pd(r0 + f), v1 = _mm256_loadu_pd(r1 + f), v2 = _mm256_loadu_pd(r2 + f), v3 = _mm256_loadu_pd(r3 + f);
       const __m256d lo01 = _mm256_unpacklo_pd(v0, v1), hi01 = _mm256_unpackhi_pd(v0, v1);
       const __m256d lo23 = _mm256_unpacklo_pd(v2, v3), hi23 = _mm256_unpackhi_pd(v2, v3);
@@ -139,33 +144,69 @@ void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eig
                             _mm256_permute2f128_pd(lo01, lo23, 0x31), _mm256_permute2f128_pd(hi01, hi23, 0x31)};
       for (int j = 0; j < 4; ++j) {
         const double* w = w8 + (f + j) * kRowSlots;
-        for (Eigen::Index c = 0; c < kMaxClasses; ++c) a[c] = _mm256_fmadd_pd(t[j], _mm256_broadcast_sd(w + c), a[c]);
+        for (int c = 0; c < NC; ++c) a[c] = _mm256_fmadd_pd(t[j], _mm256_broadcast_sd(w + c), a[c]);
       }
     }
-    for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
-      double out[4];
-      _mm256_storeu_pd(out, a[c]);
-      for (int r = 0; r < 4; ++r) acc[c][n + r] = out[r];
+    for (Eigen::Index f = F4; f < F; ++f) {  // the last FAPs: one FAP of the 4 rows per register
+      const __m256d v = _mm256_setr_pd(r0[f], r1[f], r2[f], r3[f]);
+      const double* w = w8 + f * kRowSlots;
+      for (int c = 0; c < NC; ++c) a[c] = _mm256_fmadd_pd(v, _mm256_broadcast_sd(w + c), a[c]);
     }
-    for (Eigen::Index f = F4; f < F; ++f) {  // the last FAPs, row by row
-      for (int r = 0; r < 4; ++r) {
-        const double v = x[(n + r) * row_step + f];
-        for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n + r] = MulAdd(v, w8[f * kRowSlots + c], acc[c][n + r]);
-      }
-    }
+    for (int c = 0; c < NC; ++c) _mm256_storeu_pd(acc[c] + n, a[c]);
   }
+  return n;
+}
+}  // namespace
+#endif
+
+void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
+                     double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]) {
+  static_assert(kRowSlots == 8 && kMaxClasses <= kRowSlots, "one row's classes in two registers");
+  classes = std::min(classes, kMaxClasses);
+  Eigen::Index n = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  static_assert(kMaxClasses == 7, "six classes (no neutral) or seven");
+  n = classes <= 6 ? LinearRowBlocks<6>(x, row_step, F, rows, w8, acc) : LinearRowBlocks<7>(x, row_step, F, rows, w8, acc);
 #endif
   for (; n < rows; ++n) {
     const double* xr = x + n * row_step;
     for (Eigen::Index f = 0; f < F; ++f) {
-      for (Eigen::Index c = 0; c < kMaxClasses; ++c) acc[c][n] = MulAdd(xr[f], w8[f * kRowSlots + c], acc[c][n]);
+      for (Eigen::Index c = 0; c < classes; ++c) acc[c][n] = MulAdd(xr[f], w8[f * kRowSlots + c], acc[c][n]);
     }
   }
   for (n = 0; n < rows; ++n) {
-    for (Eigen::Index c = 0; c < std::min(classes, kMaxClasses); ++c) {
+    for (Eigen::Index c = 0; c < classes; ++c) {
       if (!std::isfinite(acc[c][n])) bad[n] = std::nan("");
     }
   }
+}
+
+void BestLanes(const double (&acc)[kMaxClasses][kLanes], Eigen::Index classes, int (&best)[kLanes], double (&top)[kLanes]) {
+  classes = std::clamp<Eigen::Index>(classes, 1, kMaxClasses);
+#if defined(__AVX2__) && defined(__FMA__)
+  static_assert(kLanes == 8, "two registers of 4 rows");
+  for (int h = 0; h < 2; ++h) {
+    __m256d t = _mm256_loadu_pd(acc[0] + 4 * h), b = _mm256_setzero_pd();
+    for (Eigen::Index c = 1; c < classes; ++c) {
+      const __m256d v = _mm256_loadu_pd(acc[c] + 4 * h);
+      const __m256d gt = _mm256_cmp_pd(v, t, _CMP_GT_OQ);  // false for NaN: the first of equal scores stays
+      t = _mm256_blendv_pd(t, v, gt);
+      b = _mm256_blendv_pd(b, _mm256_set1_pd(static_cast<double>(c)), gt);
+    }
+    double bd[4];
+    _mm256_storeu_pd(top + 4 * h, t);
+    _mm256_storeu_pd(bd, b);
+    for (int n = 0; n < 4; ++n) best[4 * h + n] = static_cast<int>(bd[n]);
+  }
+#else
+  for (Eigen::Index n = 0; n < kLanes; ++n) {
+    best[n] = 0;
+    top[n] = acc[0][n];
+    for (Eigen::Index c = 1; c < classes; ++c) {
+      if (acc[c][n] > top[n]) top[n] = acc[c][n], best[n] = static_cast<int>(c);
+    }
+  }
+#endif
 }
 
 }  // namespace fapbayes::nb_kernel

@@ -41,12 +41,18 @@ void ScoreLinearLanes(const double* x, Eigen::Index ld, Eigen::Index F, Eigen::I
 
 // The same scores straight from row-major samples (a C-order numpy array):
 // `rows` (at most kLanes) rows from x, row r at x + r * row_step, FAPs
-// contiguous; w8[f * kRowSlots + c] = w_fc with slot 7 zero. No NaN
-// detector: acc must start finite (zeros; add the biases after), and
-// bad[n] turns NaN when a score of row n ends non-finite (a NaN or an
-// infinite value makes it so; the caller then scores the row exactly).
+// contiguous; w8[f * kRowSlots + c] = w_fc with slot 7 zero;
+// acc[c][n] += the score for the first `classes` slots (slots past them
+// may be left as they were). No NaN detector: bad[n] turns NaN when a
+// score of row n ends non-finite (a NaN or an infinite value, or a
+// non-finite start, makes it so; the caller then scores the row exactly).
 inline constexpr Eigen::Index kRowSlots = 8;
 void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
                      double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
+
+// The best of the first `classes` slots of each of the kLanes rows, without
+// branches: best[n] = the first c with the largest acc[c][n], top[n] that
+// score (NaN scores never win; a row of NaN keeps slot 0 and its NaN).
+void BestLanes(const double (&acc)[kMaxClasses][kLanes], Eigen::Index classes, int (&best)[kLanes], double (&top)[kLanes]);
 
 }  // namespace fapbayes::nb_kernel

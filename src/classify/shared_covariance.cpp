@@ -16,6 +16,9 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 const double kLog2Pi = std::log(2.0 * M_PI);
 constexpr Eigen::Index kBlockRows = 1024;
 std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
+// What LinearScores hands its emit: the class scores of a group of rows and their NaN flags.
+using Scores = double[nb_kernel::kMaxClasses][nb_kernel::kLanes];
+using Flags = double[nb_kernel::kLanes];
 }  // namespace
 
 SharedCovarianceBayes::SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where)
@@ -149,19 +152,15 @@ void SharedCovarianceBayes::LinearScores(const SampleMatrix& X, const Table& t, 
     for (Eigen::Index n0 = r0; n0 < r1; n0 += kLanes) {
       const Eigen::Index lanes = std::min(kLanes, r1 - n0);
       double acc[kMaxClasses][kLanes], bad[kLanes] = {};
+      for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
       if (row_major) {  // rows contiguous: read in place, no tile gathered
-        for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, 0.0);
         nb_kernel::ScoreLinearRows(X.data() + n0 * X.innerStride(), X.innerStride(), F, lanes, C, t.w_rows.data(), acc, bad);
-        for (Eigen::Index c = 0; c < kMaxClasses; ++c) {
-          for (Eigen::Index n = 0; n < kLanes; ++n) acc[c][n] += bias[static_cast<std::size_t>(c)];
-        }
       } else {
         Eigen::Index ld = 0;
         const double* x = nb_kernel::Lanes(X, n0, lanes, pad, ld);
-        for (Eigen::Index c = 0; c < kMaxClasses; ++c) std::fill(acc[c], acc[c] + kLanes, bias[static_cast<std::size_t>(c)]);
         nb_kernel::ScoreLinearLanes(x, ld, F, C, t.w_slots.data(), acc, bad);
       }
-      for (Eigen::Index n = 0; n < lanes; ++n) emit(n0 + n, &acc[0][n], !std::isnan(bad[n]));
+      emit(n0, lanes, acc, bad);
     }
   });
 }
@@ -177,15 +176,17 @@ void SharedCovarianceBayes::ClassifyBatch(const SampleMatrix& X, Gender gender, 
     // the classes and cancels in the posteriors, which need only the linear
     // discriminants w_c x + b_c.
     IntensitiesFor(intensity);  // throws when the model lacks it
-    LinearScores(X, TableFor(g, intensity), [&](Eigen::Index row, const double* scores, bool finite) {
-      Prediction& p = out[static_cast<std::size_t>(row)];
-      double top = scores[0];
-      for (Eigen::Index c = 1; c < C; ++c) top = std::max(top, scores[c * nb_kernel::kLanes]);
-      if (!finite || !std::isfinite(top)) {  // unavailable values: the exact marginal
-        p = Classify(X.row(row).transpose(), gender, intensity);
-        return;
+    LinearScores(X, TableFor(g, intensity), [&](Eigen::Index n0, Eigen::Index lanes, const Scores& acc, const Flags& bad) {
+      for (Eigen::Index n = 0; n < lanes; ++n) {
+        Prediction& p = out[static_cast<std::size_t>(n0 + n)];
+        double top = acc[0][n];
+        for (Eigen::Index c = 1; c < C; ++c) top = std::max(top, acc[c][n]);
+        if (std::isnan(bad[n]) || !std::isfinite(top)) {  // unavailable values: the exact marginal
+          p = Classify(X.row(n0 + n).transpose(), gender, intensity);
+          continue;
+        }
+        p.intensity = PredictedIntensity(Normalise(&acc[0][n], nb_kernel::kLanes, p), intensity, 0, 0);
       }
-      p.intensity = PredictedIntensity(Normalise(scores, nb_kernel::kLanes, p), intensity, 0, 0);
     });
     return;
   }
@@ -226,12 +227,15 @@ std::vector<Emotion> SharedCovarianceBayes::PredictBatch(const SampleMatrix& X, 
     return out;
   }
   IntensitiesFor(intensity);  // throws when the model lacks it
-  LinearScores(X, TableFor(ToCellGender(gender), intensity), [&](Eigen::Index row, const double* scores, bool finite) {
-    std::size_t best = 0;
-    for (std::size_t c = 1; c < classes().size(); ++c) {
-      if (scores[c * nb_kernel::kLanes] > scores[best * nb_kernel::kLanes]) best = c;
+  const auto C = static_cast<Eigen::Index>(classes().size());
+  LinearScores(X, TableFor(ToCellGender(gender), intensity), [&](Eigen::Index n0, Eigen::Index lanes, const Scores& acc, const Flags& bad) {
+    int best[nb_kernel::kLanes];
+    double top[nb_kernel::kLanes];
+    nb_kernel::BestLanes(acc, C, best, top);
+    for (Eigen::Index n = 0; n < lanes; ++n) {
+      const auto row = static_cast<std::size_t>(n0 + n);
+      out[row] = std::isfinite(bad[n] + top[n]) ? classes()[static_cast<std::size_t>(best[n])] : Classify(X.row(n0 + n).transpose(), gender, intensity).emotion;
     }
-    out[static_cast<std::size_t>(row)] = finite && std::isfinite(scores[best * nb_kernel::kLanes]) ? classes()[best] : Classify(X.row(row).transpose(), gender, intensity).emotion;
   });
   return out;
 }

@@ -86,8 +86,9 @@ class SharedCovarianceBayes : public Classifier {
                   std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const;
 
   // Linear discriminants (with the priors) of every row of X, 8 rows at a
-  // time on every core: emit(row, scores, finite) with scores[c * 8] for
-  // class c; finite is false for rows with a NaN or infinite value.
+  // time on every core: emit(n0, lanes, acc, bad) for rows n0 .. n0 + lanes
+  // with acc[c][n] the score of class c for row n0 + n; bad[n] is NaN for
+  // rows with a NaN or infinite value.
   // (A template defined in the .cpp, its only user: emit is inlined in the row loop.)
   template <typename Emit>
   void LinearScores(const SampleMatrix& X, const Table& t, Emit&& emit) const;

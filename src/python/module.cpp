@@ -14,7 +14,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -346,6 +348,36 @@ py::dict ClassifyUniform(const Classifier& c, const Samples& X, Gender gender, I
   out["log_posterior"] = log_posterior;
   out["columns"] = Names(columns);
   out["errors"] = py::list();
+  return out;
+}
+
+// labels[codes] for a 1-D array `labels` indexed by emotion code (any
+// dtype), as numpy's take without its per-element dispatch and reference
+// counting: the labels of a batch of predictions.
+py::array LabelsOfCodes(const py::array_t<std::int8_t>& codes, py::handle labels_obj) {
+  const py::array labels = py::array::ensure(labels_obj);
+  if (!labels || labels.ndim() != 1 || labels.shape(0) < kNumEmotions) throw py::value_error("labels: a 1-D array of at least one label per emotion code");
+  const py::ssize_t n = codes.shape(0), size = labels.itemsize(), step = labels.strides(0);
+  const std::int8_t* c = codes.data();
+  std::array<py::ssize_t, kNumEmotions> uses{};
+  for (py::ssize_t k = 0; k < n; ++k) {
+    if (c[k] < 0 || c[k] >= kNumEmotions) throw py::value_error("labels: no label for emotion code " + std::to_string(c[k]));
+    ++uses[static_cast<std::size_t>(c[k])];
+  }
+  py::array out(labels.dtype(), std::vector<py::ssize_t>{n});  // object arrays come zeroed (NULL), nothing to release
+  const auto* from = static_cast<const char*>(labels.data());
+  auto* to = static_cast<char*>(out.mutable_data());
+  if (labels.dtype().kind() == 'O') {  // references: each label's count raised once by its number of uses
+    PyObject* label[kNumEmotions] = {};
+    for (py::ssize_t l = 0; l < kNumEmotions; ++l) {
+      label[l] = *reinterpret_cast<PyObject* const*>(from + l * step);
+      Py_SET_REFCNT(label[l], Py_REFCNT(label[l]) + uses[static_cast<std::size_t>(l)]);
+    }
+    auto** dst = reinterpret_cast<PyObject**>(to);
+    for (py::ssize_t k = 0; k < n; ++k) dst[k] = label[c[k]];
+  } else {
+    for (py::ssize_t k = 0; k < n; ++k) std::memcpy(to + k * size, from + c[k] * step, static_cast<std::size_t>(size));
+  }
   return out;
 }
 
@@ -716,34 +748,35 @@ PYBIND11_MODULE(_fapbayes, m) {
           py::arg("X"), py::arg("gender") = py::none(), py::arg("intensity") = py::none(), py::arg("columns") = py::none())
       .def(
           "predict",
-          [](const PyClassifier& c, py::handle X, py::handle gender, py::handle intensity) {
+          [](const PyClassifier& c, py::handle X, py::handle gender, py::handle intensity, py::handle labels) {
             const Samples s = AsSamples(X, "X", c.classifier->model().num_faps());
-            const bool uniform = UniformLabels(gender, intensity);
-            py::array_t<std::int8_t> out(static_cast<py::ssize_t>(s.rows));
-            std::int8_t* d = out.mutable_data();
-            if (!uniform) {
+            py::array_t<std::int8_t> codes(static_cast<py::ssize_t>(s.rows));
+            std::int8_t* d = codes.mutable_data();
+            if (!UniformLabels(gender, intensity)) {
               const RowPredictions p = ClassifyArray(*c.classifier, s, gender, intensity);
               for (std::size_t k = 0; k < p.size(); ++k) {
                 if (!p.ok(k)) throw InputError("sample " + std::to_string(k), p.error(k));
                 d[k] = static_cast<std::int8_t>(p.prediction(k).emotion);
               }
-              return out;
+            } else {
+              const Gender g = OneGender(gender);
+              const Intensity i = OneIntensity(intensity);
+              py::gil_scoped_release release;
+              // Chunks of rows on every core, as ClassifyUniform.
+              constexpr Eigen::Index kChunk = 8192;
+              const ConstMap m = s.Map();
+              const auto chunks = static_cast<std::size_t>((s.rows + kChunk - 1) / kChunk);
+              ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
+                const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, s.rows - r0);
+                const std::vector<Emotion> e = c.classifier->PredictBatch(m.middleRows(r0, rows), g, i);
+                std::int8_t* to = d + r0;  // a local pointer: stores through int8 could alias a captured one, which then reloads per row
+                const Emotion* from = e.data();
+                for (Eigen::Index r = 0; r < rows; ++r) to[r] = static_cast<std::int8_t>(from[r]);
+              });
             }
-            const Gender g = OneGender(gender);
-            const Intensity i = OneIntensity(intensity);
-            py::gil_scoped_release release;
-            // Chunks of rows on every core, as ClassifyUniform.
-            constexpr Eigen::Index kChunk = 8192;
-            const ConstMap m = s.Map();
-            const auto chunks = static_cast<std::size_t>((s.rows + kChunk - 1) / kChunk);
-            ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
-              const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, s.rows - r0);
-              const std::vector<Emotion> labels = c.classifier->PredictBatch(m.middleRows(r0, rows), g, i);
-              for (Eigen::Index r = 0; r < rows; ++r) d[r0 + r] = static_cast<std::int8_t>(labels[static_cast<std::size_t>(r)]);
-            });
-            return out;
+            return labels.is_none() ? py::array(codes) : LabelsOfCodes(codes, labels);
           },
-          py::arg("X"), py::arg("gender") = py::none(), py::arg("intensity") = py::none())
+          py::arg("X"), py::arg("gender") = py::none(), py::arg("intensity") = py::none(), py::arg("labels") = py::none())
       .def(
           "classify_faces",
           [](const PyClassifier& c, py::handle faces, const std::string& measurement, const std::string& mean_face, const std::string& where) {

@@ -10,7 +10,8 @@ GaussianNB), best of 5 each:
 - C++ in process: tests/bench/fapcsv_bench on the same table;
 - Python: fapbayes.Classifier.predict / .classify and the estimator's
   predict / predict_proba on the numpy array (C order, read in place);
-- scikit-learn: GaussianNB.predict and LinearDiscriminantAnalysis.predict.
+- scikit-learn: GaussianNB.predict (and predict_proba, for the posteriors)
+  and LinearDiscriminantAnalysis.predict.
 Targets (issue 15): Python within 1.5x of C++, at least 10x GaussianNB.predict.
 """
 import json
@@ -64,6 +65,7 @@ def main():
         ("FapBayesClassifier.predict_proba (shared)", best(5, lambda: est.predict_proba(X)), cpp["shared_classify_s"]),
     ]
     gnb_s = best(5, lambda: gnb.predict(X))
+    gnb_proba_s = best(5, lambda: gnb.predict_proba(X))
     lda_s = best(5, lambda: lda.predict(X))
     print(f"{X.shape[0]:,} rows x {X.shape[1]} FAPs, best of 5, one run")
     print("| from Python | Python | C++ in process | Python / C++ | GaussianNB.predict / Python | LDA.predict / Python |")
@@ -71,6 +73,9 @@ def main():
     for name, py_s, cpp_s in rows:
         print(f"| {name} | {py_s * 1e3:.2f} ms | {cpp_s * 1e3:.2f} ms | {py_s / cpp_s:.2f}x | {gnb_s / py_s:.1f}x | {lda_s / py_s:.1f}x |")
     print(f"scikit-learn: GaussianNB.predict {gnb_s * 1e3:.1f} ms, LinearDiscriminantAnalysis(solver='lsqr').predict {lda_s * 1e3:.1f} ms")
+    posterior_rows = [r for r in rows if "posteriors" in r[0] or "proba" in r[0]]
+    print(f"GaussianNB.predict_proba {gnb_proba_s * 1e3:.1f} ms; against it: "
+          + ", ".join(f"{name} {gnb_proba_s / py_s:.1f}x" for name, py_s, _ in posterior_rows))
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """FapBayesClassifier: scikit-learn's conventions, and the library's numbers."""
 import pickle
+import sys
 import warnings
 
 import numpy as np
@@ -101,3 +102,40 @@ def test_get_set_params():
     est.set_params(covariance="shared")
     assert est.covariance == "shared"
     assert "Gaussian Bayes classifier of emotions" in fapbayes.FapBayesClassifier.__doc__
+
+
+def test_predicted_labels_keep_their_type_and_references():
+    rng = np.random.default_rng(8)
+    X = np.vstack([rng.normal(0, 1, (30, 3)), rng.normal(3, 1, (30, 3)), rng.normal(-3, 1, (30, 3))])
+    for y in (np.repeat([3, 7, 11], 30), np.repeat(["x", "yy", "z"], 30), np.repeat(np.array(["".join(["label ", str(k)]) for k in range(3)], dtype=object), 30)):  # made at run time: not interned
+        est = fapbayes.FapBayesClassifier().fit(X, y)
+        out = est.predict(X)
+        assert out.dtype == est.classes_.dtype and out.shape == (90,)
+        # the labels of the most probable classes, computed here with numpy from the probabilities
+        np.testing.assert_array_equal(out, est.classes_[np.argmax(est.predict_proba(X), axis=1)])
+        assert (out == y).mean() > 0.9
+    # an object label is referenced once per row that carries it, and released with the result
+    del out
+    label = est.classes_[1]
+    before = sys.getrefcount(label)
+    out = est.predict(np.asfortranarray(X))
+    uses = sum(o is label for o in out)
+    assert uses > 20 and sys.getrefcount(label) == before + uses
+    del out
+    assert sys.getrefcount(label) == before
+
+
+def test_classifier_predict_names_equal_classify_in_both_memory_orders():
+    model = fapbayes.load_model(reference="mean-neutral")  # seven classes, neutral among them
+    emotions = ["anger", "disgust", "fear", "joy", "sadness", "surprise"]
+    X = np.vstack([fapbayes.sample_faps(model, e, 70, seed=4 + k) for k, e in enumerate(emotions)]
+                  + [fapbayes.sample_faps(model, "neutral", 70, intensity="none", seed=11)])
+    X = np.ascontiguousarray(X[np.random.default_rng(1).permutation(len(X))])
+    c = fapbayes.Classifier(model)
+    assert len(c.classes) == 7
+    names = c.classify(X).emotion
+    assert len(set(names)) == 7
+    for M in (X, np.asfortranarray(X)):
+        out = c.predict(M)
+        assert out.dtype == object
+        np.testing.assert_array_equal(out, names)

@@ -331,7 +331,7 @@ class Classifier:
 
     def predict(self, X, gender=None, intensity=None):
         """The most probable emotion of each row (names)."""
-        return _EMOTION_OF_CODE[self._native.predict(X, gender, intensity)]
+        return self._native.predict(X, gender, intensity, _EMOTION_OF_CODE)
 
     def classify_faces(self, faces, measurement="ckplus-reference", where="image"):
         """Faces (k, 68, 2) without a neutral frame, measured against the mean

@@ -144,7 +144,7 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
     def predict(self, X, gender=None, intensity=None):
         """The most probable class of each row of X."""
         X = self._check_X(X)
-        return self._label_of_code[self.classifier_._native.predict(X, gender, intensity)]
+        return self.classifier_._native.predict(X, gender, intensity, self._label_of_code)
 
     def predict_log_proba(self, X, gender=None, intensity=None):
         """log p(class | x), columns in classes_ order."""
