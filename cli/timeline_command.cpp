@@ -16,6 +16,7 @@
 #include "model/model_io.hpp"
 #include "plot/plot.hpp"
 #include "timeline/timeline.hpp"
+#include "track/track.hpp"
 
 namespace fapbayes::cli {
 
@@ -85,44 +86,6 @@ std::vector<std::string> ImageFrames(const std::string& path) {
   return out;
 }
 
-// One more frame of a tracked sequence.
-void AddTracked(Sequence& s, FaceTracker& tracker, const cv::Mat& bgr, const std::string& name, double time) {
-  const TrackedFace t = tracker.Next(bgr, name);
-  SequenceFrame f;
-  f.frame = static_cast<long>(s.frames.size()) + 1;
-  f.time = time;
-  f.fit = t.fit;
-  f.status = t.status == TrackStatus::kDetected ? FrameStatus::kDetected : t.status == TrackStatus::kTracked ? FrameStatus::kTracked : FrameStatus::kLost;
-  f.landmarks = t.face;
-  s.frames.push_back(std::move(f));
-}
-
-// A folder of image frames as a sequence: the largest face tracked through them (FaceTracker).
-Sequence TrackFrames(const std::string& path, const std::vector<std::string>& images, const FaceLandmarker& landmarker, const TrackOptions& track, double fps) {
-  Sequence s;
-  s.source = path;
-  FaceTracker tracker(landmarker, track);
-  for (std::size_t k = 0; k < images.size(); ++k) AddTracked(s, tracker, ReadImage(images[k]), images[k], static_cast<double>(k) / fps);
-  return s;
-}
-
-// A video file or a camera, tracked the same way; times from the video (its
-// frame rate, or `fps` when it does not say). A camera stops after `max_frames`.
-Sequence TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& track, double fps, std::size_t max_frames) {
-  Sequence s;
-  s.source = video.name();
-  s.timestamps = true;
-  FaceTracker tracker(landmarker, track);
-  const double rate = video.fps() > 0 ? video.fps() : fps;
-  cv::Mat frame;
-  while (s.frames.size() < max_frames && video.Read(frame)) {
-    const double k = static_cast<double>(s.frames.size());
-    AddTracked(s, tracker, frame, video.name() + " frame " + std::to_string(s.frames.size() + 1), k / rate);
-  }
-  if (s.frames.empty()) throw InputError(video.name(), "the video has no frames that could be read");
-  return s;
-}
-
 struct Result {
   std::vector<Timeline> timelines;
   std::string error;
@@ -154,6 +117,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("redetect", po::value<int>()->default_value(0), "videos and folders of image frames: detect the face again every N frames (0 = only when the track is lost)")
       ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "folders of image frames: dlib's 68-point shape predictor")
       ("upsample", po::value<int>()->default_value(1), "folders of image frames: upsample this many times to find small faces")
+      ("faces", po::value<std::string>()->default_value("one"), "videos and image frames: one (the largest face) or all (every face, each with its own face_id)")
+      ("draw", po::value<std::string>(), "videos and image frames: write the frames with the landmarks and the filtered label drawn, as an MJPG AVI (one input: this file; several: this folder, one <input>.avi each)")
       ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters");
   AddClassifierOptions(options);
   po::positional_options_description positional;
@@ -161,7 +126,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   po::variables_map vm;
   if (ParseArgs(args, options, positional, vm, out,
                 "usage: fapbayes timeline VIDEO.csv|FRAMES_DIR|CSV_DIR ... [-o FILE | --out-dir DIR] [--events FILE]\n"
-                "                         [--neutral auto|first|first:K|mean|FILE] [--stay P] [--lag N] [--faps] [--shard k/N]\n\n"
+                "                         [--neutral auto|first|first:K|mean|FILE] [--stay P] [--lag N] [--faps] [--shard k/N]\n"
+                "                         [--faces one|all] [--draw OUT.avi|DIR] [--redetect N]\n\n"
                 "Per-frame emotion timelines of landmark sequences: each frame is measured against the neutral face,\n"
                 "classified (the six emotions and neutral), and the posteriors are smoothed over time by a hidden Markov\n"
                 "model with sticky transitions. One row per frame: source, face_id, frame, time, status, fit, the filtered\n"
@@ -233,12 +199,37 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   TrackOptions track;
   track.redetect = vm["redetect"].as<int>();
   RequireFlag(track.redetect >= 0, "--redetect", "a number of frames >= 0");
+  const std::string faces = vm["faces"].as<std::string>();
+  RequireFlag(faces == "one" || faces == "all", "--faces", "one or all");
+  track.all_faces = faces == "all";
+  // --draw: one file for one input, else a folder; checked before any work.
+  std::vector<std::string> drawn_videos(inputs.size());
+  if (vm.count("draw")) {
+    const std::string draw = vm["draw"].as<std::string>();
+    if (vm.count("camera")) throw UsageError("--draw redraws the frames of video files and folders of image frames, not of a camera");
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      if (image_frames[i].empty() && !IsVideoPath(inputs[i])) throw UsageError("--draw: " + inputs[i] + " is neither a video nor a folder of image frames");
+    }
+    if (inputs.size() == 1) {
+      const std::string problem = OutputFileProblem(draw);
+      if (!problem.empty()) throw UsageError("--draw " + draw + ": " + problem);
+      if (fs::path(draw).extension() != ".avi") throw UsageError("--draw " + draw + ": the drawn video is an MJPG AVI; name it .avi");
+      drawn_videos[0] = draw;
+    } else {
+      std::error_code ec;
+      fs::create_directories(draw, ec);
+      if (!fs::is_directory(draw)) throw UsageError("--draw: cannot create the folder " + draw);
+      const std::vector<std::string> stems = UniqueStems(inputs);
+      for (std::size_t i = 0; i < inputs.size(); ++i) drawn_videos[i] = (fs::path(draw) / (stems[i] + ".avi")).string();
+    }
+  }
   std::unique_ptr<FaceLandmarker> landmarker;
   if (any_images) landmarker = std::make_unique<FaceLandmarker>(DetectOptionsFrom(vm));
 
   const std::vector<int>* faps = vm.count("faps") ? &o.measure.faps : nullptr;
   if (vm.count("camera")) inputs.push_back("camera " + std::to_string(vm["camera"].as<int>()));
   image_frames.resize(inputs.size());
+  drawn_videos.resize(inputs.size());
   std::vector<Result> results(inputs.size());
   Progress progress(err, "timeline", "input", inputs.size());
   std::mutex mutex;
@@ -248,19 +239,20 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       std::vector<Sequence> sequences;
       if (vm.count("camera") && i + 1 == inputs.size()) {
         const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
-        sequences.push_back(TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted)));
+        sequences = TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted));
       } else if (!image_frames[i].empty()) {
-        sequences.push_back(TrackFrames(inputs[i], image_frames[i], *landmarker, track, fps));
+        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps);
       } else if (IsVideoPath(inputs[i])) {
         const auto video = VideoReader::OpenFile(inputs[i]);
-        sequences.push_back(TrackVideo(*video, *landmarker, track, fps, std::numeric_limits<std::size_t>::max()));
+        sequences = TrackVideo(*video, *landmarker, track, fps);
       } else {
         sequences = ReadSequences(inputs[i], fps);
       }
       for (const Sequence& s : sequences) {
         results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
-        results[i].frames += s.frames.size();
+        results[i].frames += s.frames.size();  // rows: frames of each face
       }
+      if (!drawn_videos[i].empty()) DrawTimelineVideo(inputs[i], image_frames[i], sequences, results[i].timelines, fps, drawn_videos[i]);
     } catch (const InputError& e) {
       results[i].error = e.what();
     }

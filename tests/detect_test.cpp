@@ -306,7 +306,9 @@ TEST(Track, FollowsAMovedPhotographAndRecoversAfterALostFrame) {
     const double nme = (t.face.points - expected).colwise().norm().mean() / iod;
     EXPECT_LE(nme, 0.05) << "frame " << f;
     EXPECT_TRUE(std::isfinite(t.fit)) << "frame " << f;
-    if (f == 4) EXPECT_EQ(tracker.detections(), 1u);
+    if (f == 4) {
+      EXPECT_EQ(tracker.detections(), 1u);
+    }
   }
   EXPECT_EQ(tracker.detections(), 2u);
 }
@@ -345,7 +347,9 @@ TEST(Track, TheTimelineOfAFolderOfImageFramesReportsTheTrack) {
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
     ASSERT_GE(f.size(), 6u);
     status.push_back(f[4]);
-    if (status.size() == 3) EXPECT_EQ(f[3], "0.2");  // frame 3 at 10 frames per second
+    if (status.size() == 3) {
+      EXPECT_EQ(f[3], "0.2");  // frame 3 at 10 frames per second
+    }
   }
   EXPECT_EQ(status, (std::vector<std::string>{"detected", "tracked", "tracked", "lost", "detected", "tracked"}));
 }
@@ -393,6 +397,155 @@ TEST(Track, TheTimelineOfAVideo) {
   ASSERT_EQ(time.size(), 8u);
   EXPECT_EQ(time[2], "0.1");  // 20 frames per second
   EXPECT_EQ(test::RunCli({"timeline", dir / "missing.avi"}).status, 1);
+}
+
+}  // namespace
+}  // namespace fapbayes
+
+namespace fapbayes {
+namespace {
+
+// Every face of a photograph with three annotated faces, moved by known
+// offsets: each track keeps its id and follows one annotated face (NME at
+// most 0.05), detection runs once until a blank frame loses them all, and
+// after it every face is found again under its own id (matched by overlap).
+TEST(Track, AllFacesKeepTheirIdsThroughALoss) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const std::string dir = shared + "/data/dlib-faces/";
+  const cv::Mat photo = ReadImage(dir + "2008_002506.jpg");
+  const LandmarkFile annotations = ReadLandmarkFile(dir + "testing_with_face_landmarks.xml");
+  std::vector<const LandmarkSet*> annotated;
+  for (const LandmarkSet& a : annotations.sets) {
+    if (a.image == "2008_002506.jpg") annotated.push_back(&a);
+  }
+  ASSERT_EQ(annotated.size(), 3u);
+  const FaceLandmarker landmarker(DetectOptions{});
+  TrackOptions options;
+  options.all_faces = true;
+  FaceTracker tracker(landmarker, options);
+  const std::vector<std::pair<double, double>> offsets = {{0, 0}, {3, 2}, {6, 4}, {9, 1}, {0, 0}, {12, -2}, {14, 0}};
+  std::map<int, const LandmarkSet*> truth;  // id -> its annotated face
+  for (std::size_t f = 0; f < offsets.size(); ++f) {
+    cv::Mat frame;
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, offsets[f].first, 0, 1, offsets[f].second);
+    cv::warpAffine(photo, frame, shift, photo.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0));
+    if (f == 4) frame.setTo(cv::Scalar(128, 128, 128));
+    const std::vector<TrackedFace> faces = tracker.NextFaces(frame, "frame " + std::to_string(f));
+    if (f == 0) {
+      ASSERT_GE(faces.size(), 2u) << "the detector finds at least two of the three faces";
+      for (std::size_t k = 0; k < faces.size(); ++k) {
+        EXPECT_EQ(faces[k].id, static_cast<int>(k));  // ids 0, 1, ... in order of appearance
+        const LandmarkSet* best = nullptr;
+        for (const LandmarkSet* a : annotated) {
+          if (!best || IoU(*a->box, *faces[k].face.box) > IoU(*best->box, *faces[k].face.box)) best = a;
+        }
+        ASSERT_GT(IoU(*best->box, *faces[k].face.box), 0.5);
+        for (const auto& [id, other] : truth) EXPECT_NE(other, best) << "two tracks on one face";
+        truth[faces[k].id] = best;
+      }
+    }
+    ASSERT_EQ(faces.size(), truth.size()) << "frame " << f << ": every track reported, no new one";
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      const TrackedFace& t = faces[k];
+      EXPECT_EQ(t.id, static_cast<int>(k));
+      if (f == 4) {
+        EXPECT_EQ(t.status, TrackStatus::kLost);
+        EXPECT_EQ(t.face.size(), 0);
+        continue;
+      }
+      EXPECT_EQ(t.status, f == 0 || f == 5 ? TrackStatus::kDetected : TrackStatus::kTracked) << "frame " << f;
+      ASSERT_EQ(t.face.size(), 68) << "frame " << f;
+      const LandmarkSet& a = *truth.at(t.id);
+      const Eigen::Matrix2Xd expected = a.points.colwise() + Eigen::Vector2d(offsets[f].first, offsets[f].second);
+      const double iod = (a.points.col(36) - a.points.col(45)).norm();
+      EXPECT_LE((t.face.points - expected).colwise().norm().mean() / iod, 0.05) << "frame " << f << ", face " << t.id;
+    }
+    if (f == 3) {
+      EXPECT_EQ(tracker.detections(), 1u);
+    }
+  }
+  EXPECT_EQ(tracker.detections(), 2u);  // the first frame and the one after the loss
+}
+
+// One row per frame and face with --faces all; --draw writes the video
+// with the landmarks drawn: at the landmarks the drawn frames differ from
+// the source (the points' colour), far from every face they do not (only
+// the MJPG's noise); a CSV input or a name that is no .avi is refused
+// before any work.
+TEST(Track, TheTimelineOfEveryFaceAndItsDrawnVideo) {
+  FAPBAYES_REQUIRE_SHARED(shared);
+  if (!HavePredictor()) GTEST_SKIP() << kDefaultPredictorPath << " is missing (apt-get install libdlib-data)";
+  const cv::Mat photo = ReadImage(shared + "/data/dlib-faces/2008_002506.jpg");
+  TempDir dir;
+  std::vector<cv::Mat> frames;
+  {
+    VideoWriter video(dir / "moving.avi", 10.0, photo.cols, photo.rows);
+    for (int f = 0; f < 5; ++f) {
+      cv::Mat frame;
+      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 2.0 * f, 0, 1, 1.0 * f);
+      cv::warpAffine(photo, frame, shift, photo.size());
+      video.Write(frame);
+    }
+  }
+  const auto r = test::RunCli({"timeline", dir / "moving.avi", "--faces", "all", "--neutral", "first", "-o", dir / "t.csv", "--draw", dir / "drawn.avi"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(test::ReadAll(dir / "t.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, int> rows_per_face;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 6u);
+    ++rows_per_face[f[1]];
+    EXPECT_NE(f[4], "lost");
+  }
+  ASSERT_GE(rows_per_face.size(), 2u);
+  for (const auto& [id, n] : rows_per_face) EXPECT_EQ(n, 5) << "face " << id;
+  EXPECT_EQ(rows_per_face.count("0"), 1u);
+  EXPECT_EQ(rows_per_face.count("1"), 1u);
+
+  // The drawn video against the source, frame by frame.
+  const auto source = VideoReader::OpenFile(dir / "moving.avi");
+  const auto drawn = VideoReader::OpenFile(dir / "drawn.avi");
+  const FaceLandmarker landmarker(DetectOptions{});
+  int n = 0;
+  for (cv::Mat a, b; source->Read(a);) {
+    ASSERT_TRUE(drawn->Read(b)) << "the drawn video has fewer frames";
+    ASSERT_EQ(a.size(), b.size());
+    cv::Mat diff;
+    cv::absdiff(a, b, diff);
+    cv::Mat grey;
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    const ImageFaces faces = landmarker.DetectImage(a, "frame");
+    ASSERT_FALSE(faces.faces.empty());
+    cv::Mat far = cv::Mat::ones(a.size(), CV_8U);  // away from every face and its label
+    for (const LandmarkSet& f : faces.faces) {
+      const FaceBox& box = *f.box;
+      // the box with a margin, and room for a label of up to 220 pixels above or below it
+      const int x0 = static_cast<int>(box.left) - 20, y0 = static_cast<int>(box.top) - 60;
+      cv::rectangle(far, cv::Rect(x0, y0, std::max(static_cast<int>(box.width), 220) + 40, static_cast<int>(box.height) + 120), cv::Scalar(0), cv::FILLED);
+    }
+    ASSERT_GT(cv::countNonZero(far), a.rows * a.cols / 5);
+    EXPECT_LT(cv::mean(grey, far)[0], 4.0) << "frame " << n << ": drawn where no face is";
+    double at_points = 0;
+    const LandmarkSet& f = faces.faces.front();
+    for (int p = 0; p < 68; ++p) at_points += grey.at<unsigned char>(static_cast<int>(std::lround(f.points(1, p))), static_cast<int>(std::lround(f.points(0, p))));
+    EXPECT_GT(at_points / 68, 25.0) << "frame " << n << ": the landmarks are not drawn";
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
+  cv::Mat extra;
+  EXPECT_FALSE(drawn->Read(extra)) << "the drawn video has more frames";
+
+  // Refused before any work, nothing written.
+  EXPECT_EQ(test::RunCli({"timeline", dir / "moving.avi", "-o", dir / "u.csv", "--draw", dir / "drawn.mp4"}).status, 2);
+  EXPECT_EQ(test::RunCli({"timeline", dir / "t.csv", "-o", dir / "u.csv", "--draw", dir / "d.avi"}).status, 2);
+  EXPECT_EQ(test::RunCli({"timeline", dir / "moving.avi", "-o", dir / "u.csv", "--faces", "two"}).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "u.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "d.avi"));
 }
 
 }  // namespace

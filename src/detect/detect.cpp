@@ -1,8 +1,10 @@
 #include "detect/detect.hpp"
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <optional>
+#include <tuple>
 
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
@@ -120,68 +122,127 @@ std::optional<double> FaceLandmarker::FaceScore(const cv::Mat& bgr, const FaceBo
   return best;
 }
 
-TrackedFace FaceTracker::Next(const cv::Mat& bgr, const std::string& name) {
-  TrackedFace out;
-  const auto bounds = [](const LandmarkSet& s) {
-    const Eigen::Vector2d lo = s.points.rowwise().minCoeff(), hi = s.points.rowwise().maxCoeff();
-    return std::array<double, 4>{lo.x(), lo.y(), std::max(1.0, hi.x() - lo.x()), std::max(1.0, hi.y() - lo.y())};
-  };
-  if (!tracking_ || (options_.redetect > 0 && since_detection_ >= options_.redetect)) {
-    ImageFaces faces = landmarker_.DetectImage(bgr, name);
-    ++detections_;
-    since_detection_ = 0;
-    if (faces.faces.empty()) {
-      tracking_ = false;
-      out.fit = std::nan("");
-      return out;
-    }
-    // The face of the track when there was one (the detection overlapping its
-    // last box most), else the largest.
-    std::size_t pick = 0;
-    if (previous_.box) {
-      const FaceBox& last = *previous_.box;
+namespace {
+// x, y, width, height of the landmarks' bounding box (at least a pixel each way).
+std::array<double, 4> Bounds(const LandmarkSet& s) {
+  const Eigen::Vector2d lo = s.points.rowwise().minCoeff(), hi = s.points.rowwise().maxCoeff();
+  return {lo.x(), lo.y(), std::max(1.0, hi.x() - lo.x()), std::max(1.0, hi.y() - lo.y())};
+}
+double BoxIoU(const FaceBox& a, const FaceBox& b) {
+  const double w = std::max(0.0, std::min(a.left + a.width, b.left + b.width) - std::max(a.left, b.left));
+  const double h = std::max(0.0, std::min(a.top + a.height, b.top + b.height) - std::max(a.top, b.top));
+  const double uni = a.width * a.height + b.width * b.height - w * h;
+  return uni > 0 ? w * h / uni : 0.0;
+}
+}  // namespace
+
+void FaceTracker::Detect(const cv::Mat& bgr, const std::string& name, std::vector<TrackedFace>& out) {
+  ImageFaces faces = landmarker_.DetectImage(bgr, name);
+  ++detections_;
+  since_detection_ = 0;
+  // Which detection each track takes (-1: none), and which detections are taken.
+  std::vector<int> match(tracks_.size(), -1);
+  std::vector<bool> taken(faces.faces.size(), false);
+  if (!options_.all_faces) {
+    if (!faces.faces.empty()) {
+      if (tracks_.empty()) {
+        tracks_.emplace_back();
+        match.push_back(-1);
+      }
+      std::size_t pick = 0;  // the largest, unless one overlaps the track's last box
       double best = 0;
-      for (std::size_t k = 0; k < faces.faces.size(); ++k) {
-        const FaceBox& b = *faces.faces[k].box;
-        const double w = std::max(0.0, std::min(b.left + b.width, last.left + last.width) - std::max(b.left, last.left));
-        const double h = std::max(0.0, std::min(b.top + b.height, last.top + last.height) - std::max(b.top, last.top));
-        const double iou = w * h / (b.width * b.height + last.width * last.height - w * h);
-        if (iou > best) {
-          best = iou;
-          pick = k;
-        }
+      for (std::size_t k = 0; tracks_[0].previous.box && k < faces.faces.size(); ++k) {
+        const double iou = BoxIoU(*faces.faces[k].box, *tracks_[0].previous.box);
+        if (iou > best) best = iou, pick = k;
+      }
+      match[0] = static_cast<int>(pick);
+    }
+  } else {
+    std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;  // (IoU, track, face)
+    for (std::size_t t = 0; t < tracks_.size(); ++t) {
+      for (std::size_t k = 0; tracks_[t].previous.box && k < faces.faces.size(); ++k) {
+        const double iou = BoxIoU(*faces.faces[k].box, *tracks_[t].previous.box);
+        if (iou >= 0.3) pairs.emplace_back(iou, t, k);
       }
     }
-    out.face = std::move(faces.faces[pick]);
-    out.face.source = name;
-    out.status = TrackStatus::kDetected;
-    out.fit = out.face.box->score.value_or(std::nan(""));
-    const auto b = bounds(out.face);
-    const FaceBox& d = *out.face.box;
-    rel_left_ = (d.left - b[0]) / b[2];
-    rel_top_ = (d.top - b[1]) / b[3];
-    rel_width_ = d.width / b[2];
-    rel_height_ = d.height / b[3];
-    previous_ = out.face;
-    tracking_ = true;
+    std::stable_sort(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) { return std::get<0>(x) > std::get<0>(y); });
+    for (const auto& [iou, t, k] : pairs) {
+      if (match[t] < 0 && !taken[k]) match[t] = static_cast<int>(k), taken[k] = true;
+    }
+    for (std::size_t k = 0; k < faces.faces.size(); ++k) {  // new faces, largest first
+      if (taken[k]) continue;
+      Track nt;
+      nt.id = tracks_.empty() ? 0 : tracks_.back().id + 1;
+      tracks_.push_back(std::move(nt));
+      match.push_back(static_cast<int>(k));
+    }
+  }
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    Track& track = tracks_[t];
+    TrackedFace f;
+    f.id = track.id;
+    if (match[t] < 0) {
+      track.tracking = false;
+      f.fit = std::nan("");
+      out.push_back(std::move(f));
+      continue;
+    }
+    f.face = std::move(faces.faces[static_cast<std::size_t>(match[t])]);
+    f.face.source = name;
+    f.status = TrackStatus::kDetected;
+    f.fit = f.face.box->score.value_or(std::nan(""));
+    const auto b = Bounds(f.face);
+    const FaceBox& d = *f.face.box;
+    track.rel_left = (d.left - b[0]) / b[2];
+    track.rel_top = (d.top - b[1]) / b[3];
+    track.rel_width = d.width / b[2];
+    track.rel_height = d.height / b[3];
+    track.previous = f.face;
+    track.tracking = true;
+    out.push_back(std::move(f));
+  }
+}
+
+std::vector<TrackedFace> FaceTracker::NextFaces(const cv::Mat& bgr, const std::string& name) {
+  std::vector<TrackedFace> out;
+  bool detect = tracks_.empty() || (options_.redetect > 0 && since_detection_ >= options_.redetect);
+  for (const Track& t : tracks_) detect = detect || !t.tracking;
+  if (detect) {
+    Detect(bgr, name, out);
     return out;
   }
   ++since_detection_;
-  const auto b = bounds(previous_);
-  const FaceBox box{b[0] + rel_left_ * b[2], b[1] + rel_top_ * b[3], rel_width_ * b[2], rel_height_ * b[3], std::nullopt};
-  LandmarkSet face = landmarker_.FitShape(bgr, box, name);
-  const std::optional<double> score = landmarker_.FaceScore(bgr, box);
-  if (!score || *score < options_.lost_below) {
-    tracking_ = false;  // the next frame detects again
-    out.fit = score.value_or(std::nan(""));
-    return out;
+  for (Track& track : tracks_) {
+    TrackedFace f;
+    f.id = track.id;
+    const auto b = Bounds(track.previous);
+    const FaceBox box{b[0] + track.rel_left * b[2], b[1] + track.rel_top * b[3], track.rel_width * b[2], track.rel_height * b[3], std::nullopt};
+    LandmarkSet face = landmarker_.FitShape(bgr, box, name);
+    const std::optional<double> score = landmarker_.FaceScore(bgr, box);
+    if (!score || *score < options_.lost_below) {
+      track.tracking = false;  // the next frame detects again
+      f.fit = score.value_or(std::nan(""));
+      out.push_back(std::move(f));
+      continue;
+    }
+    face.box->score = *score;
+    f.status = TrackStatus::kTracked;
+    f.fit = *score;
+    f.face = face;
+    track.previous = std::move(face);
+    out.push_back(std::move(f));
   }
-  face.box->score = *score;
-  out.status = TrackStatus::kTracked;
-  out.fit = *score;
-  out.face = face;
-  previous_ = std::move(face);
   return out;
+}
+
+TrackedFace FaceTracker::Next(const cv::Mat& bgr, const std::string& name) {
+  std::vector<TrackedFace> faces = NextFaces(bgr, name);
+  if (faces.empty()) {
+    TrackedFace lost;
+    lost.fit = std::nan("");
+    return lost;
+  }
+  return std::move(faces.front());
 }
 
 LandmarkSet FaceLandmarker::LargestFace(const std::string& image_path) const {

@@ -62,22 +62,30 @@ class FaceLandmarker {
 };
 
 // The image with the face boxes, the 68 points and the MPEG-4 FPs labelled.
-// Tracking the largest face through the frames of a video or an image
-// sequence (after a loss, the detected face that overlaps the track's last
-// box most): the face is detected on the first frame, and again when the
-// track is lost or every `redetect` frames (0: only when lost); between
-// detections the shape predictor is placed on the box implied by the
-// previous frame's landmarks (the detector's box at the last detection,
-// kept relative to the landmarks' bounding box). Each frame's fit score is
-// FaceScore of its box; below `lost_below` (or no face there) the frame is
-// lost and the next one detects again. One tracker per sequence, frames in
+// Tracking faces through the frames of a video or an image sequence: the
+// largest face (or with `all_faces` every face, each with its own id) is
+// detected on the first frame, and again when a track is lost or every
+// `redetect` frames (0: only when lost); between detections the shape
+// predictor is placed on the box implied by the previous frame's landmarks
+// (the detector's box at the last detection, kept relative to the
+// landmarks' bounding box). Each frame's fit score is FaceScore of its box;
+// below `lost_below` (or no face there) the face is lost on that frame and
+// the next frame detects again. At a detection, detected faces are matched
+// to the tracks by the overlap (IoU) of their boxes with each track's last
+// box: one face, the one overlapping most (the largest when none does);
+// all faces, greedily by IoU >= 0.3, and faces matching no track start new
+// ones (ids 0, 1, ... in order of appearance; a track found by no face is
+// lost on that frame). With all faces, new faces are seen only at
+// detections: --redetect picks them up. One tracker per sequence, frames in
 // order (not thread-safe; trackers of different sequences may share a landmarker).
 struct TrackOptions {
   int redetect = 0;
   double lost_below = -0.5;
+  bool all_faces = false;
 };
 enum class TrackStatus { kDetected, kTracked, kLost };
 struct TrackedFace {
+  int id = 0;          // the track's id (0 for the one face)
   TrackStatus status = TrackStatus::kLost;
   double fit = 0;      // the fit score (NaN when lost without a face to score)
   LandmarkSet face;    // no points when lost
@@ -85,17 +93,25 @@ struct TrackedFace {
 class FaceTracker {
  public:
   FaceTracker(const FaceLandmarker& landmarker, TrackOptions options) : landmarker_(landmarker), options_(options) {}
+  // Every track's state at this frame, in id order (tracks appear when their face is first detected).
+  std::vector<TrackedFace> NextFaces(const cv::Mat& bgr, const std::string& name);
+  // The one face's state (the first track; lost with a NaN fit before any face was found).
   TrackedFace Next(const cv::Mat& bgr, const std::string& name);
   std::size_t detections() const { return detections_; }  // full-frame detections run so far
 
  private:
+  struct Track {
+    int id = 0;
+    bool tracking = false;
+    LandmarkSet previous;
+    double rel_left = 0, rel_top = 0, rel_width = 1, rel_height = 1;  // detector box / landmarks' bounding box
+  };
+  void Detect(const cv::Mat& bgr, const std::string& name, std::vector<TrackedFace>& out);
   const FaceLandmarker& landmarker_;
   TrackOptions options_;
-  bool tracking_ = false;
+  std::vector<Track> tracks_;
   int since_detection_ = 0;
   std::size_t detections_ = 0;
-  LandmarkSet previous_;
-  double rel_left_ = 0, rel_top_ = 0, rel_width_ = 1, rel_height_ = 1;  // detector box / landmarks' bounding box
 };
 
 cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces);

@@ -1,0 +1,65 @@
+// Face sequences from images: the frames of a video file, a camera or a
+// folder of image frames, with the faces tracked through them (FaceTracker:
+// detection, then the shape predictor placed from frame to frame), as the
+// landmark sequences the timeline stage reads; and the video of a timeline
+// (each frame with its faces' landmarks and filtered labels drawn).
+//
+// Units: pixels, image x right, y down; times in seconds (a video's own
+// frame rate, else the `fps` given). Frames are numbered from 1. Each
+// tracked face is a Sequence of its own (face_id the track's id), starting
+// at the frame where the face was first detected; a frame where the track
+// is lost is in the sequence without landmarks (status lost).
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "codec/video.hpp"
+#include "detect/detect.hpp"
+#include "timeline/sequence.hpp"
+#include "timeline/timeline.hpp"
+
+namespace fapbayes {
+
+// Frames in time order -> one Sequence per tracked face.
+class SequenceTracker {
+ public:
+  SequenceTracker(std::string source, const FaceLandmarker& landmarker, TrackOptions options);
+  void Add(const cv::Mat& bgr, const std::string& name, double time);
+  std::size_t frames() const { return frames_; }
+  std::size_t detections() const { return tracker_.detections(); }
+  // The sequences, in id order; a source where no face was ever found gives
+  // one sequence of lost frames (so that every frame is reported).
+  std::vector<Sequence> Finish() const;
+
+ private:
+  std::string source_;
+  FaceTracker tracker_;
+  std::size_t frames_ = 0;
+  std::vector<double> times_;
+  std::map<int, Sequence> sequences_;
+};
+
+// A folder of image frames (the paths in frame order), frame k at time (k - 1) / fps.
+std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vector<std::string>& images, const FaceLandmarker& landmarker,
+                                       const TrackOptions& options, double fps);
+// A video file or a camera, read to its end or `max_frames`; InputError when no frame could be read.
+std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps,
+                                 std::size_t max_frames = std::numeric_limits<std::size_t>::max());
+
+// The frames again (the video file `source`, or the image frames' paths
+// when `images` is not empty), each with the landmarks of every face at that
+// frame (sequences[k], as tracked) and a label by its box (face id, the
+// filtered emotion of timelines[k] and its posterior), written as an MJPG
+// AVI at the video's frame rate (`fps` for image frames, or when the video
+// does not say). Written to a temporary file beside `output` and renamed
+// into place: whole or not at all. InputError naming the file otherwise.
+void DrawTimelineVideo(const std::string& source, const std::vector<std::string>& images, const std::vector<Sequence>& sequences,
+                       const std::vector<Timeline>& timelines, double fps, const std::string& output);
+
+}  // namespace fapbayes
