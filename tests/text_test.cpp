@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <random>
 #include <set>
 #include <sstream>
@@ -34,6 +36,52 @@ std::vector<std::string> ReadLines(const std::string& text) {
     }
   }
   return out;
+}
+
+// The fast path of FromCharsDouble against std::from_chars itself (the
+// specification: the same bits, the same end, the same error) on numbers
+// as data files write them, on the fast path's edges (2^53, 10^22, 19 and
+// 20 digits) and on what is no number at all.
+TEST(FromCharsDouble, EqualsStdFromCharsBitForBit) {
+  std::vector<std::string> cases = {"0", "-0", "0.0", "-0.000", "5.", ".5", "-.5", ".", "-", "", "e5", "1e", "1e+", "1e-", "1E5", "1e22", "1e23", "1e-22",
+                                    "1e-23", "9007199254740992", "9007199254740993", "9007199254740992e3", "12345678901234567890", "1234567890123456789",
+                                    "0.1234567890123456789", "00000000000000000000000001.5", "1.5x", "1.2.3", "inf", "-inf", "nan", "0x1p3", "1e0000000000005",
+                                    "1e99999", "1e-99999", "123.456e-7", "4.9406564584124654e-324", "1.7976931348623157e308", "2.2250738585072014e-308",
+                                    "0.30000000000000004", "1e+0", "3.14159,2", "7 ", "-12.5e-3"};
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<int> len(0, 21), digit(0, 9), coin(0, 3), exp_len(0, 3);
+  for (int k = 0; k < 200000; ++k) {
+    std::string t;
+    if (coin(rng) == 0) t += '-';
+    for (int i = len(rng); i > 0; --i) t += static_cast<char>('0' + digit(rng));
+    if (coin(rng) != 0) {
+      t += '.';
+      for (int i = len(rng); i > 0; --i) t += static_cast<char>('0' + digit(rng));
+    }
+    if (coin(rng) == 0) {
+      t += coin(rng) ? 'e' : 'E';
+      if (coin(rng) == 0) t += coin(rng) ? '-' : '+';
+      for (int i = exp_len(rng); i > 0; --i) t += static_cast<char>('0' + digit(rng));
+    }
+    if (coin(rng) == 0) t += ", 1.5";
+    cases.push_back(t);
+  }
+  int fast_or_not = 0;
+  for (const std::string& t : cases) {
+    const char* const b = t.data();
+    const char* const e = b + t.size();
+    double want = 12345, got = 12345;
+    const auto [want_end, want_ec] = std::from_chars(b, e, want);
+    std::errc got_ec{};
+    const char* const got_end = FromCharsDouble(b, e, got, got_ec);
+    ASSERT_EQ(got_end - b, want_end - b) << '"' << t << '"';
+    ASSERT_EQ(got_ec, want_ec) << '"' << t << '"';
+    if (want_ec == std::errc()) {
+      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << t << "\": " << got << " against " << want;
+      ++fast_or_not;
+    }
+  }
+  EXPECT_GT(fast_or_not, 100000);
 }
 
 TEST(LineReader, LinesAcrossChunksAreWholeAndNumbered) {

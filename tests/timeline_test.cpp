@@ -147,9 +147,10 @@ struct Scored {
   Timeline timeline;
 };
 
-// A script's sequence through the timeline; accuracy over the frames
+// A script's sequence through the timeline (as a stream when lag >= 0; its
+// first max_frames frames only when given); accuracy over the frames
 // outside the transitions' central halves.
-Scored RunScript(const std::string& script, const NeutralSpec& neutral, std::uint64_t seed) {
+Scored RunScript(const std::string& script, const NeutralSpec& neutral, std::uint64_t seed, int lag = -1, std::size_t max_frames = 0) {
   const Model own = ReadModel(DefaultModelPath());
   const Model mean = ReadModel(DefaultMeanNeutralModelPath());
   AnimationOptions ao;
@@ -168,14 +169,16 @@ Scored RunScript(const std::string& script, const NeutralSpec& neutral, std::uin
     f.landmarks = s.frames[k];
     seq.frames.push_back(f);
   }
+  if (max_frames) seq.frames.resize(max_frames);
   const auto own_c = MakeClassifier(WithNeutralAtRest(own, "own"), {}, "own");
   const auto mean_c = MakeClassifier(mean, {}, "mean");
   TimelineOptions o;
   o.neutral = neutral;
+  o.lag = lag;
   Scored out;
   out.timeline = RunTimeline(seq, own_c.get(), mean_c.get(), MeanFaceReference().landmarks(), o);
   std::size_t n = 0, filtered = 0, raw = 0;
-  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+  for (std::size_t k = 0; k < seq.frames.size(); ++k) {
     if (s.in_transition[k]) continue;
     const TimelineFrame& f = out.timeline.frames[k];
     ++n;
@@ -217,6 +220,56 @@ TEST(SyntheticSequences, TheFilteredTimelineFollowsTheScript) {
       }
     }
   }
+}
+
+// Streams: the neutral is re-estimated as frames arrive. A stream's past
+// does not depend on its future (the first half alone gives the same
+// rows), the first frame's neutral is made of that frame alone, every
+// frame reports the frames of its neutral, and the labels still follow
+// the script. Offline, every frame's neutral is the one made of the
+// frames marked.
+TEST(SyntheticSequences, StreamsReestimateTheNeutralAsFramesArrive) {
+  const std::string script = "neutral@0 joy:strong@1.5 neutral@3 surprise:strong@4.5 neutral@6 sadness:strong@7.5 neutral@9";
+  for (const std::string spec : {"auto", "first:5"}) {
+    for (int lag : {0, 5}) {
+      const Scored whole = RunScript(script, ParseNeutralSpec(spec), 3, lag);
+      EXPECT_GE(whole.filtered, 0.95) << spec << " lag " << lag;
+      EXPECT_EQ(whole.events.size(), 3u) << spec << " lag " << lag;
+      const std::vector<TimelineFrame>& f = whole.timeline.frames;
+      ASSERT_GT(f.size(), 200u);
+      EXPECT_EQ(f[0].neutral_n, 1) << spec;
+      std::set<long> marked;
+      for (const TimelineFrame& x : f) {
+        if (x.neutral_used) marked.insert(x.frame);
+      }
+      EXPECT_EQ(marked, std::set<long>(whole.timeline.neutral_frames.begin(), whole.timeline.neutral_frames.end()));
+      int grew = 0;
+      for (std::size_t k = 1; k < f.size(); ++k) grew += f[k].neutral_n > f[k - 1].neutral_n;
+      EXPECT_GE(grew, spec == "auto" ? 10 : 4) << spec << ": re-estimated as frames arrive";
+      if (spec == "first:5") EXPECT_EQ(f.back().neutral_n, 5);
+      if (lag != 0) continue;
+      const std::size_t half = f.size() / 2;
+      const Scored first = RunScript(script, ParseNeutralSpec(spec), 3, lag, half);
+      ASSERT_EQ(first.timeline.frames.size(), half);
+      for (std::size_t k = 0; k < half; ++k) {
+        const TimelineFrame& a = first.timeline.frames[k];
+        EXPECT_EQ(a.neutral_n, f[k].neutral_n) << spec << " frame " << k;
+        for (std::size_t c = 0; c < kNumEmotions; ++c) {
+          ASSERT_NEAR(a.filtered[c], f[k].filtered[c], 1e-12) << spec << " frame " << k;
+          ASSERT_NEAR(a.raw[c], f[k].raw[c], 1e-12) << spec << " frame " << k;
+        }
+      }
+    }
+  }
+  const Scored offline = RunScript(script, ParseNeutralSpec("auto"), 3);
+  const auto n = static_cast<int>(offline.timeline.neutral_frames.size());
+  ASSERT_GT(n, 10);
+  int marked = 0;
+  for (const TimelineFrame& x : offline.timeline.frames) {
+    EXPECT_EQ(x.neutral_n, n);
+    marked += x.neutral_used;
+  }
+  EXPECT_EQ(marked, n);
 }
 
 // Mild expressions, against the person's own neutral (estimated, or the first frames).

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -28,11 +29,71 @@ std::string_view StripPlus(std::string_view token) {
 }
 }  // namespace
 
+const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec) {
+  // The exact powers of ten of a double.
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = first;
+  const bool negative = p < last && *p == '-';
+  if (negative) ++p;
+  std::uint64_t w = 0;
+  int digits = 0, scale = 0;  // significant digits taken; the decimal point's shift
+  const char* const int_begin = p;
+  while (p < last && static_cast<unsigned>(*p - '0') < 10) {
+    if (w || *p != '0') {
+      if (++digits > 19) break;
+      w = w * 10 + static_cast<unsigned>(*p - '0');
+    }
+    ++p;
+  }
+  bool any = p > int_begin;
+  if (digits <= 19 && p < last && *p == '.') {
+    const char* const frac_begin = ++p;
+    while (p < last && static_cast<unsigned>(*p - '0') < 10) {
+      if (w || *p != '0') {
+        if (++digits > 19) break;
+        w = w * 10 + static_cast<unsigned>(*p - '0');
+      }
+      --scale;
+      ++p;
+    }
+    any = any || p > frac_begin;
+  }
+  bool fast = any && digits <= 19 && w <= (std::uint64_t{1} << 53);
+  if (fast && p < last && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    const bool eneg = q < last && *q == '-';
+    if (q < last && (*q == '-' || *q == '+')) ++q;
+    int e = 0;
+    const char* const exp_begin = q;
+    while (q < last && static_cast<unsigned>(*q - '0') < 10 && e < 1000) e = e * 10 + (*q++ - '0');
+    if (q == exp_begin || (q < last && static_cast<unsigned>(*q - '0') < 10)) {
+      fast = false;  // no exponent digits (the number ends before the e), or a long exponent
+    } else {
+      scale += eneg ? -e : e;
+      p = q;
+    }
+  }
+  // A letter or another point right after (inf, nan, hex, "1.2.3"): from_chars decides.
+  if (fast && p < last && (*p == '.' || ((*p | 0x20) >= 'a' && (*p | 0x20) <= 'z'))) fast = false;
+  if (fast && scale >= -22 && scale <= 22) {
+    double v = static_cast<double>(w);  // exact: w <= 2^53
+    v = scale < 0 ? v / kPow10[-scale] : v * kPow10[scale];
+    value = negative ? -v : v;
+    ec = std::errc();
+    return p;
+  }
+  const auto [ptr, error] = std::from_chars(first, last, value);
+  ec = error;
+  return ptr;
+}
+
 double ParseDouble(std::string_view token, const Location& at, std::string_view what) {
   const std::string_view t = StripPlus(token);
   double value = 0.0;
   const char* end = t.data() + t.size();
-  const auto [ptr, ec] = std::from_chars(t.data(), end, value);
+  std::errc ec{};
+  const char* const ptr = t.empty() ? end : FromCharsDouble(t.data(), end, value, ec);
   if (t.empty() || ec == std::errc::invalid_argument || ptr != end) {
     Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
   }

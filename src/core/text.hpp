@@ -9,6 +9,7 @@
 #include <istream>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 namespace fapbayes {
@@ -23,6 +24,15 @@ struct Location {
 
 // `what` names the quantity in messages, e.g. "x coordinate".
 double ParseDouble(std::string_view token, const Location& at, std::string_view what = "a number");
+
+// std::from_chars for a double (general format) from [first, last), the
+// same value and the same end, faster for the short decimals data files
+// hold: a decimal of at most 19 significant digits whose integer
+// significand w is at most 2^53, with a power of ten 10^q, |q| <= 22, is w
+// times or divided by 10^|q|, both exact doubles, in one correctly
+// rounded operation (Clinger's fast path); anything else goes to
+// std::from_chars. Returns the end of the number (first when there is none).
+const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec);
 long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
 
 std::string_view Trim(std::string_view s);

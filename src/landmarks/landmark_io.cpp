@@ -173,7 +173,8 @@ bool FastOpenFaceRow(std::string_view line, const std::vector<int>& role, double
     if (role[c] >= 0) {
       while (p < end && (*p == ' ' || *p == '\t')) ++p;
       double v = 0;
-      const auto [q, ec] = std::from_chars(p, end, v);
+      std::errc ec{};
+      const char* const q = FromCharsDouble(p, end, v, ec);
       if (ec != std::errc() || q == p || !std::isfinite(v)) return false;
       values[role[c]] = v;
       p = q;

@@ -950,10 +950,14 @@ PYBIND11_MODULE(_fapbayes, m) {
         const auto K = static_cast<py::ssize_t>(columns.size()), n = static_cast<py::ssize_t>(T), F = static_cast<py::ssize_t>(o.measure.faps.size());
         py::array_t<double> filtered({n, K}), raw({n, K}), faps({n, F}), time(n);
         py::array_t<std::int8_t> emotion(n), intensity(n);
+        py::array_t<bool> neutral_used(n);
+        py::array_t<int> neutral_n(n);
         py::list status, errors;
         for (py::ssize_t k = 0; k < n; ++k) {
           const TimelineFrame& f = tl.frames[static_cast<std::size_t>(k)];
           time.mutable_data()[k] = f.time;
+          neutral_used.mutable_data()[k] = f.neutral_used;
+          neutral_n.mutable_data()[k] = f.neutral_n;
           emotion.mutable_data()[k] = static_cast<std::int8_t>(f.emotion);
           intensity.mutable_data()[k] = static_cast<std::int8_t>(f.intensity);
           status.append(std::string(Name(f.status)));
@@ -990,6 +994,8 @@ PYBIND11_MODULE(_fapbayes, m) {
         out["events"] = events;
         out["columns"] = Names(columns);
         out["neutral_frames"] = tl.neutral_frames;
+        out["neutral_used"] = neutral_used;
+        out["neutral_n"] = neutral_n;
         out["reference"] = std::string(Name(tl.reference));
         return out;
       },

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -105,13 +108,19 @@ LandmarkSet MedianAligned(const std::vector<const LandmarkSet*>& faces, const st
   return out;
 }
 
+// A stream's neutral is made of at most its last this many chosen frames.
+constexpr std::size_t kStreamWindow = 256;
+
 struct Classified {
   std::vector<Eigen::VectorXd> values;  // per frame (empty when not measured)
   RowPredictions predictions;           // per frame
 };
 
-// Every frame with a face measured against `neutral` and classified; frames without fail with a reason.
-Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const Classifier& c, const MeasureOptions& measure) {
+// Every frame with a face measured against its neutral, neutrals[neutral_of[k]]
+// (every frame against neutrals[0] when neutral_of is empty), and
+// classified; frames without a face fail with a reason.
+Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& neutrals, const std::vector<std::size_t>& neutral_of, const Classifier& c,
+                          const MeasureOptions& measure) {
   const ColumnSelection columns(measure.faps, c.model().faps(), "the measurement");
   Classified out;
   const std::size_t T = seq.frames.size();
@@ -119,7 +128,7 @@ Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const
   std::vector<std::string> errors(T);
   std::vector<ClassifierInput> inputs;
   std::vector<std::size_t> at;
-  const PreparedNeutral prepared(neutral, measure);
+  std::vector<std::unique_ptr<PreparedNeutral>> prepared(neutrals.size());  // the neutral's half of the measurement, once each
   for (std::size_t k = 0; k < T; ++k) {
     const SequenceFrame& f = seq.frames[k];
     if (!f.has_face()) {
@@ -127,7 +136,9 @@ Classified ClassifyFrames(const Sequence& seq, const LandmarkSet& neutral, const
       continue;
     }
     try {
-      out.values[k] = columns.Select(prepared.Measure(f.landmarks, seq.source + " frame " + std::to_string(f.frame)).values);
+      const std::size_t n = neutral_of.empty() ? 0 : neutral_of[k];
+      if (!prepared[n]) prepared[n] = std::make_unique<PreparedNeutral>(neutrals[n], measure);
+      out.values[k] = columns.Select(prepared[n]->Measure(f.landmarks, seq.source + " frame " + std::to_string(f.frame)).values);
       at.push_back(k);
     } catch (const InputError& e) {
       errors[k] = e.what();
@@ -203,36 +214,99 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
   if ((spec.kind == NeutralSpec::Kind::kMean || spec.kind == NeutralSpec::Kind::kAuto) && !mean) {
     throw std::invalid_argument("RunTimeline: a mean-neutral classifier is needed");
   }
-  LandmarkSet neutral;
+  // The neutral(s): one for an offline sequence; for a stream (lag >= 0)
+  // with auto or first:K, one per re-estimate, each frame measured against
+  // the one made of frames up to it (NeutralEstimates).
+  std::vector<LandmarkSet> neutrals(1);
+  std::vector<std::size_t> neutral_of;         // per frame, into neutrals (empty: all the first)
+  std::vector<std::vector<std::size_t>> made_of(1);  // per neutral, the frame indices it was made of
   const Classifier* classifier = own;
+  const bool stream = options.lag >= 0;
   const auto median_of = [&](const std::vector<std::size_t>& chosen) {
     std::vector<const LandmarkSet*> sets;
-    for (std::size_t k : chosen) {
-      sets.push_back(&seq.frames[k].landmarks);
-      t.neutral_frames.push_back(seq.frames[k].frame);
-    }
+    for (std::size_t k : chosen) sets.push_back(&seq.frames[k].landmarks);
     return MedianAligned(sets, seq.source + " (neutral)");
+  };
+  // A stream's estimates: `chosen_at(j)` is the chosen set once faces[j] has
+  // arrived (it grows, or its one frame changes). A new estimate is made
+  // when the set has changed and has at most 16 frames, or has grown by an
+  // eighth of the last estimate's frames since it; each from the set's last
+  // kStreamWindow frames.
+  const auto estimates = [&](const std::function<std::vector<std::size_t>(std::size_t)>& chosen_at) {
+    neutrals.clear();
+    made_of.clear();
+    neutral_of.assign(seq.frames.size(), 0);
+    std::size_t last_size = 0, last_back = 0, size_at_estimate = 0;
+    for (std::size_t j = 0; j < faces.size(); ++j) {
+      const std::vector<std::size_t> chosen = chosen_at(j);
+      const bool changed = chosen.size() != last_size || chosen.back() != last_back;
+      last_size = chosen.size();
+      last_back = chosen.back();
+      const std::size_t grown = chosen.size() - std::min(chosen.size(), size_at_estimate);
+      if (neutrals.empty() || (changed && (chosen.size() <= 16 || 8 * grown >= std::min(chosen.size(), kStreamWindow)))) {
+        std::vector<std::size_t> window(chosen.end() - static_cast<std::ptrdiff_t>(std::min(chosen.size(), kStreamWindow)), chosen.end());
+        neutrals.push_back(median_of(window));
+        made_of.push_back(std::move(window));
+        size_at_estimate = chosen.size();
+      }
+      // this face's frame and the faceless frames after it, up to the next face
+      const std::size_t end = j + 1 < faces.size() ? faces[j + 1] : seq.frames.size();
+      for (std::size_t k = faces[j]; k < end; ++k) neutral_of[k] = neutrals.size() - 1;
+    }
   };
   switch (spec.kind) {
     case NeutralSpec::Kind::kMean:
-      neutral = mean_face;
+      neutrals[0] = mean_face;
+      made_of[0].clear();
       classifier = mean;
       t.reference = Reference::kMeanNeutral;
       break;
     case NeutralSpec::Kind::kFile:
-      neutral = ReadOneLandmarkSet(spec.file);
-      if (neutral.size() != kNumIbugPoints) throw InputError(spec.file, "the neutral face must have the 68 landmarks");
+      neutrals[0] = ReadOneLandmarkSet(spec.file);
+      if (neutrals[0].size() != kNumIbugPoints) throw InputError(spec.file, "the neutral face must have the 68 landmarks");
       break;
-    case NeutralSpec::Kind::kFirst:
-      neutral = median_of(std::vector<std::size_t>(faces.begin(), faces.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(faces.size(), static_cast<std::size_t>(spec.first)))));
+    case NeutralSpec::Kind::kFirst: {
+      const std::size_t n = std::min<std::size_t>(faces.size(), static_cast<std::size_t>(spec.first));
+      if (stream && n > 1) {  // the first frames have only themselves so far
+        estimates([&](std::size_t j) { return std::vector<std::size_t>(faces.begin(), faces.begin() + static_cast<std::ptrdiff_t>(std::min(j + 1, n))); });
+      } else {
+        made_of[0].assign(faces.begin(), faces.begin() + static_cast<std::ptrdiff_t>(n));
+        neutrals[0] = median_of(made_of[0]);
+      }
       break;
+    }
     case NeutralSpec::Kind::kAuto: {
-      const Classified against_mean = ClassifyFrames(seq, mean_face, *mean, options.measure);
+      const Classified against_mean = ClassifyFrames(seq, {mean_face}, {}, *mean, options.measure);
+      std::vector<double> p_neutral(seq.frames.size(), std::nan(""));  // NaN: not measured
+      bool any = false;
+      for (std::size_t k : faces) {
+        if (against_mean.predictions.ok(k)) {
+          p_neutral[k] = against_mean.predictions.prediction(k).posterior[static_cast<std::size_t>(Emotion::kNeutral)];
+          any = true;
+        }
+      }
+      if (!any) throw InputError(seq.source, "no frame could be measured against the mean neutral face to find the neutral frames");
+      if (stream) {
+        // As frames arrive: the frames so far at least 0.5 neutral, else the most neutral so far (the earliest of equals).
+        std::vector<std::size_t> likely;
+        std::optional<std::size_t> best;
+        std::size_t taken = 0;
+        estimates([&](std::size_t j) {
+          for (; taken <= j; ++taken) {
+            const std::size_t k = faces[taken];
+            if (std::isnan(p_neutral[k])) continue;
+            if (p_neutral[k] >= 0.5) likely.push_back(k);
+            if (!best || p_neutral[k] > p_neutral[*best]) best = k;
+          }
+          if (!likely.empty()) return likely;
+          return best ? std::vector<std::size_t>{*best} : std::vector<std::size_t>{faces.front()};
+        });
+        break;
+      }
       std::vector<std::pair<double, std::size_t>> scored;
       for (std::size_t k : faces) {
-        if (against_mean.predictions.ok(k)) scored.push_back({against_mean.predictions.prediction(k).posterior[static_cast<std::size_t>(Emotion::kNeutral)], k});
+        if (!std::isnan(p_neutral[k])) scored.push_back({p_neutral[k], k});
       }
-      if (scored.empty()) throw InputError(seq.source, "no frame could be measured against the mean neutral face to find the neutral frames");
       std::vector<std::size_t> chosen;
       for (const auto& [p, k] : scored) {
         if (p >= 0.5) chosen.push_back(k);
@@ -243,11 +317,20 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
         for (std::size_t j = 0; j < n; ++j) chosen.push_back(scored[j].second);
         std::sort(chosen.begin(), chosen.end());
       }
-      neutral = median_of(chosen);
+      made_of[0] = chosen;
+      neutrals[0] = median_of(chosen);
       break;
     }
   }
-  const Classified c = ClassifyFrames(seq, neutral, *classifier, options.measure);
+  // Which frames the neutrals were made of: every frame used by any of them, in order.
+  std::vector<bool> used(seq.frames.size(), false);
+  for (const auto& m : made_of) {
+    for (std::size_t k : m) used[k] = true;
+  }
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    if (used[k]) t.neutral_frames.push_back(seq.frames[k].frame);
+  }
+  const Classified c = ClassifyFrames(seq, neutrals, neutral_of, *classifier, options.measure);
   const std::vector<Emotion> columns = PosteriorColumns(true);
   const auto T = static_cast<Eigen::Index>(seq.frames.size()), K = static_cast<Eigen::Index>(columns.size());
   Eigen::MatrixXd log_emission = Eigen::MatrixXd::Constant(T, K, std::nan(""));
@@ -261,6 +344,8 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
     out.time = f.time;
     out.status = f.status;
     out.fit = f.fit;
+    out.neutral_used = used[ku];
+    out.neutral_n = static_cast<int>(made_of[neutral_of.empty() ? 0 : neutral_of[ku]].size());
     times[ku] = f.time;
     if (!c.predictions.ok(ku)) {
       out.error = c.predictions.error(ku);
@@ -319,7 +404,7 @@ std::string Number(double v) { return std::isfinite(v) ? FormatNumber(v) : std::
 
 void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps) {
   if (format != TimelineFormat::kCsv) return;
-  out << "source,face_id,frame,time,status,fit,emotion,intensity";
+  out << "source,face_id,frame,time,status,fit,neutral_used,neutral_n,emotion,intensity";
   for (Emotion e : PosteriorColumns(true)) out << ",p_" << Name(e);
   for (Emotion e : PosteriorColumns(true)) out << ",raw_" << Name(e);
   if (faps) {
@@ -333,7 +418,7 @@ void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, 
   for (const TimelineFrame& f : t.frames) {
     if (format == TimelineFormat::kCsv) {
       out << CsvField(t.source) << ',' << t.face_id << ',' << f.frame << ',' << FormatNumber(f.time) << ',' << Name(f.status) << ',' << Number(f.fit) << ','
-          << Name(f.emotion) << ',' << Name(f.intensity);
+          << (f.neutral_used ? '1' : '0') << ',' << f.neutral_n << ',' << Name(f.emotion) << ',' << Name(f.intensity);
       for (Emotion e : columns) out << ',' << FormatNumber(f.filtered[static_cast<std::size_t>(e)]);
       for (Emotion e : columns) out << ',' << (f.classified ? FormatNumber(f.raw[static_cast<std::size_t>(e)]) : std::string());
       if (faps) {
@@ -343,7 +428,8 @@ void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, 
       continue;
     }
     out << "{\"source\":" << JsonString(t.source) << ",\"face_id\":" << t.face_id << ",\"frame\":" << f.frame << ",\"time\":" << FormatNumber(f.time)
-        << ",\"status\":\"" << Name(f.status) << "\",\"fit\":" << (std::isfinite(f.fit) ? FormatNumber(f.fit) : "null") << ",\"emotion\":\""
+        << ",\"status\":\"" << Name(f.status) << "\",\"fit\":" << (std::isfinite(f.fit) ? FormatNumber(f.fit) : "null")
+        << ",\"neutral_used\":" << (f.neutral_used ? "true" : "false") << ",\"neutral_n\":" << f.neutral_n << ",\"emotion\":\""
         << Name(f.emotion) << "\",\"intensity\":\"" << Name(f.intensity) << "\",\"posteriors\":{";
     for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << '"' << Name(columns[j]) << "\":" << FormatNumber(f.filtered[static_cast<std::size_t>(columns[j])]);
     out << "},\"raw\":";

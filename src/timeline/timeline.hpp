@@ -24,6 +24,14 @@
 //    highest one, at least one frame) are aligned onto the first of them
 //    and their per-point median is the neutral. The frames used are
 //    reported. (OpenFace's dynamic models use a median-based neutral too.)
+// A stream (lag >= 0) sees no frame ahead, so with auto and first:K its
+// neutral is re-estimated as frames arrive: frame t is measured against
+// the neutral made of frames up to t (auto: those so far at least 0.5
+// neutral, or while there are none the most neutral so far; first:K: the
+// first min(t, K) faces). A new estimate is made when that set changes and
+// has at most 16 frames, or has grown by an eighth of the last estimate's
+// frames; each is the median of the set's last 256 frames. Each frame
+// reports how many frames its neutral was made of, and whether it was one.
 // With an own neutral (every kind but mean) frames are classified with
 // the own-neutral model, which has no neutral class: the timeline adds one
 // (WithNeutralAtRest): a frame at rest measured against its own neutral
@@ -65,6 +73,8 @@ struct TimelineFrame {
   double time = 0;
   FrameStatus status = FrameStatus::kRead;
   double fit = 0;
+  bool neutral_used = false; // the frame is one of those the neutral (a stream: any of its estimates) was made of
+  int neutral_n = 0;         // how many frames the neutral this frame was measured against was made of (0: a file, the mean face)
   bool classified = false;   // false: no face, or it could not be measured (error says why)
   std::string error;
   Eigen::VectorXd faps;      // the measured FAPs (FAPU) when classified
@@ -84,7 +94,7 @@ struct Timeline {
   std::string source;
   int face_id = 0;
   Reference reference = Reference::kOwnNeutral;
-  std::vector<long> neutral_frames;  // the frames the neutral was made of (empty: a file or the mean face)
+  std::vector<long> neutral_frames;  // the frames the neutral (a stream: any of its estimates) was made of (empty: a file or the mean face)
   std::vector<TimelineFrame> frames;
   std::vector<TimelineEvent> events;
 };
@@ -108,7 +118,8 @@ Timeline RunTimeline(const Sequence& sequence, const Classifier* own, const Clas
 std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames);
 
 // Writers: CSV (a header, then one row per frame) or JSON lines.
-// Columns: source, face_id, frame, time, status, fit, emotion, intensity,
+// Columns: source, face_id, frame, time, status, fit, neutral_used (0/1),
+// neutral_n, emotion, intensity,
 // p_<class> (filtered, the six and neutral), raw_<class>, and with faps the
 // FAP columns (f3_open_jaw, ...; empty where not classified).
 enum class TimelineFormat { kCsv, kJsonl };

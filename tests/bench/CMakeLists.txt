@@ -14,6 +14,6 @@ target_link_libraries(fapcsv_bench PRIVATE fapbayes_lib fapbayes_warnings)
 add_executable(peak_rss peak_rss.cpp)
 
 add_executable(video_bench video_bench.cpp)
-target_link_libraries(video_bench PRIVATE fapbayes_lib fapbayes_detect fapbayes_warnings opencv_core opencv_imgproc)
+target_link_libraries(video_bench PRIVATE fapbayes_lib fapbayes_detect fapbayes_track fapbayes_warnings opencv_core opencv_imgproc)
 target_include_directories(video_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(video_bench PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

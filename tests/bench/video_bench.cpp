@@ -4,6 +4,9 @@
 // first frame, the shape predictor and the fit score on the others; the
 // 500x375 photograph scaled to 640x480, its aspect kept);
 // measure + classify + filter (RunTimeline on the tracked sequence).
+// Then end to end as `fapbayes timeline` runs it (TrackVideo from the file,
+// then RunTimeline): one video on one thread, and two copies of it on two
+// threads at once (the CLI's --threads over inputs): the scaling on two cores.
 // usage: video_bench [FRAMES]   (default 300)
 #include <chrono>
 #include <cmath>
@@ -18,7 +21,9 @@
 #include "detect/image_io.hpp"
 #include "measure/neutral_face.hpp"
 #include "model/model_io.hpp"
+#include "core/parallel.hpp"
 #include "timeline/timeline.hpp"
+#include "track/track.hpp"
 
 using namespace fapbayes;
 using Clock = std::chrono::steady_clock;
@@ -95,6 +100,27 @@ int main(int argc, char** argv) {
               1e3 * fit_score / (n - 1));
   std::printf("measure+classify+filter (neutral auto) %8.3f ms/frame\n", 1e3 * timeline / n);
   std::printf("end to end          %8.1f frames per second (%zu events)\n", n / total, tl.events.size());
+  // End to end from the file, as the CLI does it: one video, then two at once.
+  const std::string copy = (std::filesystem::temp_directory_path() / "fapbayes_video_bench_2.avi").string();
+  std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing);
+  const std::vector<std::string> videos = {path, copy};
+  const auto whole = [&](const std::string& v) {
+    const auto reader = VideoReader::OpenFile(v);
+    std::size_t rows = 0;
+    for (const Sequence& s : TrackVideo(*reader, landmarker, TrackOptions{}, 25.0)) rows += RunTimeline(s, own.get(), mean.get(), face, o).frames.size();
+    return rows;
+  };
+  const auto e0 = Clock::now();
+  const std::size_t one_rows = whole(path);
+  const double one = Seconds(e0, Clock::now());
+  std::size_t two_rows[2] = {0, 0};
+  const auto e1 = Clock::now();
+  ParallelFor(2, 2, [&](std::size_t k) { two_rows[k] = whole(videos[k]); });
+  const double two = Seconds(e1, Clock::now());
+  std::printf("from the file, one video, one thread   %8.1f frames per second (%zu rows)\n", static_cast<double>(one_rows) / one, one_rows);
+  std::printf("two videos, two threads                 %8.1f frames per second (%zu rows): %.2fx one thread (2 = linear)\n",
+              static_cast<double>(two_rows[0] + two_rows[1]) / two, two_rows[0] + two_rows[1], (static_cast<double>(two_rows[0] + two_rows[1]) / two) / (static_cast<double>(one_rows) / one));
   std::filesystem::remove(path);
+  std::filesystem::remove(copy);
   return 0;
 }

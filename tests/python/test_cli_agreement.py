@@ -112,3 +112,18 @@ def test_timeline_equals_cli_timeline(cli, tmp_path, neutral):
     assert [(e["emotion"], e["apex_frame"]) for e in t.events] == expected
     assert [e for e, _ in expected] == ["joy", "fear"]
     assert list(t.to_pandas().columns) == list(rows[0].keys())
+
+
+def test_stream_timeline_equals_cli_and_marks_its_neutral_frames(cli, tmp_path):
+    seq = tmp_path / "seq.csv"
+    cli("animate", "neutral@0", "joy:strong@0.8", "neutral@1.6", "--landmarks", seq, "--seed", 6)
+    out = tmp_path / "t.csv"
+    cli("timeline", seq, "--lag", "2", "-o", out)
+    rows = read_csv(out)
+    marks = fapbayes.read_landmarks(seq)
+    t = fapbayes.timeline(marks, times=np.array([float(r["time"]) for r in rows]), lag=2, source=str(seq))
+    np.testing.assert_allclose(t.posterior, posteriors(rows, t.columns), rtol=1e-12, atol=1e-300)
+    assert list(t.neutral_n) == [int(r["neutral_n"]) for r in rows]
+    assert list(t.neutral_used.astype(int)) == [int(r["neutral_used"]) for r in rows]
+    assert [int(r["frame"]) for r in rows if r["neutral_used"] == "1"] == t.neutral_frames
+    assert int(rows[0]["neutral_n"]) == 1  # the first frame has only itself

@@ -405,8 +405,10 @@ class Timeline:
     ``columns`` order: the six emotions and neutral), ``raw`` (the
     classifier's; NaN where a frame was not classified), ``faps`` (T, 33);
     ``events``: runs of one emotion with onset, apex and offset (seconds and
-    frames); ``neutral_frames``: the frames the neutral was made of.
-    ``to_pandas()`` has the CLI's columns."""
+    frames); ``neutral_frames``: the frames the neutral (a stream: any of
+    its estimates) was made of; per frame ``neutral_used`` (one of them)
+    and ``neutral_n`` (how many frames the neutral it was measured against
+    was made of). ``to_pandas()`` has the CLI's columns."""
 
     def __init__(self, d, source):
         self.source = source
@@ -421,6 +423,8 @@ class Timeline:
         self.events = list(d["events"])
         self.columns = list(d["columns"])
         self.neutral_frames = list(d["neutral_frames"])
+        self.neutral_used = d["neutral_used"]
+        self.neutral_n = d["neutral_n"]
         self.reference = d["reference"]
 
     def __len__(self):
@@ -430,7 +434,8 @@ class Timeline:
         pd = _pandas()
         n = len(self)
         frame = pd.DataFrame({"source": [self.source] * n, "face_id": [0] * n, "frame": _np.arange(1, n + 1), "time": self.time,
-                              "status": self.status, "fit": [_np.nan] * n, "emotion": self.emotion, "intensity": self.intensity})
+                              "status": self.status, "fit": [_np.nan] * n, "neutral_used": self.neutral_used.astype(int),
+                              "neutral_n": self.neutral_n, "emotion": self.emotion, "intensity": self.intensity})
         parts = [frame, pd.DataFrame(self.posterior, columns=["p_" + c for c in self.columns]),
                  pd.DataFrame(self.raw, columns=["raw_" + c for c in self.columns])]
         if faps:

@@ -137,6 +137,8 @@ class Timeline:
     events: list[dict[str, Any]]
     columns: list[str]
     neutral_frames: list[int]
+    neutral_used: npt.NDArray[np.bool_]
+    neutral_n: npt.NDArray[np.int32]
     reference: str
     def __len__(self) -> int: ...
     def to_pandas(self, faps: bool = ...) -> Any: ...
