@@ -272,6 +272,34 @@ TEST(SyntheticSequences, StreamsReestimateTheNeutralAsFramesArrive) {
   EXPECT_EQ(marked, n);
 }
 
+// Thousands of neutral frames: the median takes 1001 of them, evenly
+// spaced. 1000 frames of the mean face, then 2000 with the lower lip 3
+// pixels lower: two thirds of an even sample are the second shape, so the
+// neutral is it, and its frames measure 0 (the first 1001 frames would
+// have made the first shape the neutral).
+TEST(SyntheticSequences, TheNeutralOfThousandsOfFramesIsTheirMedian) {
+  const LandmarkSet a = MeanFaceReference().landmarks();
+  LandmarkSet b = a;
+  for (int p : {56, 57, 58, 65, 66, 67}) b.points(1, p) += 3.0;  // image y down: the lower lip lower
+  Sequence seq;
+  seq.source = "thousands";
+  for (int k = 0; k < 3000; ++k) {
+    SequenceFrame f;
+    f.frame = k + 1;
+    f.time = k / 25.0;
+    f.landmarks = k < 1000 ? a : b;
+    seq.frames.push_back(f);
+  }
+  const auto own = MakeClassifier(WithNeutralAtRest(ReadModel(DefaultModelPath()), "own"), {}, "own");
+  const auto mean = MakeClassifier(ReadModel(DefaultMeanNeutralModelPath()), {}, "mean");
+  TimelineOptions o;
+  const Timeline t = RunTimeline(seq, own.get(), mean.get(), a, o);
+  ASSERT_EQ(t.neutral_frames.size(), 3000u) << "every frame at rest is a neutral frame";
+  ASSERT_TRUE(t.frames[2000].classified && t.frames[10].classified);
+  EXPECT_LT(t.frames[2000].faps.cwiseAbs().maxCoeff(), 1e-6) << "the second shape is the neutral";
+  EXPECT_GT(t.frames[10].faps.cwiseAbs().maxCoeff(), 10.0) << "the first shape is 3 pixels of lip away from it";
+}
+
 // Mild expressions, against the person's own neutral (estimated, or the first frames).
 TEST(SyntheticSequences, MildExpressionsAgainstTheOwnNeutral) {
   const std::string script = "neutral@0 joy:mild@1 neutral@2 sadness:mild@3 neutral@4 fear:mild@5 neutral@6 anger:mild@7 neutral@8";

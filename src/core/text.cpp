@@ -36,27 +36,19 @@ const char* FromCharsDouble(const char* first, const char* last, double& value, 
   const char* p = first;
   const bool negative = p < last && *p == '-';
   if (negative) ++p;
+  // Every digit into w; more than 19 of them (leading zeros included) may
+  // not fit, and such numbers go to from_chars.
   std::uint64_t w = 0;
-  int digits = 0, scale = 0;  // significant digits taken; the decimal point's shift
+  int scale = 0;  // the decimal point's shift
   const char* const int_begin = p;
-  while (p < last && static_cast<unsigned>(*p - '0') < 10) {
-    if (w || *p != '0') {
-      if (++digits > 19) break;
-      w = w * 10 + static_cast<unsigned>(*p - '0');
-    }
-    ++p;
-  }
-  bool any = p > int_begin;
-  if (digits <= 19 && p < last && *p == '.') {
+  while (p < last && static_cast<unsigned>(*p - '0') < 10) w = w * 10 + static_cast<unsigned>(*p++ - '0');
+  std::ptrdiff_t digits = p - int_begin;
+  bool any = digits > 0;
+  if (p < last && *p == '.') {
     const char* const frac_begin = ++p;
-    while (p < last && static_cast<unsigned>(*p - '0') < 10) {
-      if (w || *p != '0') {
-        if (++digits > 19) break;
-        w = w * 10 + static_cast<unsigned>(*p - '0');
-      }
-      --scale;
-      ++p;
-    }
+    while (p < last && static_cast<unsigned>(*p - '0') < 10) w = w * 10 + static_cast<unsigned>(*p++ - '0');
+    scale = -static_cast<int>(std::min<std::ptrdiff_t>(p - frac_begin, 1000));
+    digits += p - frac_begin;
     any = any || p > frac_begin;
   }
   bool fast = any && digits <= 19 && w <= (std::uint64_t{1} << 53);
@@ -323,11 +315,21 @@ std::string Counted(std::size_t n, const std::string& singular, const std::strin
   return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
 }
 
-std::string FormatNumber(double value) {
+void AppendNumber(std::string& out, double value) {
   if (value == 0.0) value = 0.0;  // no "-0"
   char buf[32];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+  if (ec == std::errc()) {
+    out.append(buf, ptr);
+  } else {
+    out += "nan";
+  }
+}
+
+std::string FormatNumber(double value) {
+  std::string out;
+  AppendNumber(out, value);
+  return out;
 }
 
 std::string JsonEscape(std::string_view s) {

@@ -86,6 +86,8 @@ void SplitCsvLine(std::string_view line, const Location& at, std::vector<std::st
 std::string CsvField(std::string_view field);
 // Shortest decimal text that parses back to the same double.
 std::string FormatNumber(double value);
+// The same appended to `out` (no string made per number: for writers of many rows).
+void AppendNumber(std::string& out, double value);
 // "1 sample", "2 samples": a count and its noun, singular where it is one
 // (`plural` when the noun does not just take an s: "entries").
 std::string Counted(std::size_t n, const std::string& singular, const std::string& plural = "");

@@ -47,10 +47,21 @@ FeaturePoints ToFeaturePoints(const LandmarkSet& set) {
     for (int j = 0; j < set.size(); ++j) out.Set(set.fps[static_cast<std::size_t>(j)], set.points.col(j));
     return out;
   }
-  for (const auto& source : IbugFpSources()) {
+  // The mapping table with each FP's slot looked up once (this runs for every frame of a sequence).
+  struct SlotSource {
+    int slot;
+    std::vector<int> points;
+    double count;
+  };
+  static const std::vector<SlotSource> table = [] {
+    std::vector<SlotSource> t;
+    for (const auto& source : IbugFpSources()) t.push_back({FeaturePoints::Slot(source.fp), source.points, static_cast<double>(source.points.size())});
+    return t;
+  }();
+  for (const SlotSource& source : table) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     for (int i : source.points) sum += set.points.col(i);
-    out.Set(source.fp, sum / static_cast<double>(source.points.size()));
+    out.SetSlot(source.slot, sum / source.count);
   }
   return out;
 }

@@ -48,6 +48,10 @@ class FeaturePoints {
   bool Has(FpId fp) const;
   const Eigen::Vector2d& At(FpId fp) const;  // requires Has(fp)
   void Set(FpId fp, const Eigen::Vector2d& p);
+  void SetSlot(int slot, const Eigen::Vector2d& p) {  // requires 0 <= slot < kSlots
+    points_[static_cast<std::size_t>(slot)] = p;
+    has_.set(static_cast<std::size_t>(slot));
+  }
   bool HasSlot(int slot) const { return has_[static_cast<std::size_t>(slot)]; }
   Eigen::Vector2d& AtSlot(int slot) { return points_[static_cast<std::size_t>(slot)]; }
   const Eigen::Vector2d& AtSlot(int slot) const { return points_[static_cast<std::size_t>(slot)]; }

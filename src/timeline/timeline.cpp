@@ -83,27 +83,40 @@ Model WithNeutralAtRest(const Model& model, const std::string& where) {
 
 namespace {
 
-// The per-point median of faces aligned (similarity, 68 points) onto the first.
-LandmarkSet MedianAligned(const std::vector<const LandmarkSet*>& faces, const std::string& source) {
+// At most this many faces make a median: more are sampled evenly (a median of
+// 1001 of thousands of neutral frames is as good, and the selection is what
+// costs).
+constexpr std::size_t kMedianFaces = 1001;
+
+// The per-point median of faces aligned (similarity, 68 points) onto the
+// first (of at most kMedianFaces of them, evenly spaced: the first, the
+// last and those between at equal steps).
+LandmarkSet MedianAligned(const std::vector<const LandmarkSet*>& all, const std::string& source) {
+  std::vector<const LandmarkSet*> faces = all;
+  if (all.size() > kMedianFaces) {
+    faces.resize(kMedianFaces);
+    for (std::size_t i = 0; i < kMedianFaces; ++i) faces[i] = all[(i * (all.size() - 1) + (kMedianFaces - 1) / 2) / (kMedianFaces - 1)];
+  }
   const Eigen::Matrix2Xd& target = faces.front()->points;
-  std::vector<Eigen::Matrix2Xd> aligned;
-  for (const LandmarkSet* f : faces) {
-    const Similarity s = FitSimilarity(f->points, target);
-    aligned.push_back((s.linear * f->points).colwise() + s.translation);
+  const auto N = static_cast<Eigen::Index>(faces.size()), P = target.cols();
+  // Frames down, coordinates across (x0 y0 x1 y1 ...): each coordinate's values over the frames contiguous.
+  Eigen::MatrixXd coords(N, 2 * P);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const Eigen::Matrix2Xd& f = faces[static_cast<std::size_t>(k)]->points;
+    const Similarity s = FitSimilarity(f, target);
+    const Eigen::Matrix2Xd a = (s.linear * f).colwise() + s.translation;
+    coords.row(k) = Eigen::Map<const Eigen::RowVectorXd>(a.data(), 2 * P);
   }
   LandmarkSet out;
-  out.points.resize(2, target.cols());
+  out.points.resize(2, P);
   out.source = source;
-  std::vector<double> v(aligned.size());
-  for (Eigen::Index p = 0; p < target.cols(); ++p) {
-    for (int c = 0; c < 2; ++c) {
-      for (std::size_t k = 0; k < aligned.size(); ++k) v[k] = aligned[k](c, p);
-      const std::size_t m = v.size() / 2;
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
-      const double upper = v[m];
-      // an even count: the mean of the two middle values (the lower one is the largest of the lower half)
-      out.points(c, p) = v.size() % 2 ? upper : 0.5 * (*std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)) + upper);
-    }
+  const auto m = static_cast<std::ptrdiff_t>(N / 2);
+  for (Eigen::Index j = 0; j < 2 * P; ++j) {
+    double* v = coords.col(j).data();
+    std::nth_element(v, v + m, v + N);
+    const double upper = v[m];
+    // an even count: the mean of the two middle values (the lower one is the largest of the lower half)
+    out.points(j % 2, j / 2) = N % 2 ? upper : 0.5 * (*std::max_element(v, v + m) + upper);
   }
   return out;
 }
@@ -129,6 +142,7 @@ Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& n
   std::vector<ClassifierInput> inputs;
   std::vector<std::size_t> at;
   std::vector<std::unique_ptr<PreparedNeutral>> prepared(neutrals.size());  // the neutral's half of the measurement, once each
+  std::string name;  // "<source> frame <n>", for messages: one buffer, not a string per frame
   for (std::size_t k = 0; k < T; ++k) {
     const SequenceFrame& f = seq.frames[k];
     if (!f.has_face()) {
@@ -138,7 +152,8 @@ Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& n
     try {
       const std::size_t n = neutral_of.empty() ? 0 : neutral_of[k];
       if (!prepared[n]) prepared[n] = std::make_unique<PreparedNeutral>(neutrals[n], measure);
-      out.values[k] = columns.Select(prepared[n]->Measure(f.landmarks, seq.source + " frame " + std::to_string(f.frame)).values);
+      ((name = seq.source) += " frame ") += std::to_string(f.frame);
+      out.values[k] = columns.Select(prepared[n]->Measure(f.landmarks, name).values);
       at.push_back(k);
     } catch (const InputError& e) {
       errors[k] = e.what();
@@ -415,16 +430,36 @@ void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::ve
 
 void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, const std::vector<int>* faps) {
   const std::vector<Emotion> columns = PosteriorColumns(true);
+  const std::string prefix = CsvField(t.source) + ',' + std::to_string(t.face_id) + ',';
+  std::string line;  // each CSV row built here and written whole (a stream's per-field calls cost more than the numbers)
   for (const TimelineFrame& f : t.frames) {
     if (format == TimelineFormat::kCsv) {
-      out << CsvField(t.source) << ',' << t.face_id << ',' << f.frame << ',' << FormatNumber(f.time) << ',' << Name(f.status) << ',' << Number(f.fit) << ','
-          << (f.neutral_used ? '1' : '0') << ',' << f.neutral_n << ',' << Name(f.emotion) << ',' << Name(f.intensity);
-      for (Emotion e : columns) out << ',' << FormatNumber(f.filtered[static_cast<std::size_t>(e)]);
-      for (Emotion e : columns) out << ',' << (f.classified ? FormatNumber(f.raw[static_cast<std::size_t>(e)]) : std::string());
-      if (faps) {
-        for (std::size_t j = 0; j < faps->size(); ++j) out << ',' << (f.classified ? Number(f.faps[static_cast<Eigen::Index>(j)]) : std::string());
+      line = prefix;
+      line += std::to_string(f.frame);
+      line += ',';
+      AppendNumber(line, f.time);
+      ((line += ',') += Name(f.status)) += ',';
+      if (std::isfinite(f.fit)) AppendNumber(line, f.fit);
+      line += f.neutral_used ? ",1," : ",0,";
+      line += std::to_string(f.neutral_n);
+      ((line += ',') += Name(f.emotion)) += ',';
+      line += Name(f.intensity);
+      for (Emotion e : columns) {
+        line += ',';
+        AppendNumber(line, f.filtered[static_cast<std::size_t>(e)]);
       }
-      out << '\n';
+      for (Emotion e : columns) {
+        line += ',';
+        if (f.classified) AppendNumber(line, f.raw[static_cast<std::size_t>(e)]);
+      }
+      if (faps) {
+        for (std::size_t j = 0; j < faps->size(); ++j) {
+          line += ',';
+          if (f.classified && std::isfinite(f.faps[static_cast<Eigen::Index>(j)])) AppendNumber(line, f.faps[static_cast<Eigen::Index>(j)]);
+        }
+      }
+      line += '\n';
+      out.write(line.data(), static_cast<std::streamsize>(line.size()));
       continue;
     }
     out << "{\"source\":" << JsonString(t.source) << ",\"face_id\":" << t.face_id << ",\"frame\":" << f.frame << ",\"time\":" << FormatNumber(f.time)
