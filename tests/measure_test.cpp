@@ -7,6 +7,7 @@
 
 #include "core/text.hpp"
 #include "landmarks/landmark_io.hpp"
+#include "measure/fap_source.hpp"
 #include "measure/measure.hpp"
 #include "mpeg4/ibug68.hpp"
 #include "test_util.hpp"
@@ -41,6 +42,60 @@ double HandUnit(const LandmarkSet& n, FapUnit u) {
 }
 
 FapMeasurement Measure(const LandmarkSet& n, const LandmarkSet& e) { return MeasureFaps(n, e, MeasureOptions{}, "test"); }
+
+// Samples from any source, measured through FapSource::FromSamples: each
+// row is MeasureFaps of its own pair, also when the neutral changes from one
+// sample to the next and back (the neutral's half is kept only while the
+// neutral is the same face), and a sample without a neutral frame is
+// measured against the mean face.
+TEST(SampleSources, RowsAreEachPairsMeasurementWhateverTheNeutralBefore) {
+  class Listed : public SampleSource {
+   public:
+    explicit Listed(std::vector<Sample> samples) : samples_(std::move(samples)) {}
+    BatchSummary ForEach(const BatchOptions& options, const std::function<void(const Sample&)>& fn) override {
+      std::size_t k = 0;
+      return RunBatch(options, [&] {
+        if (k == samples_.size()) return false;
+        fn(samples_[k++]);
+        return true;
+      });
+    }
+
+   private:
+    std::vector<Sample> samples_;
+  };
+  const LandmarkSet a = Neutral();
+  LandmarkSet b = a;
+  b.points(1, 57) += 2.0;  // another neutral: its lower lip 2 pixels lower
+  LandmarkSet e = a;
+  e.points(1, 57) += 4.0;
+  e.points(0, 54) += 3.0;
+  const LandmarkSet mean_face = MeanFaceReference().landmarks();
+  std::vector<Sample> samples;
+  const std::vector<const LandmarkSet*> neutrals = {&a, &a, &b, &a, nullptr, &b};
+  for (std::size_t k = 0; k < neutrals.size(); ++k) {
+    Sample s;
+    s.ref.id = "s" + std::to_string(k);
+    if (neutrals[k]) {
+      s.ref.neutral = "n.txt";
+      s.neutral = *neutrals[k];
+    }
+    s.expressive = e;
+    samples.push_back(s);
+  }
+  const auto rows = FapSource::FromSamples(std::make_unique<Listed>(samples), MeasureOptions{});
+  std::vector<FapRow> got;
+  const BatchSummary summary = rows->ForEach(BatchOptions{}, [&](const FapRow& r) { got.push_back(r); });
+  ASSERT_EQ(summary.processed, neutrals.size());
+  ASSERT_EQ(got.size(), neutrals.size());
+  for (std::size_t k = 0; k < neutrals.size(); ++k) {
+    const Eigen::VectorXd want = MeasureFaps(neutrals[k] ? *neutrals[k] : mean_face, e, MeasureOptions{}, "want").values;
+    EXPECT_TRUE(got[k].values.cwiseEqual(want).all()) << "sample " << k;
+    EXPECT_EQ(got[k].reference, neutrals[k] ? Reference::kOwnNeutral : Reference::kMeanNeutral);
+    EXPECT_EQ(got[k].id, "s" + std::to_string(k));
+  }
+  EXPECT_GT((got[2].values - got[1].values).cwiseAbs().maxCoeff(), 1.0) << "the two neutrals measure differently";
+}
 
 TEST(Measure, NeutralAgainstItselfGivesZeros) {
   const auto m = Measure(Neutral(), Neutral());

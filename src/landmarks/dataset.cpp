@@ -309,6 +309,23 @@ BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, c
   return summary;
 }
 
+namespace {
+class DatasetSampleSource : public SampleSource {
+ public:
+  explicit DatasetSampleSource(std::unique_ptr<DatasetReader> reader) : reader_(std::move(reader)) {}
+  BatchSummary ForEach(const BatchOptions& options, const std::function<void(const Sample&)>& fn) override {
+    return ForEachSample(*reader_, options, fn);
+  }
+
+ private:
+  std::unique_ptr<DatasetReader> reader_;
+};
+}  // namespace
+
+std::unique_ptr<SampleSource> DatasetSamples(std::unique_ptr<DatasetReader> reader) {
+  return std::make_unique<DatasetSampleSource>(std::move(reader));
+}
+
 std::unique_ptr<DatasetReader> DatasetReader::Open(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path, "no such file or directory: expected a CK+ root or a manifest CSV");

@@ -105,6 +105,22 @@ class DatasetReader {
 BatchSummary ForEachSample(DatasetReader& reader, const BatchOptions& options, const std::function<void(const Sample&)>& fn);
 inline constexpr std::size_t kLoadAhead = 256;
 
+// Where samples come from, already loaded, in order: the pairs of a dataset
+// (DatasetSamples), or the frames of a landmark sequence (the timeline
+// stage's SequenceSamples: each frame a sample against its neutral). One
+// interface, so that extract, classify, evaluate, train and the timeline
+// measure samples through one path (measure/fap_source.hpp: FapSource::FromSamples).
+class SampleSource {
+ public:
+  virtual ~SampleSource() = default;
+  // Calls fn for every sample, in order, on the calling thread; a sample
+  // that cannot be loaded, or an InputError thrown by fn, counts as failed
+  // (options.on_error is told) and the batch goes on, as ForEachSample.
+  virtual BatchSummary ForEach(const BatchOptions& options, const std::function<void(const Sample&)>& fn) = 0;
+};
+// A dataset's pairs (ForEachSample: the files of the samples ahead loaded on worker threads).
+std::unique_ptr<SampleSource> DatasetSamples(std::unique_ptr<DatasetReader> reader);
+
 // True when `path` names a directory (a CK+ root) rather than a file (a manifest).
 bool IsDirectory(const std::string& path);
 

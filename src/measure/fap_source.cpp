@@ -93,30 +93,42 @@ class TableSource : public FapSource {
   FapTableReader reader_;
 };
 
-class DatasetSource : public FapSource {
+bool SameFace(const LandmarkSet& a, const LandmarkSet& b) {
+  return a.scheme == b.scheme && a.points.cols() == b.points.cols() && a.points == b.points && a.fps == b.fps && a.source == b.source;
+}
+
+class SampleRows : public FapSource {
  public:
-  DatasetSource(std::unique_ptr<DatasetReader> dataset, MeasureOptions measurement, MeanFaceReference mean_face)
-      : dataset_(std::move(dataset)), measurement_(std::move(measurement)), mean_face_(std::move(mean_face)) {}
+  SampleRows(std::unique_ptr<SampleSource> samples, MeasureOptions measurement, MeanFaceReference mean_face)
+      : samples_(std::move(samples)), measurement_(std::move(measurement)), mean_face_(std::move(mean_face)) {}
   const std::vector<int>& faps() const override { return measurement_.faps; }
   std::string measurement() const override { return measurement_.name; }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
     FapRow row;
-    return ForEachSample(*dataset_, options, [&](const Sample& s) {
+    return samples_->ForEach(options, [&](const Sample& s) {
       row.id = s.ref.id;
       row.subject = s.ref.subject;
       row.emotion = s.ref.emotion;
       row.intensity = s.ref.intensity;
       row.gender = s.ref.gender;
       row.reference = s.has_neutral() ? Reference::kOwnNeutral : Reference::kMeanNeutral;
-      row.values = MeasureFaps(s.has_neutral() ? s.neutral : mean_face_.landmarks(), s.expressive, measurement_, s.ref.id).values;
+      const LandmarkSet& neutral = s.has_neutral() ? s.neutral : mean_face_.landmarks();
+      if (!prepared_ || !SameFace(neutral, prepared_for_)) {  // the neutral's half once per neutral (see FromSamples)
+        prepared_.reset();
+        prepared_ = std::make_unique<PreparedNeutral>(neutral, measurement_);
+        prepared_for_ = neutral;
+      }
+      row.values = prepared_->Measure(s.expressive, s.ref.id).values;
       fn(row);
     });
   }
 
  private:
-  std::unique_ptr<DatasetReader> dataset_;
+  std::unique_ptr<SampleSource> samples_;
   MeasureOptions measurement_;
   MeanFaceReference mean_face_;
+  std::unique_ptr<PreparedNeutral> prepared_;
+  LandmarkSet prepared_for_;
 };
 
 }  // namespace
@@ -140,7 +152,11 @@ std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const Measur
 
 std::unique_ptr<FapSource> FapSource::FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement,
                                                   MeanFaceReference mean_face) {
-  return std::make_unique<DatasetSource>(std::move(dataset), measurement, std::move(mean_face));
+  return FromSamples(DatasetSamples(std::move(dataset)), measurement, std::move(mean_face));
+}
+
+std::unique_ptr<FapSource> FapSource::FromSamples(std::unique_ptr<SampleSource> samples, const MeasureOptions& measurement, MeanFaceReference mean_face) {
+  return std::make_unique<SampleRows>(std::move(samples), measurement, std::move(mean_face));
 }
 
 ColumnSelection::ColumnSelection(const std::vector<int>& have, const std::vector<int>& wanted, const std::string& where) {

@@ -1,6 +1,7 @@
 // Where FAP rows come from: a FAP table written by `extract` (read as is),
-// or a dataset of landmark pairs (CK+ root, manifest, one pair) measured on
-// the fly. Either way rows stream one at a time.
+// or samples measured on the fly: a dataset of landmark pairs (CK+ root,
+// manifest, one pair), or any SampleSource (the frames of a sequence).
+// Either way rows stream one at a time.
 //
 // A sample with a neutral frame is measured against it (reference
 // own-neutral); a sample without one against the mean neutral face
@@ -34,6 +35,12 @@ class FapSource {
   static std::unique_ptr<FapSource> Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images = {},
                                          MeanFaceReference mean_face = MeanFaceReference(), bool keep_unlabelled = false);
   static std::unique_ptr<FapSource> FromDataset(std::unique_ptr<DatasetReader> dataset, const MeasureOptions& measurement,
+                                                MeanFaceReference mean_face = MeanFaceReference());
+  // Any source of loaded samples (a dataset's pairs, a sequence's frames),
+  // each measured as it arrives. The neutral's half of the measurement is
+  // kept from one sample to the next while the neutral is the same (the
+  // frames of a sequence; the samples of a subject with one neutral frame).
+  static std::unique_ptr<FapSource> FromSamples(std::unique_ptr<SampleSource> samples, const MeasureOptions& measurement,
                                                 MeanFaceReference mean_face = MeanFaceReference());
 
   virtual ~FapSource() = default;

@@ -129,9 +129,47 @@ struct Classified {
   RowPredictions predictions;           // per frame
 };
 
-// Every frame with a face measured against its neutral, neutrals[neutral_of[k]]
-// (every frame against neutrals[0] when neutral_of is empty), and
-// classified; frames without a face fail with a reason.
+// The frames of a sequence that have a face, as samples (SampleSource):
+// frame k's neutral is neutrals[neutral_of[k]] (every frame's neutrals[0]
+// when neutral_of is empty), its id "<source> frame <n>". current() is the
+// index of the frame being handed out (or failing).
+class SequenceSamples : public SampleSource {
+ public:
+  SequenceSamples(const Sequence& seq, const std::vector<LandmarkSet>& neutrals, const std::vector<std::size_t>& neutral_of)
+      : seq_(seq), neutrals_(neutrals), neutral_of_(neutral_of) {}
+  std::size_t current() const { return current_; }
+  BatchSummary ForEach(const BatchOptions& options, const std::function<void(const Sample&)>& fn) override {
+    Sample s;  // one sample, its buffers reused frame after frame
+    s.ref.subject = seq_.source;
+    s.ref.neutral = seq_.source + " (neutral)";
+    s.ref.origin = seq_.source;
+    std::size_t next = 0, neutral = neutrals_.size();
+    return RunBatch(options, [&] {
+      while (next < seq_.frames.size() && !seq_.frames[next].has_face()) ++next;
+      if (next == seq_.frames.size()) return false;
+      current_ = next++;
+      const SequenceFrame& f = seq_.frames[current_];
+      const std::size_t n = neutral_of_.empty() ? 0 : neutral_of_[current_];
+      if (n != neutral) s.neutral = neutrals_[neutral = n];
+      ((s.ref.id = seq_.source) += " frame ") += std::to_string(f.frame);
+      s.expressive.scheme = f.landmarks.scheme;
+      s.expressive.points = f.landmarks.points;  // into the same storage
+      s.expressive.source = f.landmarks.source;
+      fn(s);
+      return true;
+    });
+  }
+
+ private:
+  const Sequence& seq_;
+  const std::vector<LandmarkSet>& neutrals_;
+  const std::vector<std::size_t>& neutral_of_;
+  std::size_t current_ = 0;
+};
+
+// Every frame with a face measured against its neutral through the one
+// path of samples (SequenceSamples, FapSource::FromSamples) and classified;
+// frames without a face fail with a reason.
 Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& neutrals, const std::vector<std::size_t>& neutral_of, const Classifier& c,
                           const MeasureOptions& measure) {
   const ColumnSelection columns(measure.faps, c.model().faps(), "the measurement");
@@ -139,26 +177,20 @@ Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& n
   const std::size_t T = seq.frames.size();
   out.values.resize(T);
   std::vector<std::string> errors(T);
-  std::vector<ClassifierInput> inputs;
-  std::vector<std::size_t> at;
-  std::vector<std::unique_ptr<PreparedNeutral>> prepared(neutrals.size());  // the neutral's half of the measurement, once each
-  std::string name;  // "<source> frame <n>", for messages: one buffer, not a string per frame
   for (std::size_t k = 0; k < T; ++k) {
-    const SequenceFrame& f = seq.frames[k];
-    if (!f.has_face()) {
-      errors[k] = "no face in the frame";
-      continue;
-    }
-    try {
-      const std::size_t n = neutral_of.empty() ? 0 : neutral_of[k];
-      if (!prepared[n]) prepared[n] = std::make_unique<PreparedNeutral>(neutrals[n], measure);
-      ((name = seq.source) += " frame ") += std::to_string(f.frame);
-      out.values[k] = columns.Select(prepared[n]->Measure(f.landmarks, name).values);
-      at.push_back(k);
-    } catch (const InputError& e) {
-      errors[k] = e.what();
-    }
+    if (!seq.frames[k].has_face()) errors[k] = "no face in the frame";
   }
+  std::vector<std::size_t> at;
+  auto samples = std::make_unique<SequenceSamples>(seq, neutrals, neutral_of);
+  const SequenceSamples& frames = *samples;
+  const std::unique_ptr<FapSource> rows = FapSource::FromSamples(std::move(samples), measure);
+  BatchOptions batch;
+  batch.on_error = [&](const InputError& e) { errors[frames.current()] = e.what(); };
+  rows->ForEach(batch, [&](const FapRow& r) {
+    out.values[frames.current()] = columns.Select(r.values);
+    at.push_back(frames.current());
+  });
+  std::vector<ClassifierInput> inputs;
   for (std::size_t k : at) inputs.push_back({&out.values[k], Gender::kUnknown, Intensity::kUnknown});
   const RowPredictions p = ClassifyMany(c, inputs);
   out.predictions.Reset(T);
