@@ -65,6 +65,9 @@ function(fapbayes_stage stage)
 endfunction()
 
 fapbayes_stage(core PRIVATE Threads::Threads)
+# fast_float (Debian's libfast-float-dev, header-only): numbers parsed as std::from_chars does, faster (core/text.hpp).
+find_path(FAST_FLOAT_INCLUDE_DIR fast_float/fast_float.h REQUIRED)
+target_include_directories(fapbayes_core SYSTEM PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 # The version: the project's, and the commit when built from a git checkout
 # (configure depends on .git/logs/HEAD, so a new commit re-runs it).
 set(FAPBAYES_VERSION_STRING "${PROJECT_VERSION}")

@@ -80,6 +80,15 @@ TEST(FromCharsDouble, EqualsStdFromCharsBitForBit) {
       ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << t << "\": " << got << " against " << want;
       ++fast_or_not;
     }
+    // ParseDouble (whole tokens; long ones go straight to fast_float): the number when from_chars reads all of it, finite; else an error.
+    const bool whole = want_ec == std::errc() && want_end == e && !t.empty() && std::isfinite(want);
+    try {
+      const double v = ParseDouble(t, {"t.csv", 1});
+      ASSERT_TRUE(whole) << '"' << t << "\" parsed as " << v;
+      ASSERT_EQ(std::memcmp(&v, &want, sizeof v), 0) << '"' << t << '"';
+    } catch (const InputError&) {
+      ASSERT_FALSE(whole) << '"' << t << "\" refused";
+    }
   }
   EXPECT_GT(fast_or_not, 100000);
 }

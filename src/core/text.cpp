@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -16,6 +17,8 @@
 #include <fstream>
 #include <system_error>
 
+#include <fast_float/fast_float.h>
+
 #include "core/error.hpp"
 
 namespace fapbayes {
@@ -23,69 +26,115 @@ namespace fapbayes {
 void Fail(const Location& at, const std::string& message) { throw InputError(std::string(at.where), at.line, message); }
 
 namespace {
+// Whether std::from_chars calls this number out of range (for the rare
+// results fast_float rounds to zero or to a subnormal: what libstdc++ does there is its own).
+bool StdFromCharsOutOfRange(const char* first, const char* last) {
+  double v = 0;
+  return std::from_chars(first, last, v).ec == std::errc::result_out_of_range;
+}
+
 std::string_view StripPlus(std::string_view token) {
   if (!token.empty() && token.front() == '+' && token.size() > 1 && token[1] != '-' && token[1] != '+') token.remove_prefix(1);
   return token;
 }
 }  // namespace
 
-const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec) {
-  // The exact powers of ten of a double.
+namespace {
+// The short decimals of data files ("-12.5", "0.25", "1e3"), at most 15
+// digits and |10^q| <= 22: w * 10^q or w / 10^-q of two exact doubles, one
+// correctly rounded operation (Clinger's fast path), the same as
+// std::from_chars. False for anything else, as early as it can tell (then
+// fast_float reads the number from its start).
+bool ShortDecimal(const char* first, const char* last, double& value, const char*& end) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   const char* p = first;
   const bool negative = p < last && *p == '-';
   if (negative) ++p;
-  // Every digit into w; more than 19 of them (leading zeros included) may
-  // not fit, and such numbers go to from_chars.
-  std::uint64_t w = 0;
-  int scale = 0;  // the decimal point's shift
-  const char* const int_begin = p;
-  while (p < last && static_cast<unsigned>(*p - '0') < 10) w = w * 10 + static_cast<unsigned>(*p++ - '0');
-  std::ptrdiff_t digits = p - int_begin;
+  std::uint64_t w = 0;  // at most 15 digits: below 2^53, exact
+  int digits = 0, scale = 0;
+  for (; p < last && static_cast<unsigned>(*p - '0') < 10; ++p) {
+    if (++digits > 15) return false;
+    w = w * 10 + static_cast<unsigned>(*p - '0');
+  }
   bool any = digits > 0;
   if (p < last && *p == '.') {
-    const char* const frac_begin = ++p;
-    while (p < last && static_cast<unsigned>(*p - '0') < 10) w = w * 10 + static_cast<unsigned>(*p++ - '0');
-    scale = -static_cast<int>(std::min<std::ptrdiff_t>(p - frac_begin, 1000));
-    digits += p - frac_begin;
-    any = any || p > frac_begin;
+    for (++p; p < last && static_cast<unsigned>(*p - '0') < 10; ++p) {
+      if (++digits > 15) return false;
+      w = w * 10 + static_cast<unsigned>(*p - '0');
+      --scale;
+      any = true;
+    }
   }
-  bool fast = any && digits <= 19 && w <= (std::uint64_t{1} << 53);
-  if (fast && p < last && (*p == 'e' || *p == 'E')) {
+  if (!any) return false;
+  if (p < last && (*p == 'e' || *p == 'E')) {
     const char* q = p + 1;
     const bool eneg = q < last && *q == '-';
     if (q < last && (*q == '-' || *q == '+')) ++q;
-    int e = 0;
-    const char* const exp_begin = q;
-    while (q < last && static_cast<unsigned>(*q - '0') < 10 && e < 1000) e = e * 10 + (*q++ - '0');
-    if (q == exp_begin || (q < last && static_cast<unsigned>(*q - '0') < 10)) {
-      fast = false;  // no exponent digits (the number ends before the e), or a long exponent
-    } else {
-      scale += eneg ? -e : e;
-      p = q;
+    int e = 0, n = 0;
+    for (; q < last && static_cast<unsigned>(*q - '0') < 10; ++q) {
+      if (++n > 3) return false;
+      e = e * 10 + (*q - '0');
+    }
+    if (n == 0) return false;  // "1e": the number ends before the e; fast_float says so
+    scale += eneg ? -e : e;
+    p = q;
+  }
+  // A letter or another point right after (inf, nan, hex, "1.2.3"): fast_float decides.
+  if (p < last && (*p == '.' || ((*p | 0x20) >= 'a' && (*p | 0x20) <= 'z'))) return false;
+  if (scale < -22 || scale > 22) return false;
+  const double v = scale < 0 ? static_cast<double>(w) / kPow10[-scale] : static_cast<double>(w) * kPow10[scale];
+  value = negative ? -v : v;
+  end = p;
+  return true;
+}
+
+// fast_float, with std::from_chars's range errors.
+const char* FastFloat(const char* first, const char* last, double& value, std::errc& ec);
+}  // namespace
+
+const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec) {
+  const char* end = first;
+  if (ShortDecimal(first, last, value, end)) {
+    ec = std::errc();
+    return end;
+  }
+  return FastFloat(first, last, value, ec);
+}
+
+namespace {
+const char* FastFloat(const char* first, const char* last, double& value, std::errc& ec) {
+  double v = 0;
+  const fast_float::from_chars_result r = fast_float::from_chars(first, last, v);
+  ec = r.ec;
+  if (r.ec != std::errc()) return r.ptr;
+  // fast_float rounds what is out of range to infinity or zero where
+  // std::from_chars reports it (and leaves the value): the same here (only
+  // these rare results are looked at again).
+  const auto letters = [&] { return std::any_of(first, r.ptr, [](char c) { return (c | 0x20) == 'i' || (c | 0x20) == 'n'; }); };  // inf, nan: as given
+  if (std::isinf(v) && !letters()) {
+    ec = std::errc::result_out_of_range;
+    return r.ptr;
+  }
+  if ((v == 0 || std::fpclassify(v) == FP_SUBNORMAL) && !letters()) {
+    const char* const mantissa_end = std::find_if(first, r.ptr, [](char c) { return c == 'e' || c == 'E'; });
+    if (std::any_of(first, mantissa_end, [](char c) { return c >= '1' && c <= '9'; }) && StdFromCharsOutOfRange(first, last)) {
+      ec = std::errc::result_out_of_range;
+      return r.ptr;
     }
   }
-  // A letter or another point right after (inf, nan, hex, "1.2.3"): from_chars decides.
-  if (fast && p < last && (*p == '.' || ((*p | 0x20) >= 'a' && (*p | 0x20) <= 'z'))) fast = false;
-  if (fast && scale >= -22 && scale <= 22) {
-    double v = static_cast<double>(w);  // exact: w <= 2^53
-    v = scale < 0 ? v / kPow10[-scale] : v * kPow10[scale];
-    value = negative ? -v : v;
-    ec = std::errc();
-    return p;
-  }
-  const auto [ptr, error] = std::from_chars(first, last, value);
-  ec = error;
-  return ptr;
+  value = v;
+  return r.ptr;
 }
+}  // namespace
 
 double ParseDouble(std::string_view token, const Location& at, std::string_view what) {
   const std::string_view t = StripPlus(token);
   double value = 0.0;
   const char* end = t.data() + t.size();
   std::errc ec{};
-  const char* const ptr = t.empty() ? end : FromCharsDouble(t.data(), end, value, ec);
+  // A token of 18 characters or more has more digits than the short path takes: straight to fast_float.
+  const char* const ptr = t.empty() ? end : t.size() >= 18 ? FastFloat(t.data(), end, value, ec) : FromCharsDouble(t.data(), end, value, ec);
   if (t.empty() || ec == std::errc::invalid_argument || ptr != end) {
     Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
   }

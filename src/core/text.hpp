@@ -25,13 +25,14 @@ struct Location {
 // `what` names the quantity in messages, e.g. "x coordinate".
 double ParseDouble(std::string_view token, const Location& at, std::string_view what = "a number");
 
-// std::from_chars for a double (general format) from [first, last), the
-// same value and the same end, faster for the short decimals data files
-// hold: a decimal of at most 19 significant digits whose integer
-// significand w is at most 2^53, with a power of ten 10^q, |q| <= 22, is w
-// times or divided by 10^|q|, both exact doubles, in one correctly
-// rounded operation (Clinger's fast path); anything else goes to
-// std::from_chars. Returns the end of the number (first when there is none).
+// std::from_chars for a double (general format) from [first, last): the
+// same value, the same end, the same error, faster on the numbers data
+// files hold: short decimals (at most 15 digits, |exponent| <= 22) by
+// Clinger's exact fast path, the others by fast_float (Debian's
+// libfast-float-dev: the Eisel-Lemire algorithm, header-only, inlined
+// here); what fast_float rounds to infinity or zero is reported out of
+// range, as std::from_chars does.
+// Returns the end of the number (first when there is none).
 const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec);
 long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
 
