@@ -1,5 +1,6 @@
 // fapbayes timeline: landmark sequences (OpenFace CSVs, folders of landmark files) -> per-frame emotion timelines.
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <mutex>
@@ -231,22 +232,31 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   image_frames.resize(inputs.size());
   drawn_videos.resize(inputs.size());
   std::vector<Result> results(inputs.size());
-  Progress progress(err, "timeline", "input", inputs.size());
+  // Progress in frames (and frames per second), over every input.
+  Progress progress(err, "timeline", "frame");
   std::mutex mutex;
-  std::size_t done = 0;
+  std::size_t frames_done = 0;
+  const auto add_frames = [&](std::size_t n) {
+    std::lock_guard<std::mutex> lock(mutex);
+    progress.Update(frames_done += n);
+  };
+  const std::function<void()> on_frame = [&] { add_frames(1); };
   ParallelFor(inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) {
     try {
       std::vector<Sequence> sequences;
       if (vm.count("camera") && i + 1 == inputs.size()) {
         const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
-        sequences = TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted));
+        sequences = TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted), on_frame);
       } else if (!image_frames[i].empty()) {
-        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps);
+        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps, on_frame);
       } else if (IsVideoPath(inputs[i])) {
         const auto video = VideoReader::OpenFile(inputs[i]);
-        sequences = TrackVideo(*video, *landmarker, track, fps);
+        sequences = TrackVideo(*video, *landmarker, track, fps, std::numeric_limits<std::size_t>::max(), on_frame);
       } else {
         sequences = ReadSequences(inputs[i], fps);
+        std::size_t n = 0;
+        for (const Sequence& s : sequences) n += s.frames.size();
+        add_frames(n);
       }
       for (const Sequence& s : sequences) {
         results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
@@ -256,8 +266,6 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     } catch (const InputError& e) {
       results[i].error = e.what();
     }
-    std::lock_guard<std::mutex> lock(mutex);
-    progress.Update(++done);
   });
   progress.Clear();
 

@@ -60,19 +60,24 @@ std::vector<Sequence> SequenceTracker::Finish() const {
 }
 
 std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vector<std::string>& images, const FaceLandmarker& landmarker,
-                                       const TrackOptions& options, double fps) {
+                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame) {
   SequenceTracker tracker(source, landmarker, options);
-  for (std::size_t k = 0; k < images.size(); ++k) tracker.Add(ReadImage(images[k]), images[k], static_cast<double>(k) / fps);
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    tracker.Add(ReadImage(images[k]), images[k], static_cast<double>(k) / fps);
+    if (on_frame) on_frame();
+  }
   return tracker.Finish();
 }
 
-std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps, std::size_t max_frames) {
+std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps, std::size_t max_frames,
+                                 const std::function<void()>& on_frame) {
   SequenceTracker tracker(video.name(), landmarker, options);
   const double rate = video.fps() > 0 ? video.fps() : fps;
   cv::Mat frame;
   while (tracker.frames() < max_frames && video.Read(frame)) {
     const double k = static_cast<double>(tracker.frames());
     tracker.Add(frame, video.name() + " frame " + std::to_string(tracker.frames() + 1), k / rate);
+    if (on_frame) on_frame();
   }
   if (tracker.frames() == 0) throw InputError(video.name(), "the video has no frames that could be read");
   return tracker.Finish();

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -46,11 +47,12 @@ class SequenceTracker {
 };
 
 // A folder of image frames (the paths in frame order), frame k at time (k - 1) / fps.
+// `on_frame` (optional) is called after each frame, on the calling thread (progress).
 std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vector<std::string>& images, const FaceLandmarker& landmarker,
-                                       const TrackOptions& options, double fps);
+                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame = {});
 // A video file or a camera, read to its end or `max_frames`; InputError when no frame could be read.
 std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps,
-                                 std::size_t max_frames = std::numeric_limits<std::size_t>::max());
+                                 std::size_t max_frames = std::numeric_limits<std::size_t>::max(), const std::function<void()>& on_frame = {});
 
 // The frames again (the video file `source`, or the image frames' paths
 // when `images` is not empty), each with the landmarks of every face at that
