@@ -36,16 +36,11 @@ Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, s
   Rows r;
   r.faps = measure.faps;
   const NeutralFace face = ReadNeutralFace(DefaultNeutralFacePath());
-  const LandmarkSet mean_face = MeanFaceLandmarks(face, DefaultNeutralFacePath());
-  GenerateSamples(model, face, o, model_path, [&](const SynthSample& s) {
-    try {
-      const LandmarkSet& neutral = s.reference == Reference::kMeanNeutral ? mean_face : s.neutral;
-      r.rows.push_back({s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, MeasureFaps(neutral, s.expressive, measure, s.id).values});
-    } catch (const InputError& e) {  // heavy noise can make a face degenerate
-      ++r.failed;
-      err << "fapbayes evaluate: " << e.what() << "\n";
-    }
-  });
+  // Measured through the one path of samples (FapSource::FromSamples); a mean-neutral sample against the mean face.
+  const auto source = FapSource::FromSamples(SyntheticSamples(model, face, o, model_path), measure);
+  BatchOptions batch;
+  batch.on_error = [&err](const InputError& e) { err << "fapbayes evaluate: " << e.what() << "\n"; };  // heavy noise can make a face degenerate
+  r.failed = source->ForEach(batch, [&](const FapRow& row) { r.rows.push_back(row); }).failed;
   return r;
 }
 }  // namespace

@@ -118,6 +118,50 @@ void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOpt
   }
 }
 
+namespace {
+class SyntheticSampleSource : public SampleSource {
+ public:
+  SyntheticSampleSource(const Model& model, const NeutralFace& face, SynthOptions options, std::string name)
+      : model_(model), face_(face), options_(std::move(options)), name_(std::move(name)) {}
+  BatchSummary ForEach(const BatchOptions& batch, const std::function<void(const Sample&)>& fn) override {
+    BatchSummary summary;
+    Sample sample;
+    GenerateSamples(model_, face_, options_, name_, [&](const SynthSample& s) {
+      sample.ref.id = s.id;
+      sample.ref.subject = s.subject;
+      sample.ref.emotion = s.emotion;
+      sample.ref.intensity = s.intensity;
+      sample.ref.gender = s.gender;
+      sample.ref.origin = name_;
+      const bool own = s.reference == Reference::kOwnNeutral;
+      sample.ref.neutral = own ? s.id + " (synthetic neutral)" : std::string();
+      sample.neutral = own ? s.neutral : LandmarkSet{};
+      sample.expressive = s.expressive;
+      try {  // as RunBatch: a bad sample (heavy noise can make a face degenerate) counts as failed
+        fn(sample);
+        ++summary.processed;
+      } catch (const InputError& e) {
+        if (batch.strict) throw;
+        ++summary.failed;
+        if (batch.on_error) batch.on_error(e);
+      }
+      if (batch.on_progress) batch.on_progress(summary.processed + summary.failed);
+    });
+    return summary;
+  }
+
+ private:
+  const Model& model_;
+  const NeutralFace& face_;
+  SynthOptions options_;
+  std::string name_;
+};
+}  // namespace
+
+std::unique_ptr<SampleSource> SyntheticSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name) {
+  return std::make_unique<SyntheticSampleSource>(model, face, options, model_name);
+}
+
 std::size_t WriteSyntheticFapTable(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
                                    const std::string& path) {
   AtomicOutput out(path);

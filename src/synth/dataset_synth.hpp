@@ -25,9 +25,11 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "landmarks/dataset.hpp"
 #include "landmarks/landmark_set.hpp"
 #include "model/model.hpp"
 #include "measure/neutral_face.hpp"
@@ -65,6 +67,12 @@ struct SynthSample {
 // `model_name` when the model lacks a requested cell.
 void GenerateSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
                      const std::function<void(const SynthSample&)>& fn);
+
+// The same samples as a SampleSource (landmarks/dataset.hpp), so that they
+// are measured through the one path of samples (FapSource::FromSamples): a
+// mean-neutral sample has no neutral frame. The model and face are kept by
+// reference; options and name are copied.
+std::unique_ptr<SampleSource> SyntheticSamples(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name);
 
 // Writes the dataset into `out_dir`: synthetic-manifest.csv (subject,
 // emotion, intensity, gender, neutral, expressive, id) and landmarks/, or
