@@ -31,4 +31,8 @@ struct BatchSummary {
 // Calls step until it returns false; an InputError from a step counts as a
 // failed item and the batch goes on (unless strict).
 BatchSummary RunBatch(const BatchOptions& options, const std::function<bool()>& step);
+// One step of a batch, for sources that push their items: false when item
+// returned false (no item); an InputError from it counts as failed (unless
+// strict), otherwise the item counts as processed; progress is told.
+bool RunBatchItem(const BatchOptions& options, BatchSummary& summary, const std::function<bool()>& item);
 }  // namespace fapbayes

@@ -137,15 +137,10 @@ class SyntheticSampleSource : public SampleSource {
       sample.ref.neutral = own ? s.id + " (synthetic neutral)" : std::string();
       sample.neutral = own ? s.neutral : LandmarkSet{};
       sample.expressive = s.expressive;
-      try {  // as RunBatch: a bad sample (heavy noise can make a face degenerate) counts as failed
+      RunBatchItem(batch, summary, [&] {  // a bad sample (heavy noise can make a face degenerate) counts as failed
         fn(sample);
-        ++summary.processed;
-      } catch (const InputError& e) {
-        if (batch.strict) throw;
-        ++summary.failed;
-        if (batch.on_error) batch.on_error(e);
-      }
-      if (batch.on_progress) batch.on_progress(summary.processed + summary.failed);
+        return true;
+      });
     });
     return summary;
   }
