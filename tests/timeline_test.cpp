@@ -298,6 +298,18 @@ TEST(SyntheticSequences, TheNeutralOfThousandsOfFramesIsTheirMedian) {
   ASSERT_TRUE(t.frames[2000].classified && t.frames[10].classified);
   EXPECT_LT(t.frames[2000].faps.cwiseAbs().maxCoeff(), 1e-6) << "the second shape is the neutral";
   EXPECT_GT(t.frames[10].faps.cwiseAbs().maxCoeff(), 10.0) << "the first shape is 3 pixels of lip away from it";
+
+  // As a stream, 20 frames of the first shape then 300 of the second: the
+  // first frames are measured against an estimate made of the first shape
+  // (0 there), the last ones against one the second shape dominates (0 there).
+  seq.frames.resize(320);
+  for (std::size_t k = 0; k < seq.frames.size(); ++k) seq.frames[k].landmarks = k < 20 ? a : b;
+  o.lag = 0;
+  const Timeline stream = RunTimeline(seq, own.get(), mean.get(), a, o);
+  ASSERT_TRUE(stream.frames[10].classified && stream.frames.back().classified);
+  EXPECT_LT(stream.frames[10].faps.cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT(stream.frames.back().faps.cwiseAbs().maxCoeff(), 1e-6) << "the last frames' neutral is the second shape";
+  EXPECT_GT(stream.frames[25].faps.cwiseAbs().maxCoeff(), 10.0) << "just after the change, the neutral is still the first shape";
 }
 
 // Mild expressions, against the person's own neutral (estimated, or the first frames).
