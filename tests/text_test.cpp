@@ -151,6 +151,51 @@ namespace {
 // A FAP table read in parallel blocks gives the rows and the errors of a
 // one-by-one read, in the table's order, with their line numbers, across
 // block boundaries (blocks of 8,192 lines), with 1 and 2 threads.
+// Plain lines take the one-pass parser, odd ones the general splitter: the
+// values typed here either way (spaces, a leading +, empty cells as NaN,
+// CRLF, 17 digits, quotes), and the same errors for what is no number.
+TEST(FapTableSource, EveryFormOfALineGivesTheTypedValues) {
+  test::TempDir dir;
+  const std::string header = "id,subject,emotion,intensity,gender,reference,f3_open_jaw,f31_raise_l_i_eyebrow,f32_raise_r_i_eyebrow\n";
+  test::WriteText(dir / "t.csv", header +
+                                     "a,s,joy,strong,female,own-neutral,1.5,-2,3e2\n"
+                                     "b,s,Happy,mild,male,mean-neutral, +1.25 ,\t-0.5 ,\r\n"
+                                     "c,s,,unknown,unknown,own-neutral,,-120.75240348082758,73.60635961778792\n"
+                                     "\"d\",s,anger,strong,female,own-neutral,7,8,9\n"
+                                     "e,s,joy,strong,female,own-neutral,+-5,1,2\n"
+                                     "f,s,joy,strong,female,own-neutral,1,2\n"
+                                     "g,s,joy,strong,female,own-neutral,1,2,inf\n"
+                                     "h,s,bored,strong,female,own-neutral,1,2,3\n");
+  std::vector<FapRow> rows;
+  std::vector<std::string> errors;
+  BatchOptions o;
+  o.on_error = [&](const InputError& e) { errors.push_back(e.what()); };
+  FapSource::Open(dir / "t.csv", MeasureOptions{})->ForEach(o, [&](const FapRow& r) { rows.push_back(r); });
+  std::string ids;
+  for (const FapRow& r : rows) ids += r.id + " ";
+  ASSERT_EQ(rows.size(), 4u) << ids;
+  const auto values = [](const FapRow& r) { return std::vector<double>(r.values.data(), r.values.data() + r.values.size()); };
+  EXPECT_EQ(values(rows[0]), (std::vector<double>{1.5, -2, 300}));
+  EXPECT_EQ(rows[0].emotion, Emotion::kJoy);
+  EXPECT_EQ(rows[1].values[0], 1.25);
+  EXPECT_EQ(rows[1].values[1], -0.5);
+  EXPECT_TRUE(std::isnan(rows[1].values[2]));
+  EXPECT_EQ(rows[1].emotion, Emotion::kJoy);  // happy: joy's synonym
+  EXPECT_EQ(rows[1].reference, Reference::kMeanNeutral);
+  EXPECT_EQ(rows[1].gender, Gender::kMale);
+  EXPECT_FALSE(rows[2].emotion.has_value());
+  EXPECT_TRUE(std::isnan(rows[2].values[0]));
+  EXPECT_EQ(rows[2].values[1], -120.75240348082758);
+  EXPECT_EQ(rows[2].values[2], 73.60635961778792);
+  EXPECT_EQ(rows[3].id, "d");
+  EXPECT_EQ(values(rows[3]), (std::vector<double>{7, 8, 9}));
+  ASSERT_EQ(errors.size(), 4u);
+  EXPECT_NE(errors[0].find(":6: expected a value of f3_open_jaw, found \"+-5\""), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find(":7: expected 9 fields as in the header, found 8"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find(":8: expected a value of f32_raise_r_i_eyebrow (a finite number), found \"inf\""), std::string::npos) << errors[2];
+  EXPECT_NE(errors[3].find(":9: expected an emotion"), std::string::npos) << errors[3];
+}
+
 TEST(FapTableSource, ParallelBlocksKeepRowsErrorsAndLineNumbersInOrder) {
   test::TempDir dir;
   std::string text = "id,subject,emotion,intensity,gender,f3_open_jaw,f31_raise_l_i_eyebrow\n";

@@ -1,6 +1,6 @@
 #include "core/labels.hpp"
 
-#include <cctype>
+#include "core/text.hpp"
 
 namespace fapbayes {
 
@@ -8,7 +8,7 @@ namespace {
 bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+    if (AsciiLower(a[i]) != AsciiLower(b[i])) return false;
   }
   return true;
 }

@@ -128,13 +128,15 @@ const char* FastFloat(const char* first, const char* last, double& value, std::e
 }
 }  // namespace
 
+const char* FromCharsDoubleLong(const char* first, const char* last, double& value, std::errc& ec) { return FastFloat(first, last, value, ec); }
+
 double ParseDouble(std::string_view token, const Location& at, std::string_view what) {
   const std::string_view t = StripPlus(token);
   double value = 0.0;
   const char* end = t.data() + t.size();
   std::errc ec{};
-  // A token of 18 characters or more has more digits than the short path takes: straight to fast_float.
-  const char* const ptr = t.empty() ? end : t.size() >= 18 ? FastFloat(t.data(), end, value, ec) : FromCharsDouble(t.data(), end, value, ec);
+  // A token of 17 characters or more has (nearly always) more digits than the short path takes: straight to fast_float.
+  const char* const ptr = t.empty() ? end : t.size() >= 17 ? FastFloat(t.data(), end, value, ec) : FromCharsDouble(t.data(), end, value, ec);
   if (t.empty() || ec == std::errc::invalid_argument || ptr != end) {
     Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
   }
@@ -195,7 +197,7 @@ bool StartsWith(std::string_view s, std::string_view prefix) { return s.substr(0
 
 std::string ToLower(std::string_view s) {
   std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : out) c = AsciiLower(c);
   return out;
 }
 

@@ -34,6 +34,8 @@ double ParseDouble(std::string_view token, const Location& at, std::string_view 
 // range, as std::from_chars does.
 // Returns the end of the number (first when there is none).
 const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec);
+// The same straight through fast_float, for numbers that are mostly long (17 digits).
+const char* FromCharsDoubleLong(const char* first, const char* last, double& value, std::errc& ec);
 long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
 
 std::string_view Trim(std::string_view s);
@@ -42,6 +44,9 @@ std::vector<std::string_view> SplitWhitespace(std::string_view s);
 std::size_t SplitWhitespace(std::string_view s, std::string_view* tokens, std::size_t max_tokens);
 bool StartsWith(std::string_view s, std::string_view prefix);
 std::string ToLower(std::string_view s);
+// A-Z to a-z, every other byte as it is (what std::tolower does in the "C"
+// locale, without its call per character: labels are compared on every row).
+constexpr char AsciiLower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
 // Reads a whole file that must be small (landmark files, models, scripts).
 // Rejects: missing or unreadable files, directories, empty files, files over

@@ -1,5 +1,8 @@
 #include "measure/fap_table.hpp"
 
+#include <optional>
+#include <cstring>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -94,7 +97,57 @@ bool FapTableReader::Next(FapRow& row) {
   return true;
 }
 
+namespace {
+inline bool Blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+}  // namespace
+
+bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  if (std::memchr(p, '"', line.size())) return false;
+  std::array<std::string_view, 8> label;  // the identity columns (at most 6)
+  for (std::size_t c = 0; c < first_fap_; ++c) {
+    const void* comma = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+    if (!comma) return false;
+    label[c] = Trim(std::string_view(p, static_cast<std::size_t>(static_cast<const char*>(comma) - p)));
+    p = static_cast<const char*>(comma) + 1;
+  }
+  row.values.resize(static_cast<Eigen::Index>(faps_.size()));
+  for (std::size_t k = 0; k < faps_.size(); ++k) {  // each number parsed where it lies
+    while (p < end && Blank(*p)) ++p;
+    double v = std::nan("");
+    if (p < end && *p != ',') {
+      std::errc ec{};
+      const bool plus = *p == '+' && p + 1 < end && p[1] != '+' && p[1] != '-';  // as ParseDouble: one leading + before a digit or point
+      const char* const q = FromCharsDoubleLong(plus ? p + 1 : p, end, v, ec);
+      if (ec != std::errc() || q == p || !std::isfinite(v)) return false;
+      p = q;
+      while (p < end && Blank(*p)) ++p;
+    }
+    row.values[static_cast<Eigen::Index>(k)] = v;
+    if (k + 1 < faps_.size()) {
+      if (p == end || *p != ',') return false;
+      ++p;
+    } else if (p != end) {
+      return false;  // more fields, or text after the number
+    }
+  }
+  const auto emotion = IsUnknownLabel(label[2]) ? std::optional<Emotion>() : ParseEmotion(label[2]);
+  const auto intensity = ParseIntensity(label[3]);
+  const auto gender = ParseGender(label[4]);
+  const auto reference = first_fap_ > kIdentityColumns.size() ? ParseReference(label[kIdentityColumns.size()]) : std::optional<Reference>(Reference::kOwnNeutral);
+  if ((!emotion && !IsUnknownLabel(label[2])) || !intensity || !gender || !reference) return false;
+  row.id.assign(label[0]);
+  row.subject.assign(label[1]);
+  row.emotion = emotion;
+  row.intensity = *intensity;
+  row.gender = *gender;
+  row.reference = *reference;
+  return true;
+}
+
 void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, FapRow& row) const {
+  if (FastParseLine(line, row)) return;  // the usual line; anything else the general way, which names the problem
   const Location at{path_, line_number};
   const std::size_t expected = first_fap_ + faps_.size();
   // Fields as views into the line; a line with quotes takes the general CSV splitter.

@@ -61,6 +61,10 @@ class FapTableReader {
   // Parses one data line (what Next does with it). Const and thread-safe:
   // lines may be parsed on several threads while NextLine is not running.
   void ParseLine(std::string_view line, std::size_t line_number, FapRow& row) const;
+  // One pass over a plain line (no quotes), numbers parsed where they lie;
+  // false for anything unusual (then ParseLine splits it the general way,
+  // which names the problem). The same row as the general way otherwise.
+  bool FastParseLine(std::string_view line, FapRow& row) const;
   const std::string& path() const { return path_; }
   std::size_t line_number() const { return lines_->line_number(); }
 
