@@ -165,7 +165,8 @@ TEST(FapTableSource, EveryFormOfALineGivesTheTypedValues) {
                                      "e,s,joy,strong,female,own-neutral,+-5,1,2\n"
                                      "f,s,joy,strong,female,own-neutral,1,2\n"
                                      "g,s,joy,strong,female,own-neutral,1,2,inf\n"
-                                     "h,s,bored,strong,female,own-neutral,1,2,3\n");
+                                     "h,s,bored,strong,female,own-neutral,1,2,3\n"
+                                     "i,s,joy,strong,female,own-neutral,1,2,3,4\n");
   std::vector<FapRow> rows;
   std::vector<std::string> errors;
   BatchOptions o;
@@ -189,11 +190,12 @@ TEST(FapTableSource, EveryFormOfALineGivesTheTypedValues) {
   EXPECT_EQ(rows[2].values[2], 73.60635961778792);
   EXPECT_EQ(rows[3].id, "d");
   EXPECT_EQ(values(rows[3]), (std::vector<double>{7, 8, 9}));
-  ASSERT_EQ(errors.size(), 4u);
+  ASSERT_EQ(errors.size(), 5u);
   EXPECT_NE(errors[0].find(":6: expected a value of f3_open_jaw, found \"+-5\""), std::string::npos) << errors[0];
   EXPECT_NE(errors[1].find(":7: expected 9 fields as in the header, found 8"), std::string::npos) << errors[1];
   EXPECT_NE(errors[2].find(":8: expected a value of f32_raise_r_i_eyebrow (a finite number), found \"inf\""), std::string::npos) << errors[2];
   EXPECT_NE(errors[3].find(":9: expected an emotion"), std::string::npos) << errors[3];
+  EXPECT_NE(errors[4].find(":10: expected 9 fields as in the header, found 10"), std::string::npos) << errors[4];
 }
 
 TEST(FapTableSource, ParallelBlocksKeepRowsErrorsAndLineNumbersInOrder) {
