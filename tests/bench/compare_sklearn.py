@@ -111,7 +111,7 @@ def main():
     # Whole-process, on 200,000 rows: train, then classify with posteriors written as CSV.
     data2 = os.path.join(tmp, "d200k")
     run([FAPBAYES, "synth", "--model", MODEL, "--format", "fapcsv", "--per-class", "33334", "--subjects", "500", "--out", data2, "--seed", "3"])
-    csv2 = os.path.join(data2, "faps.csv")
+    csv2 = data2  # synth --format fapcsv writes the table itself at --out
     model_path = os.path.join(tmp, "m.json")
     ours_train = run([FAPBAYES, "train", csv2, "-o", model_path])
     ours_classify = run([FAPBAYES, "classify", csv2, "--model", model_path, "-o", os.path.join(tmp, "p.csv")])
@@ -155,10 +155,17 @@ def main():
     # Memory against the number of samples: 2,000, 20,004 and 200,040 rows
     # (the last lists every pair ten times: the rows stream whatever they name).
     huge = os.path.join(pairs, "huge-manifest.csv")
+    header = lines[0].rstrip("\n").split(",")
+    id_col = header.index("id") if "id" in header else None
     with open(huge, "w") as f:
         f.write(lines[0])
-        for _ in range(10):
-            f.writelines(lines[1:])
+        for copy in range(10):
+            for line in lines[1:]:
+                if id_col is not None and copy:  # ids are unique in a manifest: each copy gets its own
+                    cells = line.rstrip("\n").split(",")
+                    cells[id_col] += f"_copy{copy}"
+                    line = ",".join(cells) + "\n"
+                f.write(line)
     sizes = [("2,000", small), (f"{count:,}", manifest), (f"{10 * count:,}", huge)]
     for command in ("classify", "extract"):
         peaks = [peak_rss_mb([FAPBAYES, command, path, "-o", out]) for _, path in sizes]
