@@ -308,6 +308,17 @@ RowPredictions ClassifyArray(const Classifier& c, const Samples& X, py::handle g
   return ClassifyMany(c, inputs);
 }
 
+// The rows of m in chunks of `chunk` rows, on every core when there is more
+// than one: fn(first row, the chunk's rows), any thread, chunks in any order.
+template <typename Fn>
+void ForEachChunk(const ConstMap& m, Eigen::Index chunk, Fn&& fn) {
+  const auto chunks = static_cast<std::size_t>((m.rows() + chunk - 1) / chunk);
+  ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
+    const Eigen::Index r0 = static_cast<Eigen::Index>(k) * chunk;
+    fn(r0, m.middleRows(r0, std::min(chunk, m.rows() - r0)));
+  });
+}
+
 // One gender and intensity for every row: the batch entry point on chunks
 // of rows (on every core), each chunk's predictions written straight into
 // the arrays while they are in cache.
@@ -321,14 +332,10 @@ py::dict ClassifyUniform(const Classifier& c, const Samples& X, Gender gender, I
   double* logp = log_posterior.mutable_data();
   {
     py::gil_scoped_release release;
-    constexpr Eigen::Index kChunk = 4096;
-    const ConstMap m = X.Map();
-    const auto chunks = static_cast<std::size_t>((X.rows + kChunk - 1) / kChunk);
-    ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
-      const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, X.rows - r0);
+    ForEachChunk(X.Map(), 4096, [&](Eigen::Index r0, const auto& block) {
       thread_local std::vector<Prediction> buffer;
-      c.ClassifyBatch(m.middleRows(r0, rows), gender, intensity, buffer);
-      for (Eigen::Index r = 0; r < rows; ++r) {
+      c.ClassifyBatch(block, gender, intensity, buffer);
+      for (Eigen::Index r = 0; r < block.rows(); ++r) {
         const Prediction& p = buffer[static_cast<std::size_t>(r)];
         const Eigen::Index row = r0 + r;
         e[row] = static_cast<std::int8_t>(p.emotion);
@@ -762,16 +769,11 @@ PYBIND11_MODULE(_fapbayes, m) {
               const Gender g = OneGender(gender);
               const Intensity i = OneIntensity(intensity);
               py::gil_scoped_release release;
-              // Chunks of rows on every core, as ClassifyUniform.
-              constexpr Eigen::Index kChunk = 8192;
-              const ConstMap m = s.Map();
-              const auto chunks = static_cast<std::size_t>((s.rows + kChunk - 1) / kChunk);
-              ParallelFor(chunks, chunks > 1 ? 0 : 1, [&](std::size_t k) {
-                const Eigen::Index r0 = static_cast<Eigen::Index>(k) * kChunk, rows = std::min(kChunk, s.rows - r0);
-                const std::vector<Emotion> e = c.classifier->PredictBatch(m.middleRows(r0, rows), g, i);
+              ForEachChunk(s.Map(), 8192, [&](Eigen::Index r0, const auto& block) {
+                const std::vector<Emotion> e = c.classifier->PredictBatch(block, g, i);
                 std::int8_t* to = d + r0;  // a local pointer: stores through int8 could alias a captured one, which then reloads per row
                 const Emotion* from = e.data();
-                for (Eigen::Index r = 0; r < rows; ++r) to[r] = static_cast<std::int8_t>(from[r]);
+                for (Eigen::Index r = 0; r < block.rows(); ++r) to[r] = static_cast<std::int8_t>(from[r]);
               });
             }
             return labels.is_none() ? py::array(codes) : LabelsOfCodes(codes, labels);
