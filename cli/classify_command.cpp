@@ -210,8 +210,12 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.
   std::vector<FapRow> block;
   std::size_t block_failed = 0;
+  const std::string output_name = output_path == "-" ? "standard output" : output_path;
+  const int threads = vm["threads"].as<int>();
+  std::vector<PredictionWriter::Row> rows;
   const auto flush = [&] {
     const RowPredictions predictions = ClassifyByReference(classifiers, models.names, columns, block);
+    rows.clear();
     for (std::size_t k = 0; k < block.size(); ++k) {
       if (!predictions.ok(k) && vm.count("strict")) throw InputError("sample " + block[k].id, predictions.error(k));
       if (!predictions.ok(k)) {
@@ -219,10 +223,11 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
         ++block_failed;
         continue;
       }
-      writer.Write(block[k].id, block[k].emotion, block[k].reference, predictions.prediction(k));
-      CheckWritten(output.stream(), output_path == "-" ? "standard output" : output_path);
+      rows.push_back({block[k].id, block[k].emotion, block[k].reference, &predictions.prediction(k)});
       if (block[k].emotion) cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
     }
+    writer.WriteRows(rows, threads);  // formatted on every core, written in order
+    CheckWritten(output.stream(), output_name);
     block.clear();
   };
   BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm, err, progress), [&](const FapRow& row) {

@@ -38,6 +38,22 @@ std::vector<std::string> ReadLines(const std::string& text) {
   return out;
 }
 
+// `parse` reads `text` as std::from_chars does: the same end, the same
+// error, the same bits.
+void ExpectAsFromChars(const char* (*parse)(const char*, const char*, double&, std::errc&), const std::string& text) {
+  const char* const b = text.data();
+  const char* const e = b + text.size();
+  double want = 12345, got = 12345;
+  const auto [want_end, want_ec] = std::from_chars(b, e, want);
+  std::errc got_ec{};
+  const char* const got_end = parse(b, e, got, got_ec);
+  ASSERT_EQ(got_end - b, want_end - b) << '"' << text << '"';
+  ASSERT_EQ(got_ec, want_ec) << '"' << text << '"';
+  if (want_ec == std::errc()) {
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << text << "\": " << got << " against " << want;
+  }
+}
+
 // The fast path of FromCharsDouble against std::from_chars itself (the
 // specification: the same bits, the same end, the same error) on numbers
 // as data files write them, on the fast path's edges (2^53, 10^22, 19 and
@@ -68,18 +84,11 @@ TEST(FromCharsDouble, EqualsStdFromCharsBitForBit) {
   }
   int fast_or_not = 0;
   for (const std::string& t : cases) {
-    const char* const b = t.data();
-    const char* const e = b + t.size();
-    double want = 12345, got = 12345;
-    const auto [want_end, want_ec] = std::from_chars(b, e, want);
-    std::errc got_ec{};
-    const char* const got_end = FromCharsDouble(b, e, got, got_ec);
-    ASSERT_EQ(got_end - b, want_end - b) << '"' << t << '"';
-    ASSERT_EQ(got_ec, want_ec) << '"' << t << '"';
-    if (want_ec == std::errc()) {
-      ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << '"' << t << "\": " << got << " against " << want;
-      ++fast_or_not;
-    }
+    const char* const e = t.data() + t.size();
+    double want = 12345;
+    const auto [want_end, want_ec] = std::from_chars(t.data(), e, want);
+    ASSERT_NO_FATAL_FAILURE(ExpectAsFromChars(FromCharsDouble, t));
+    fast_or_not += want_ec == std::errc();
     // ParseDouble (whole tokens; long ones go straight to fast_float): the number when from_chars reads all of it, finite; else an error.
     const bool whole = want_ec == std::errc() && want_end == e && !t.empty() && std::isfinite(want);
     try {
@@ -91,6 +100,77 @@ TEST(FromCharsDouble, EqualsStdFromCharsBitForBit) {
     }
   }
   EXPECT_GT(fast_or_not, 100000);
+}
+
+// FromCharsDoubleLong against std::from_chars on numbers inside a long
+// line (its 16-byte scan needs 33 bytes before the end): the random
+// numbers above, numbers as synth and extract write them (17 significant
+// digits, 1-3 before the point), and the edges of its short path (8 and 9
+// digits before the point, 19 and 20 in all, 2^53, exponents, a second
+// point, the end of the line right after the number).
+TEST(FromCharsDouble, LongNumbersInLinesEqualStdFromChars) {
+  std::vector<std::string> cases = {"-120.75240348082758", "47.899931645594634", "0.0", "-0.0", "12345678.5", "123456789.5", "1.234567890123456789",
+                                    "1.2345678901234567890", "9007199254740992.0", "9007199254740993.0", "0.9007199254740993", "1.5e3", "1.5E-3",
+                                    "1.2.3", "1.", ".5", "-", "-.5", "00000000.1", "1.000000000000000000", "99999999.99999999999", "5.x"};
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> len(0, 21), digit(0, 9), coin(0, 3), integer(1, 3), sig(15, 17);
+  for (int k = 0; k < 100000; ++k) {
+    std::string t = coin(rng) == 0 ? "-" : "";
+    const int a = integer(rng), b = sig(rng) - a;
+    for (int i = 0; i < a; ++i) t += static_cast<char>('0' + (i == 0 ? 1 + digit(rng) % 9 : digit(rng)));
+    t += '.';
+    for (int i = 0; i < b; ++i) t += static_cast<char>('0' + digit(rng));
+    cases.push_back(t);
+  }
+  for (int k = 0; k < 100000; ++k) {
+    std::string t = coin(rng) == 0 ? "-" : "";
+    for (int i = len(rng); i > 0; --i) t += static_cast<char>('0' + digit(rng));
+    if (coin(rng) != 0) t += '.';
+    for (int i = len(rng); i > 0; --i) t += static_cast<char>('0' + digit(rng));
+    if (coin(rng) == 0) t += "e-5";
+    cases.push_back(t);
+  }
+  for (const std::string& t : cases) {
+    for (const std::string& after : {std::string(",-1.5,2.25,3.125,4.0625,5.03125,6,7,8"), std::string(40, ' ') + "x", std::string()}) {
+      ASSERT_NO_FATAL_FAILURE(ExpectAsFromChars(FromCharsDoubleLong, t + after));
+    }
+  }
+}
+
+// AppendGeneral against printf's "%.*g" (the specification it names), on
+// posteriors as classify writes them (1e-300..1), numbers of every size,
+// the rounding edges (x.5 at the last digit, 9.99..95, powers of ten) and
+// what the short path leaves to std::to_chars (0, -0, inf, nan, subnormals).
+TEST(AppendGeneral, EqualsPrintfG) {
+  std::vector<double> cases = {0.0, -0.0, 1.0, -1.0, 0.5, 0.25, 0.125, 1e-5, 1e-4, 9.9999949999999e-5, 9.99995e-5, 0.000099999951, 1e5, 99999.95,
+                               999999.5, 1e15, 1e16, 1e21, 1e22, 1e23, 1e-300, 1e-280, 1e280, 1e300, 5e-324, 2.2250738585072014e-308,
+                               1.7976931348623157e308, 123456.5, 1234565, 0.1234565, 2.5, 3.5, 0.15, 0.35, 1.45, 1.55,
+                               std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), std::nan("")};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> log10_value(-320, 309), unit(0, 1);
+  std::uniform_int_distribution<int> bits_digits(1, 9), sign(0, 1);
+  for (int k = 0; k < 100000; ++k) cases.push_back((sign(rng) ? -1 : 1) * std::pow(10.0, log10_value(rng)));
+  for (int k = 0; k < 100000; ++k) cases.push_back(std::exp(-700 * unit(rng) * unit(rng)));  // posteriors
+  for (int k = 0; k < 30000; ++k) {  // decimals at a midpoint of some precision: d.ddd5 x 10^e
+    const int n = bits_digits(rng);
+    const double mantissa = std::floor(unit(rng) * std::pow(10.0, n)) * 10 + 5;
+    cases.push_back(mantissa * std::pow(10.0, std::floor(log10_value(rng) / 10)));
+  }
+  for (double v : cases) {
+    for (int precision = 1; precision <= 17; ++precision) {
+      char want[64];
+      std::snprintf(want, sizeof want, "%.*g", precision, v);
+      std::string got;
+      AppendGeneral(got, v, precision);
+      std::string expected = want;
+      if (std::isnan(v)) expected = std::signbit(v) ? "-nan" : "nan";  // printf's nan is to_chars' nan
+      ASSERT_EQ(got, expected) << "precision " << precision << ", value " << std::hexfloat << v;
+    }
+  }
+  std::string two;
+  AppendGeneral(two, 0.25, 6);
+  AppendGeneral(two, 1e-7, 3);
+  EXPECT_EQ(two, "0.251e-07");  // appended, not replaced
 }
 
 TEST(LineReader, LinesAcrossChunksAreWholeAndNumbered) {
@@ -150,7 +230,8 @@ namespace {
 
 // A FAP table read in parallel blocks gives the rows and the errors of a
 // one-by-one read, in the table's order, with their line numbers, across
-// block boundaries (blocks of 8,192 lines), with 1 and 2 threads.
+// block boundaries (blocks of 2,048 lines, a ring of 8: 20,000 lines go
+// round it), with 1 and 2 threads.
 // Plain lines take the one-pass parser, odd ones the general splitter: the
 // values typed here either way (spaces, a leading +, empty cells as NaN,
 // CRLF, 17 digits, quotes), and the same errors for what is no number.
@@ -241,6 +322,14 @@ TEST(FapTableSource, ParallelBlocksKeepRowsErrorsAndLineNumbersInOrder) {
   EXPECT_NE(errors[3].find(":8195: "), std::string::npos) << errors[3];
   EXPECT_NE(errors[5].find(":20000: "), std::string::npos) << errors[5];
   EXPECT_EQ(std::count(one.begin(), one.end(), "r12000"), 0);
+  std::vector<std::string> ids, expected;
+  for (const auto& e : one) {
+    if (e[0] == 'r') ids.push_back(e);
+  }
+  for (int r = 1; r <= 20000; ++r) {
+    if (!bad.count(r) && r != 12000) expected.push_back("r" + std::to_string(r));
+  }
+  EXPECT_EQ(ids, expected) << "every good row once, in the table's order";
   const auto after = std::find(one.begin(), one.end(), "r8191") + 1;  // then the errors of rows 8192-8194, then r8195
   ASSERT_LT(after + 3, one.end());
   EXPECT_EQ(after[0].rfind("error ", 0), 0u);

@@ -1,10 +1,11 @@
 #include "classify/prediction_io.hpp"
 
-#include <charconv>
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/text.hpp"
 
 namespace fapbayes {
@@ -49,83 +50,130 @@ void PredictionWriter::Header(const std::vector<std::pair<std::string, std::size
   header_ += '\n';
 }
 
-void PredictionWriter::AppendNumber(double v) {
+void PredictionWriter::AppendNumber(std::string& line, double v) const {
   if (precision_ == 0) {
-    line_ += FormatNumber(v);
+    fapbayes::AppendNumber(line, v);
     return;
   }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, precision_);
-  line_.append(buf, r.ptr);
+  AppendGeneral(line, v, precision_);
 }
 
-void PredictionWriter::Finish(const std::vector<std::pair<std::string, std::size_t>>& keys, bool wrong, Reference reference, const Prediction& p) {
+void PredictionWriter::StartLine() {
   if (!header_.empty()) {
     out_.write(header_.data(), static_cast<std::streamsize>(header_.size()));
     header_.clear();
   }
   line_.clear();
-  switch (format_) {
-    case PredictionFormat::kCsv:
-      for (const auto& [value, width] : keys) {
-        line_ += value;
-        line_ += ',';
-      }
-      line_ += Name(p.emotion);
-      line_ += ',';
-      line_ += Name(p.intensity);
-      line_ += ',';
-      line_ += Name(reference);
-      for (Emotion e : columns_) {
-        line_ += ',';
-        AppendNumber(p.posterior[static_cast<std::size_t>(e)]);
-      }
-      break;
-    case PredictionFormat::kJsonl:
-      line_ += '{';
-      for (const auto& [value, width] : keys) {
-        line_ += value;  // "name":value, already JSON
-        line_ += ',';
-      }
-      line_ += "\"predicted\":\"" + std::string(Name(p.emotion)) + "\",\"intensity\":\"" + std::string(Name(p.intensity)) + "\",\"reference\":\"" +
-               std::string(Name(reference)) + "\",\"posterior\":{";
-      for (std::size_t k = 0; k < columns_.size(); ++k) {
-        line_ += (k ? ",\"" : "\"") + std::string(Name(columns_[k])) + "\":";
-        AppendNumber(p.posterior[static_cast<std::size_t>(columns_[k])]);
-      }
-      line_ += "}}";
-      break;
-    case PredictionFormat::kTable: {
-      // Held until Close, which aligns the columns to their widest cell.
-      std::vector<std::string> cells;
-      for (const auto& key : keys) cells.push_back(key.first);
-      cells.push_back(std::string(Name(p.emotion)) + (wrong ? "*" : ""));
-      cells.emplace_back(Name(p.intensity));
-      cells.emplace_back(Name(reference));
-      for (Emotion e : columns_) {
-        char buf[16];
-        std::snprintf(buf, sizeof buf, "%.3f", p.posterior[static_cast<std::size_t>(e)]);
-        cells.emplace_back(buf);
-      }
-      table_.push_back(std::move(cells));
-      any_wrong_ = any_wrong_ || wrong;
-      return;
+  if (format_ == PredictionFormat::kJsonl) line_ += '{';
+}
+
+void PredictionWriter::AppendRest(std::string& line, Reference reference, const Prediction& p) const {
+  if (format_ == PredictionFormat::kCsv) {
+    line += Name(p.emotion);
+    line += ',';
+    line += Name(p.intensity);
+    line += ',';
+    line += Name(reference);
+    for (Emotion e : columns_) {
+      line += ',';
+      AppendNumber(line, p.posterior[static_cast<std::size_t>(e)]);
     }
+  } else {
+    line += "\"predicted\":\"";
+    line += Name(p.emotion);
+    line += "\",\"intensity\":\"";
+    line += Name(p.intensity);
+    line += "\",\"reference\":\"";
+    line += Name(reference);
+    line += "\",\"posterior\":{";
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      line += k ? ",\"" : "\"";
+      line += Name(columns_[k]);
+      line += "\":";
+      AppendNumber(line, p.posterior[static_cast<std::size_t>(columns_[k])]);
+    }
+    line += "}}";
   }
-  line_ += '\n';
+  line += '\n';
+}
+
+void PredictionWriter::EndLine(Reference reference, const Prediction& p) {
+  AppendRest(line_, reference, p);
   out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
 }
 
-void PredictionWriter::Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p) {
-  const std::string t = truth ? std::string(Name(*truth)) : std::string();
-  const bool wrong = truth && *truth != p.emotion;
-  switch (format_) {
-    case PredictionFormat::kCsv: Finish({{CsvField(id), 0}, {t, 0}}, wrong, reference, p); break;
-    case PredictionFormat::kJsonl:
-      Finish({{"\"id\":\"" + JsonEscape(id) + "\"", 0}, {"\"true\":" + (truth ? "\"" + t + "\"" : std::string("null")), 0}}, wrong, reference, p);
-      break;
-    case PredictionFormat::kTable: Finish({{id, 0}, {t.empty() ? "-" : t, 0}}, wrong, reference, p); break;
+void PredictionWriter::AppendRow(std::string& line, std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p) const {
+  if (format_ == PredictionFormat::kCsv) {  // straight into the line, no strings made
+    AppendCsvField(line, id);
+    line += ',';
+    if (truth) line += Name(*truth);
+    line += ',';
+  } else {
+    line += "{\"id\":\"";
+    line += JsonEscape(id);
+    line += "\",\"true\":";
+    if (truth) {
+      line += '"';
+      line += Name(*truth);
+      line += '"';
+    } else {
+      line += "null";
+    }
+    line += ',';
   }
+  AppendRest(line, reference, p);
+}
+
+void PredictionWriter::Finish(const std::vector<std::pair<std::string, std::size_t>>& keys, bool wrong, Reference reference, const Prediction& p) {
+  if (format_ == PredictionFormat::kTable) {  // held until Close, which aligns the columns to their widest cell
+    std::vector<std::string> cells;
+    for (const auto& key : keys) cells.push_back(key.first);
+    cells.push_back(std::string(Name(p.emotion)) + (wrong ? "*" : ""));
+    cells.emplace_back(Name(p.intensity));
+    cells.emplace_back(Name(reference));
+    for (Emotion e : columns_) {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%.3f", p.posterior[static_cast<std::size_t>(e)]);
+      cells.emplace_back(buf);
+    }
+    table_.push_back(std::move(cells));
+    any_wrong_ = any_wrong_ || wrong;
+    return;
+  }
+  StartLine();
+  for (const auto& [value, width] : keys) {  // CSV fields, or "name":value already JSON
+    line_ += value;
+    line_ += ',';
+  }
+  EndLine(reference, p);
+}
+
+void PredictionWriter::Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p) {
+  if (format_ == PredictionFormat::kTable) {
+    const std::string t = truth ? std::string(Name(*truth)) : std::string("-");
+    Finish({{id, 0}, {t, 0}}, truth && *truth != p.emotion, reference, p);
+    return;
+  }
+  StartLine();
+  line_.clear();
+  AppendRow(line_, id, truth, reference, p);
+  out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
+}
+
+void PredictionWriter::WriteRows(const std::vector<Row>& rows, int threads) {
+  if (format_ == PredictionFormat::kTable || rows.size() < 256) {
+    for (const Row& r : rows) Write(std::string(r.id), r.truth, r.reference, *r.prediction);
+    return;
+  }
+  StartLine();
+  const std::size_t parts = std::min<std::size_t>(ThreadCount(threads), 8);
+  std::vector<std::string> text(parts);
+  ParallelFor(parts, threads, [&](std::size_t part) {
+    for (std::size_t k = part * rows.size() / parts; k < (part + 1) * rows.size() / parts; ++k) {
+      AppendRow(text[part], rows[k].id, rows[k].truth, rows[k].reference, *rows[k].prediction);
+    }
+  });
+  for (const std::string& t : text) out_.write(t.data(), static_cast<std::streamsize>(t.size()));
 }
 
 void PredictionWriter::WriteFace(const Face& face, Reference reference, const Prediction& p) {
@@ -136,7 +184,7 @@ void PredictionWriter::WriteFace(const Face& face, Reference reference, const Pr
     keys.push_back({"\"face\":" + std::to_string(face.index), 0});
     for (const auto& [name, v] : numbers) {
       line_.clear();
-      AppendNumber(v);
+      AppendNumber(line_, v);
       keys.push_back({"\"" + name + "\":" + line_, 0});
     }
   } else {
@@ -149,7 +197,7 @@ void PredictionWriter::WriteFace(const Face& face, Reference reference, const Pr
         std::snprintf(buf, sizeof buf, "%.3f", v);
         line_ = buf;
       } else {
-        AppendNumber(v);  // the box is whole pixels; the score to --precision digits
+        AppendNumber(line_, v);  // the box is whole pixels; the score to --precision digits
       }
       keys.push_back({line_, 0});
     }

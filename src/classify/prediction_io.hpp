@@ -8,6 +8,8 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "classify/classifier.hpp"
 
@@ -25,6 +27,16 @@ class PredictionWriter {
   // `with_neutral`: a p_neutral column after the six.
   PredictionWriter(std::ostream& out, PredictionFormat format, bool with_neutral, int precision = 6);
   void Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p);
+  // Many rows at once, the same text as Write row by row: CSV and JSON
+  // Lines rows are formatted on `threads` threads (0 = every core) and
+  // written in their order.
+  struct Row {
+    std::string_view id;
+    std::optional<Emotion> truth;
+    Reference reference = Reference::kOwnNeutral;
+    const Prediction* prediction = nullptr;
+  };
+  void WriteRows(const std::vector<Row>& rows, int threads);
 
   // Faces found in photographs instead of samples: one row per face with the
   // image, the face's index in it (1 = largest), its box (pixels) and the
@@ -43,9 +55,17 @@ class PredictionWriter {
   void Close();
 
  private:
-  void AppendNumber(double v);
+  void AppendNumber(std::string& line, double v) const;
   void Header(const std::vector<std::pair<std::string, std::size_t>>& keys);
-  // The predicted emotion, intensity, reference and posteriors after the key fields in line_, then the line.
+  // A row: StartLine (the header before the first), the key fields into
+  // line_, EndLine (the predicted emotion, intensity, reference and
+  // posteriors, then the line written). Finish does all three for keys given
+  // as text, and holds table rows. AppendRow: the whole CSV or JSON line of
+  // a sample, newline included, appended to `line`.
+  void StartLine();
+  void EndLine(Reference reference, const Prediction& p);
+  void AppendRow(std::string& line, std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p) const;
+  void AppendRest(std::string& line, Reference reference, const Prediction& p) const;
   void Finish(const std::vector<std::pair<std::string, std::size_t>>& keys, bool wrong, Reference reference, const Prediction& p);
   std::ostream& out_;
   PredictionFormat format_;

@@ -34,7 +34,11 @@ double ParseDouble(std::string_view token, const Location& at, std::string_view 
 // range, as std::from_chars does.
 // Returns the end of the number (first when there is none).
 const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec);
-// The same straight through fast_float, for numbers that are mostly long (17 digits).
+// The same for numbers that are mostly long (17 digits): a plain decimal
+// ([-]d.ddd, at most 8 digits before the point and 19 in all, no exponent)
+// with 33 bytes or more before `last` is scanned 16 bytes at a time (SSE2)
+// and converted by fast_float's Eisel-Lemire step; anything else goes
+// straight through fast_float.
 const char* FromCharsDoubleLong(const char* first, const char* last, double& value, std::errc& ec);
 long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
 
@@ -90,10 +94,19 @@ std::vector<std::string> SplitCsvLine(std::string_view line, const Location& at)
 void SplitCsvLine(std::string_view line, const Location& at, std::vector<std::string>& fields);
 // Quotes a field for CSV output when it needs it.
 std::string CsvField(std::string_view field);
+// The same appended to `out`.
+void AppendCsvField(std::string& out, std::string_view field);
 // Shortest decimal text that parses back to the same double.
 std::string FormatNumber(double value);
 // The same appended to `out` (no string made per number: for writers of many rows).
 void AppendNumber(std::string& out, double value);
+// `value` to `precision` significant digits (1-17), the text of printf's
+// "%.{precision}g" and of std::to_chars(general, precision), appended to
+// `out`. Up to 15 digits a short path scales by powers of ten (at most 14
+// exactly rounded steps) and rounds; a value whose digits lie too close to
+// a rounding midpoint for that to be certain, and every other case, goes to
+// std::to_chars.
+void AppendGeneral(std::string& out, double value, int precision);
 // "1 sample", "2 samples": a count and its noun, singular where it is one
 // (`plural` when the noun does not just take an s: "entries").
 std::string Counted(std::size_t n, const std::string& singular, const std::string& plural = "");

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <exception>
-#include <future>
+#include <array>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -12,83 +15,180 @@ namespace fapbayes {
 
 namespace {
 
-// Rows of a FAP table, parsed in blocks on every core: while fn sees the
-// rows of one block, the next block is read and parsed in the background.
-// Rows and errors keep the table's order.
+// Rows of a FAP table, read and parsed ahead of the caller: one thread
+// reads blocks of lines into a ring of kSlots blocks, `threads` workers
+// parse whole blocks (any free worker takes the next block read), and the
+// caller takes the parsed blocks in order, so every core has work while
+// the caller uses the rows. Rows and errors keep the table's order.
 class TableSource : public FapSource {
  public:
   explicit TableSource(const std::string& path) : reader_(path) {}
   const std::vector<int>& faps() const override { return reader_.faps(); }
   std::string measurement() const override { return ""; }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
-    Block current, next;
-    bool more = Fill(current, options.threads);
-    std::future<bool> pending;
-    if (more) pending = std::async(std::launch::async, [&] { return Fill(next, options.threads); });
+    Pipeline pipeline(reader_, ThreadCount(options.threads));
+    Block* current = nullptr;
     std::size_t k = 0;
-    BatchSummary summary = RunBatch(options, [&] {
-      while (k == current.size()) {
-        if (!more) return false;
-        more = pending.get();
-        std::swap(current, next);
+    return RunBatch(options, [&] {
+      while (!current || k == current->size()) {
+        if (current && current->fatal) {  // reading failed after this block's lines: nothing more comes
+          const std::exception_ptr fatal = current->fatal;
+          current->fatal = nullptr;
+          std::rethrow_exception(fatal);
+        }
+        if (current) pipeline.Release();
+        current = pipeline.Next();
+        if (!current) return false;
         k = 0;
-        if (more) pending = std::async(std::launch::async, [&] { return Fill(next, options.threads); });
       }
       const std::size_t i = k++;
-      if (current.errors[i]) std::rethrow_exception(current.errors[i]);
-      fn(current.rows[i]);
+      if (current->errors[i]) std::rethrow_exception(current->errors[i]);
+      fn(current->rows[i]);
       return true;
     });
-    if (pending.valid()) pending.wait();
-    return summary;
   }
 
  private:
-  static constexpr std::size_t kBlockLines = 8192;
+  static constexpr std::size_t kBlockLines = 2048;
+  static constexpr std::size_t kSlots = 8;
   struct Block {
-    std::string text;                                    // the lines, one after the other
+    std::string text;                                        // the lines, one after the other
     std::vector<std::pair<std::size_t, std::size_t>> spans;  // offset and length in text
-    std::vector<std::size_t> numbers;                    // line numbers
+    std::vector<std::size_t> numbers;                        // line numbers
     std::vector<FapRow> rows;
-    std::vector<std::exception_ptr> errors;              // per line, or null
+    std::vector<std::exception_ptr> errors;  // per line, or null
+    std::exception_ptr fatal;                // reading stopped here (after the lines above)
     std::size_t size() const { return numbers.size(); }
   };
-  // Reads and parses up to kBlockLines lines; false when the table had no more.
-  bool Fill(Block& b, int threads) {
+
+  // Reads up to kBlockLines lines; false when the table had no more.
+  static bool Read(FapTableReader& reader, Block& b) {
     b.text.clear();
     b.spans.clear();
     b.numbers.clear();
-    std::vector<std::exception_ptr> read_errors;
+    b.errors.clear();
+    b.fatal = nullptr;
     while (b.numbers.size() < kBlockLines) {
       std::string_view line;
       std::size_t number = 0;
       try {
-        if (!reader_.NextLine(line, number)) break;
+        if (!reader.NextLine(line, number)) return false;
         b.spans.emplace_back(b.text.size(), line.size());
         b.text.append(line);
-        read_errors.emplace_back();
+        b.errors.emplace_back();
       } catch (const InputError&) {  // a line too long, or with a NUL byte: reading goes on after it
         b.spans.emplace_back(b.text.size(), 0);
-        read_errors.push_back(std::current_exception());
+        b.errors.push_back(std::current_exception());
       }
       b.numbers.push_back(number);
     }
-    const std::size_t n = b.size();
-    b.rows.resize(n);
-    b.errors = std::move(read_errors);
-    const std::size_t parts = n < 1024 ? 1 : ThreadCount(threads);
-    ParallelFor(parts, threads, [&](std::size_t part) {
-      for (std::size_t i = part * n / parts; i < (part + 1) * n / parts; ++i) {
-        if (b.errors[i]) continue;
-        try {
-          reader_.ParseLine(std::string_view(b.text).substr(b.spans[i].first, b.spans[i].second), b.numbers[i], b.rows[i]);
-        } catch (const InputError&) {
-          b.errors[i] = std::current_exception();
-        }
-      }
-    });
-    return n == kBlockLines;
+    return true;
   }
+  static void Parse(const FapTableReader& reader, Block& b) {
+    b.rows.resize(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (b.errors[i]) continue;
+      try {
+        reader.ParseLine(std::string_view(b.text).substr(b.spans[i].first, b.spans[i].second), b.numbers[i], b.rows[i]);
+      } catch (const InputError&) {
+        b.errors[i] = std::current_exception();
+      }
+    }
+  }
+
+  // The threads and the ring. Block n lives in slot n % kSlots; its reading
+  // waits until the caller has released block n - kSlots.
+  class Pipeline {
+   public:
+    Pipeline(FapTableReader& reader, std::size_t workers) : reader_(reader) {
+      reading_ = std::thread([this] { ReadAll(); });
+      for (std::size_t w = 0; w < workers; ++w) parsing_.emplace_back([this] { ParseAll(); });
+    }
+    ~Pipeline() {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stop_ = true;
+      }
+      changed_.notify_all();
+      reading_.join();
+      for (auto& t : parsing_) t.join();
+    }
+    // The next block, parsed; null after the last.
+    Block* Next() {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return (consumed_ < read_ && slots_[consumed_ % kSlots].parsed) || (read_all_ && consumed_ >= read_); });
+      return consumed_ < read_ ? &slots_[consumed_ % kSlots].block : nullptr;
+    }
+    // The block Next gave is done with.
+    void Release() {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        slots_[consumed_ % kSlots].parsed = false;
+        ++consumed_;
+      }
+      changed_.notify_all();
+    }
+
+   private:
+    struct Slot {
+      Block block;
+      bool parsed = false;
+    };
+    void ReadAll() {
+      for (std::size_t n = 0;; ++n) {
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          changed_.wait(lock, [&] { return stop_ || n < consumed_ + kSlots; });
+          if (stop_) return;
+        }
+        Block& b = slots_[n % kSlots].block;
+        bool more = false;
+        try {
+          more = Read(reader_, b);
+        } catch (...) {
+          b.fatal = std::current_exception();
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          read_ = n + 1;
+          read_all_ = !more;
+        }
+        changed_.notify_all();
+        if (!more) return;
+      }
+    }
+    void ParseAll() {
+      while (true) {
+        std::size_t n = 0;
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          changed_.wait(lock, [&] { return stop_ || to_parse_ < read_ || read_all_; });
+          if (stop_ || to_parse_ >= read_) return;  // stopped, or every block read is taken
+          n = to_parse_++;
+        }
+        Slot& s = slots_[n % kSlots];
+        try {
+          Parse(reader_, s.block);
+        } catch (...) {  // not a bad line (those are kept per line): out of memory, say
+          if (!s.block.fatal) s.block.fatal = std::current_exception();
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          s.parsed = true;
+        }
+        changed_.notify_all();
+      }
+    }
+
+    FapTableReader& reader_;
+    std::array<Slot, kSlots> slots_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::size_t read_ = 0, to_parse_ = 0, consumed_ = 0;  // blocks read, taken by a parser, released by the caller
+    bool read_all_ = false, stop_ = false;
+    std::thread reading_;
+    std::vector<std::thread> parsing_;
+  };
 
   FapTableReader reader_;
 };
