@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "classify/naive_bayes.hpp"
+#include "classify/prediction_io.hpp"
 #include "classify/shared_covariance.hpp"
 #include "model/model.hpp"
 #include "test_util.hpp"
@@ -122,6 +123,46 @@ TEST(ClassifierPolicy, AnUnavailableFapIsMarginalisedInTheSharedMixture) {
     const double anger = 0.75 * Normal(x, 0, 1) + 0.25 * Normal(x, 4, strong), joy = Normal(x, 2, strong);
     const Prediction p = shared.Classify(Eigen::Vector2d(x, NAN), Gender::kUnknown, Intensity::kUnknown);
     EXPECT_NEAR(p.posterior[static_cast<int>(Emotion::kAnger)], anger / (anger + joy), 1e-9) << x;
+  }
+}
+
+// Many rows at once (formatted on two threads, written in order) are the
+// rows one by one: 1,000 of them, ids that need quoting, rows without a true
+// emotion, both references; CSV and JSON Lines. One row typed by hand.
+TEST(PredictionRows, ManyAtOnceAreTheRowsOneByOne) {
+  std::vector<Prediction> predictions(1000);
+  std::vector<std::string> ids(1000);
+  std::vector<PredictionWriter::Row> rows;
+  for (std::size_t n = 0; n < predictions.size(); ++n) {
+    Prediction& p = predictions[n];
+    p.emotion = static_cast<Emotion>(n % 6);
+    p.intensity = n % 3 ? Intensity::kStrong : Intensity::kMild;
+    double sum = 0;
+    for (std::size_t e = 0; e < 6; ++e) sum += p.posterior[e] = 1.0 / static_cast<double>(1 + (n * 7 + e * 3) % 11);
+    for (std::size_t e = 0; e < 6; ++e) p.posterior[e] /= sum;
+    ids[n] = n % 10 == 3 ? "s\"" + std::to_string(n) + ",x" : "sample" + std::to_string(n);
+    rows.push_back({ids[n], n % 4 ? std::optional<Emotion>(static_cast<Emotion>((n + 1) % 6)) : std::nullopt,
+                    n % 5 ? Reference::kOwnNeutral : Reference::kMeanNeutral, &p});
+  }
+  predictions[0].posterior = {0.5, 0.25, 0.125, 0.0625, 0.0625, 1e-7, 0};
+  for (PredictionFormat f : {PredictionFormat::kCsv, PredictionFormat::kJsonl}) {
+    std::ostringstream many, one;
+    PredictionWriter a(many, f, false), b(one, f, false);
+    a.WriteRows(rows, 2);
+    for (const auto& r : rows) b.Write(std::string(r.id), r.truth, r.reference, *r.prediction);
+    a.Close();
+    b.Close();
+    EXPECT_EQ(many.str(), one.str());
+    const std::string text = many.str();
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), f == PredictionFormat::kCsv ? 1001 : 1000);
+    if (f == PredictionFormat::kCsv) {
+      EXPECT_NE(text.find("\nsample0,,anger,mild,mean-neutral,0.5,0.25,0.125,0.0625,0.0625,1e-07\n"), std::string::npos) << text.substr(0, 300);
+      EXPECT_NE(text.find("\n\"s\"\"3,x\",sadness,joy,mild,own-neutral,"), std::string::npos);
+    } else {
+      EXPECT_EQ(text.substr(0, text.find('\n')),
+                "{\"id\":\"sample0\",\"true\":null,\"predicted\":\"anger\",\"intensity\":\"mild\",\"reference\":\"mean-neutral\",\"posterior\":{\"anger\":0.5,"
+                "\"disgust\":0.25,\"fear\":0.125,\"joy\":0.0625,\"sadness\":0.0625,\"surprise\":1e-07}}");
+    }
   }
 }
 

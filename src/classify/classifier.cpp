@@ -16,7 +16,6 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr double kMinVarianceFloor = 1e-12;  // FAPU^2
 
-std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
 bool Usable(const std::optional<FapStats>& s) { return s && (s->n >= 2 || s->n == 0); }
 }  // namespace
 

@@ -208,6 +208,9 @@ struct ClassifierInput {
 // group the model cannot classify (an intensity it lacks) fails row by row.
 RowPredictions ClassifyMany(const Classifier& classifier, const std::vector<ClassifierInput>& samples);
 
+// The column of an intensity in the classifiers' per-intensity arrays: 0 mild, 1 strong.
+inline std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
+
 // log(sum(exp(v))) shifted by the maximum; -inf for an empty or all -inf v.
 double LogSumExp(const Eigen::VectorXd& v);
 double LogAddExp(double a, double b);

@@ -15,7 +15,6 @@ using nb_kernel::kMaxClasses;
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 const double kLog2Pi = std::log(2.0 * M_PI);
-std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
 }  // namespace
 
 // Scores of one tile of rows: per class slot c and row n, at [c * capacity + n].

@@ -15,7 +15,6 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 const double kLog2Pi = std::log(2.0 * M_PI);
 constexpr Eigen::Index kBlockRows = 1024;
-std::size_t IntensityIndex(Intensity i) { return i == Intensity::kMild ? 0 : 1; }
 // What LinearScores hands its emit: the class scores of a group of rows and their NaN flags.
 using Scores = double[nb_kernel::kMaxClasses][nb_kernel::kLanes];
 using Flags = double[nb_kernel::kLanes];
