@@ -239,10 +239,10 @@ TEST(FapTableSource, EveryFormOfALineGivesTheTypedValues) {
   test::TempDir dir;
   const std::string header = "id,subject,emotion,intensity,gender,reference,f3_open_jaw,f31_raise_l_i_eyebrow,f32_raise_r_i_eyebrow\n";
   test::WriteText(dir / "t.csv", header +
-                                     "a,s,joy,strong,female,own-neutral,1.5,-2,3e2\n"
+                                     "a,s,joy,strong,female,own-neutral,1.5,\"-2\",3e2\n"
                                      "b,s,Happy,mild,male,mean-neutral, +1.25 ,\t-0.5 ,\r\n"
                                      "c,s,,unknown,unknown,own-neutral,,-120.75240348082758,73.60635961778792\n"
-                                     "\"d\",s,anger,strong,female,own-neutral,7,8,9\n"
+                                     "\"d\",s,anger,strong,female,own-neutral,7,8,\"9\"\n"
                                      "e,s,joy,strong,female,own-neutral,+-5,1,2\n"
                                      "f,s,joy,strong,female,own-neutral,1,2\n"
                                      "g,s,joy,strong,female,own-neutral,1,2,inf\n"

@@ -180,14 +180,11 @@ inline bool PlainDecimal(const char* first, const char* last, double& value, con
   std::uint64_t scale = 1;  // 10^fraction, exact below 2^64 (fraction <= 18)
   for (int k = fraction; k > 0; k -= 8) scale *= kTen[k < 8 ? k : 8];
   w += LeadingDigits(q, integer) * scale;  // at most 19 digits: no overflow
-  if (w <= (std::uint64_t{1} << 53) && fraction <= 22) {  // Clinger's fast path: one correctly rounded division
-    const double v = static_cast<double>(w) / kPow10[fraction];
-    value = negative ? -v : v;
-  } else {
-    const fast_float::adjusted_mantissa am = fast_float::compute_float<fast_float::binary_format<double>>(-fraction, w);
-    if (am.power2 < 0) return false;  // the rare case fast_float settles the long way
-    fast_float::to_float(negative, am, value);
-  }
+  // Eisel-Lemire for every such number (Clinger's division for the short
+  // ones would be as exact, but the branch between the two mispredicts).
+  const fast_float::adjusted_mantissa am = fast_float::compute_float<fast_float::binary_format<double>>(-fraction, w);
+  if (am.power2 < 0) return false;  // the rare case fast_float settles the long way
+  fast_float::to_float(negative, am, value);
   end = after;
   return true;
 }

@@ -104,7 +104,6 @@ inline bool Blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
   const char* p = line.data();
   const char* const end = p + line.size();
-  if (std::memchr(p, '"', line.size())) return false;
   std::array<std::string_view, 8> label;  // the identity columns (at most 6)
   for (std::size_t c = 0; c < first_fap_; ++c) {
     const void* comma = std::memchr(p, ',', static_cast<std::size_t>(end - p));
@@ -112,6 +111,8 @@ bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
     label[c] = Trim(std::string_view(p, static_cast<std::size_t>(static_cast<const char*>(comma) - p)));
     p = static_cast<const char*>(comma) + 1;
   }
+  // A quoted label goes the general way (a quote among the numbers fails their parse below, and goes the same way).
+  if (std::memchr(line.data(), '"', static_cast<std::size_t>(p - line.data()))) return false;
   row.values.resize(static_cast<Eigen::Index>(faps_.size()));
   for (std::size_t k = 0; k < faps_.size(); ++k) {  // each number parsed where it lies
     while (p < end && Blank(*p)) ++p;
