@@ -167,13 +167,15 @@ void PredictionWriter::WriteRows(const std::vector<Row>& rows, int threads) {
   }
   StartLine();
   const std::size_t parts = std::min<std::size_t>(ThreadCount(threads), 8);
-  std::vector<std::string> text(parts);
+  std::vector<std::string>& text = parts_;  // kept from call to call: their memory is reused
+  text.resize(parts);
   ParallelFor(parts, threads, [&](std::size_t part) {
+    text[part].clear();
     for (std::size_t k = part * rows.size() / parts; k < (part + 1) * rows.size() / parts; ++k) {
       AppendRow(text[part], rows[k].id, rows[k].truth, rows[k].reference, *rows[k].prediction);
     }
   });
-  for (const std::string& t : text) out_.write(t.data(), static_cast<std::streamsize>(t.size()));
+  for (std::size_t part = 0; part < parts; ++part) out_.write(text[part].data(), static_cast<std::streamsize>(text[part].size()));
 }
 
 void PredictionWriter::WriteFace(const Face& face, Reference reference, const Prediction& p) {

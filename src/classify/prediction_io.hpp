@@ -74,7 +74,8 @@ class PredictionWriter {
   std::string header_;  // written before the first row (or by Close for an empty output)
   std::vector<std::vector<std::string>> table_;  // the table's header and rows
   bool any_wrong_ = false;
-  std::string line_;  // reused for every row
+  std::string line_;                // reused for every row
+  std::vector<std::string> parts_;  // WriteRows' text of each thread, reused
 };
 
 }  // namespace fapbayes
