@@ -207,13 +207,16 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));
   ConfusionMatrix cm;
   Progress progress(err, "classify");
-  // Rows are classified in blocks of 4,096 (the batch kernel), written in their order.
+  // Rows are classified in blocks of 4,096 (the batch kernel), written in
+  // their order; the block's rows are assigned over, not made anew (no allocation per row).
   std::vector<FapRow> block;
+  std::size_t used = 0;
   std::size_t block_failed = 0;
   const std::string output_name = output_path == "-" ? "standard output" : output_path;
   const int threads = vm["threads"].as<int>();
   std::vector<PredictionWriter::Row> rows;
   const auto flush = [&] {
+    block.resize(used);  // smaller only for the last block
     const RowPredictions predictions = ClassifyByReference(classifiers, models.names, columns, block);
     rows.clear();
     for (std::size_t k = 0; k < block.size(); ++k) {
@@ -228,11 +231,12 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
     }
     writer.WriteRows(rows, threads);  // formatted on every core, written in order
     CheckWritten(output.stream(), output_name);
-    block.clear();
+    used = 0;
   };
   BatchSummary summary = source->ForEach(ReportingBatchOptions("classify", vm, err, progress), [&](const FapRow& row) {
-    block.push_back(row);
-    if (block.size() == 4096) flush();
+    if (used == block.size()) block.emplace_back();
+    block[used++] = row;
+    if (used == 4096) flush();
   });
   flush();
   summary.failed += block_failed;
