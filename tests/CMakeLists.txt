@@ -41,6 +41,14 @@ endif()
 add_dependencies(fapbayes_tests fapbayes)
 gtest_discover_tests(fapbayes_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
+# Allocations per row: its own program, whose global operator new counts.
+add_executable(fapbayes_alloc_tests alloc/allocation_test.cpp test_util.cpp test_cli_util.cpp)
+target_include_directories(fapbayes_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fapbayes_alloc_tests PRIVATE fapbayes_cli fapbayes_warnings nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(fapbayes_alloc_tests PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>"
+                                                        FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+gtest_discover_tests(fapbayes_alloc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
 # The Python module's tests (pytest, Debian's python3-pytest), one ctest per
 # file, importing the package from the build tree. Under the sanitizers the
 # interpreter is not instrumented: the sanitizer runtimes are preloaded, and
