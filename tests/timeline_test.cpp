@@ -246,7 +246,9 @@ TEST(SyntheticSequences, StreamsReestimateTheNeutralAsFramesArrive) {
       int grew = 0;
       for (std::size_t k = 1; k < f.size(); ++k) grew += f[k].neutral_n > f[k - 1].neutral_n;
       EXPECT_GE(grew, spec == "auto" ? 10 : 4) << spec << ": re-estimated as frames arrive";
-      if (spec == "first:5") EXPECT_EQ(f.back().neutral_n, 5);
+      if (spec == "first:5") {
+        EXPECT_EQ(f.back().neutral_n, 5);
+      }
       if (lag != 0) continue;
       const std::size_t half = f.size() / 2;
       const Scored first = RunScript(script, ParseNeutralSpec(spec), 3, lag, half);

@@ -161,9 +161,9 @@ inline bool PlainDecimal(const char* first, const char* last, double& value, con
   const std::uint32_t digit = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(dlo, nine), dlo))) |
                               static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(dhi, nine), dhi))) << 16;
   const std::uint32_t point = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, dot)));
-  const int integer = __builtin_ctz(~digit);  // digits before the point
+  const int integer = __builtin_ctzll(~static_cast<std::uint64_t>(digit));  // digits before the point (32 when all are: the high half of ~ is never 0)
   if (integer == 0 || integer > 8 || !((point >> integer) & 1)) return false;
-  const int fraction = __builtin_ctz(~(digit >> (integer + 1)));
+  const int fraction = __builtin_ctzll(~static_cast<std::uint64_t>(digit >> (integer + 1)));
   if (fraction == 0 || integer + fraction > 19) return false;
   const char* const after = q + integer + 1 + fraction;
   if ((*after | 0x20) == 'e' || *after == '.') return false;

@@ -33,7 +33,7 @@ LandmarkFile ParseImglabXml(std::string_view text, const std::string& where) {
   }
   const pugi::xml_node dataset = doc.child("dataset");
   if (!dataset) throw InputError(where, "expected an imglab <dataset> element, found <" + std::string(doc.first_child().name()) + ">");
-  LandmarkFile file{LandmarkFormat::kImglabXml, {}, 0};
+  LandmarkFile file{LandmarkFormat::kImglabXml, {}, 0, {}};
   for (const pugi::xml_node image : dataset.child("images").children("image")) {
     const std::string image_file = image.attribute("file").value();
     int box_index = 0;

@@ -193,7 +193,7 @@ bool FastOpenFaceRow(std::string_view line, const std::vector<int>& role, double
 }  // namespace
 
 LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
-  LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0};
+  LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0, {}};
   const auto lines = SplitLines(text);
   std::size_t h = 0;
   while (h < lines.size() && Trim(lines[h]).empty()) ++h;
@@ -350,9 +350,9 @@ LandmarkSet ParseFpFile(std::string_view text, const std::string& where) {
 LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
   const LandmarkFormat format = DetectLandmarkFormat(text, where);
   switch (format) {
-    case LandmarkFormat::kCkplus: return {format, {ParseCkplus(text, where)}, 0};
-    case LandmarkFormat::kPts: return {format, {ParsePts(text, where)}, 0};
-    case LandmarkFormat::kFpFile: return {format, {ParseFpFile(text, where)}, 0};
+    case LandmarkFormat::kCkplus: return {format, {ParseCkplus(text, where)}, 0, {}};
+    case LandmarkFormat::kPts: return {format, {ParsePts(text, where)}, 0, {}};
+    case LandmarkFormat::kFpFile: return {format, {ParseFpFile(text, where)}, 0, {}};
     case LandmarkFormat::kOpenFaceCsv: return ParseOpenFaceCsv(text, where);
     case LandmarkFormat::kImglabXml: return ParseImglabXml(text, where);
   }

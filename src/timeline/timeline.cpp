@@ -446,7 +446,6 @@ std::string JsonString(const std::string& s) {
   }
   return out + "\"";
 }
-std::string Number(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
 }  // namespace
 
 void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps) {
