@@ -64,7 +64,6 @@ void PredictionWriter::StartLine() {
     header_.clear();
   }
   line_.clear();
-  if (format_ == PredictionFormat::kJsonl) line_ += '{';
 }
 
 void PredictionWriter::AppendRest(std::string& line, Reference reference, const Prediction& p) const {
@@ -95,11 +94,6 @@ void PredictionWriter::AppendRest(std::string& line, Reference reference, const 
     line += "}}";
   }
   line += '\n';
-}
-
-void PredictionWriter::EndLine(Reference reference, const Prediction& p) {
-  AppendRest(line_, reference, p);
-  out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
 }
 
 void PredictionWriter::AppendRow(std::string& line, std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p) const {
@@ -141,28 +135,29 @@ void PredictionWriter::Finish(const std::vector<std::pair<std::string, std::size
     return;
   }
   StartLine();
+  if (format_ == PredictionFormat::kJsonl) line_ += '{';
   for (const auto& [value, width] : keys) {  // CSV fields, or "name":value already JSON
     line_ += value;
     line_ += ',';
   }
-  EndLine(reference, p);
+  AppendRest(line_, reference, p);
+  out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
 }
 
-void PredictionWriter::Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p) {
+void PredictionWriter::Write(std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p) {
   if (format_ == PredictionFormat::kTable) {
     const std::string t = truth ? std::string(Name(*truth)) : std::string("-");
-    Finish({{id, 0}, {t, 0}}, truth && *truth != p.emotion, reference, p);
+    Finish({{std::string(id), 0}, {t, 0}}, truth && *truth != p.emotion, reference, p);
     return;
   }
   StartLine();
-  line_.clear();
   AppendRow(line_, id, truth, reference, p);
   out_.write(line_.data(), static_cast<std::streamsize>(line_.size()));
 }
 
 void PredictionWriter::WriteRows(const std::vector<Row>& rows, int threads) {
   if (format_ == PredictionFormat::kTable || rows.size() < 256) {
-    for (const Row& r : rows) Write(std::string(r.id), r.truth, r.reference, *r.prediction);
+    for (const Row& r : rows) Write(r.id, r.truth, r.reference, *r.prediction);
     return;
   }
   StartLine();

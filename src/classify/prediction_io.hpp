@@ -26,7 +26,7 @@ class PredictionWriter {
  public:
   // `with_neutral`: a p_neutral column after the six.
   PredictionWriter(std::ostream& out, PredictionFormat format, bool with_neutral, int precision = 6);
-  void Write(const std::string& id, std::optional<Emotion> truth, Reference reference, const Prediction& p);
+  void Write(std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p);
   // Many rows at once, the same text as Write row by row: CSV and JSON
   // Lines rows are formatted on `threads` threads (0 = every core) and
   // written in their order.
@@ -57,13 +57,12 @@ class PredictionWriter {
  private:
   void AppendNumber(std::string& line, double v) const;
   void Header(const std::vector<std::pair<std::string, std::size_t>>& keys);
-  // A row: StartLine (the header before the first), the key fields into
-  // line_, EndLine (the predicted emotion, intensity, reference and
-  // posteriors, then the line written). Finish does all three for keys given
-  // as text, and holds table rows. AppendRow: the whole CSV or JSON line of
-  // a sample, newline included, appended to `line`.
+  // StartLine: the header before the first row, line_ emptied. AppendRow:
+  // the whole CSV or JSON line of a sample, newline included, appended to
+  // `line`; AppendRest: its part after the key fields (predicted emotion,
+  // intensity, reference, posteriors). Finish: a row whose key fields are
+  // given as text (faces), or a table row held until Close.
   void StartLine();
-  void EndLine(Reference reference, const Prediction& p);
   void AppendRow(std::string& line, std::string_view id, std::optional<Emotion> truth, Reference reference, const Prediction& p) const;
   void AppendRest(std::string& line, Reference reference, const Prediction& p) const;
   void Finish(const std::vector<std::pair<std::string, std::size_t>>& keys, bool wrong, Reference reference, const Prediction& p);

@@ -43,6 +43,27 @@ std::string_view StripPlus(std::string_view token) {
 }  // namespace
 
 namespace {
+// The powers of ten that 64-bit integers hold.
+constexpr std::uint64_t kTen[] = {1,
+                                  10,
+                                  100,
+                                  1000,
+                                  10000,
+                                  100000,
+                                  1000000,
+                                  10000000,
+                                  100000000,
+                                  1000000000,
+                                  10000000000,
+                                  100000000000,
+                                  1000000000000,
+                                  10000000000000,
+                                  100000000000000,
+                                  1000000000000000,
+                                  10000000000000000,
+                                  100000000000000000,
+                                  1000000000000000000};
+
 // The powers of ten that doubles hold exactly.
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                              1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -137,15 +158,12 @@ namespace {
 #if defined(__SSE2__)
 // The first `n` (0-8) digit characters at p as a number (p has 8 bytes).
 inline std::uint64_t LeadingDigits(const char* p, int n) {
+  if (n == 0) return 0;
   std::uint64_t u = 0;
   std::memcpy(&u, p, 8);
   u -= 0x3030303030303030ULL;  // digits to 0-9 (the bytes past n are shifted out below)
-  if (n == 0) return 0;
-  u <<= 8 * (8 - n);  // the n digits become the low-order ones, zeros before them
-  // Eight digits, the first in the low byte, to their value (as fast_float's parse_eight_digits_unrolled).
-  u = (u * 10) + (u >> 8);
-  u = (((u & 0x000000FF000000FFULL) * 0x000F424000000064ULL) + (((u >> 16) & 0x000000FF000000FFULL) * 0x0000271000000001ULL)) >> 32;
-  return u;
+  u <<= 8 * (8 - n);           // the n digits become the low-order ones, zeros before them
+  return fast_float::parse_eight_digits_unrolled(u + 0x3030303030303030ULL);  // eight digit characters again, the first in the low byte
 }
 
 // [-]d{1,8}.d{1,18}, 19 digits at most, not followed by an exponent:
@@ -167,7 +185,6 @@ inline bool PlainDecimal(const char* first, const char* last, double& value, con
   if (fraction == 0 || integer + fraction > 19) return false;
   const char* const after = q + integer + 1 + fraction;
   if ((*after | 0x20) == 'e' || *after == '.') return false;
-  static constexpr std::uint64_t kTen[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
   const char* const f = q + integer + 1;
   std::uint64_t w = 0;
   if (fraction <= 8) {
@@ -177,9 +194,7 @@ inline bool PlainDecimal(const char* first, const char* last, double& value, con
   } else {
     w = (LeadingDigits(f, 8) * 100000000 + LeadingDigits(f + 8, 8)) * kTen[fraction - 16] + LeadingDigits(f + 16, fraction - 16);
   }
-  std::uint64_t scale = 1;  // 10^fraction, exact below 2^64 (fraction <= 18)
-  for (int k = fraction; k > 0; k -= 8) scale *= kTen[k < 8 ? k : 8];
-  w += LeadingDigits(q, integer) * scale;  // at most 19 digits: no overflow
+  w += LeadingDigits(q, integer) * kTen[fraction];  // at most 19 digits: no overflow
   // Eisel-Lemire for every such number (Clinger's division for the short
   // ones would be as exact, but the branch between the two mispredicts).
   const fast_float::adjusted_mantissa am = fast_float::compute_float<fast_float::binary_format<double>>(-fraction, w);
@@ -459,11 +474,8 @@ void AppendNumber(std::string& out, double value) {
 }
 
 namespace {
-// ToCharsGeneral's short path: false when it cannot be sure (see AppendGeneral).
+// AppendGeneral's short path: false when it cannot be sure.
 bool ShortGeneral(char* out, char*& end, double value, int precision) {
-  static constexpr std::uint64_t kTen[] = {1,          10,          100,          1000,          10000,          100000,
-                                           1000000,    10000000,    100000000,    1000000000,    10000000000,    100000000000,
-                                           1000000000000, 10000000000000, 100000000000000, 1000000000000000};
   if (precision < 1 || precision > 15 || !std::isfinite(value) || value == 0) return false;
   const double a = std::fabs(value);
   if (a < 1e-280 || a > 1e280) return false;  // scaling would leave the normal range

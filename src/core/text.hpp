@@ -102,8 +102,8 @@ std::string FormatNumber(double value);
 void AppendNumber(std::string& out, double value);
 // `value` to `precision` significant digits (1-17), the text of printf's
 // "%.{precision}g" and of std::to_chars(general, precision), appended to
-// `out`. Up to 15 digits a short path scales by powers of ten (at most 14
-// exactly rounded steps) and rounds; a value whose digits lie too close to
+// `out`. Up to 15 digits a short path scales by powers of ten (at most 15
+// correctly rounded steps) and rounds; a value whose digits lie too close to
 // a rounding midpoint for that to be certain, and every other case, goes to
 // std::to_chars.
 void AppendGeneral(std::string& out, double value, int precision);
