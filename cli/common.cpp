@@ -22,6 +22,47 @@
 
 namespace fapbayes::cli {
 
+namespace {
+// Options whose values are never paths (a file of that name must not count as an input).
+bool NamesNoPath(const std::string& option) {
+  static const std::set<std::string> names = {"format", "classes", "gender", "intensity", "reference", "priors", "variance", "covariance", "measurement",
+                                              "action", "faces", "shard", "name", "note", "notes", "source", "id", "subject", "emotion", "keys"};
+  return names.count(option) > 0;
+}
+bool IsOutputOption(const std::string& option) {
+  static const std::set<std::string> names = {"output", "json", "csv", "plot", "plot-calibration", "folds-out", "landmarks", "events", "out", "out-dir", "draw"};
+  return names.count(option) > 0;
+}
+}  // namespace
+
+void CheckOutputsAgainstInputs(const po::variables_map& vm) {
+  std::vector<std::pair<std::string, std::string>> outputs, inputs;  // option, path
+  for (const auto& [name, value] : vm) {
+    if (NamesNoPath(name)) continue;
+    std::vector<std::string> paths;
+    if (const auto* one = boost::any_cast<std::string>(&value.value())) paths.push_back(*one);
+    if (const auto* many = boost::any_cast<std::vector<std::string>>(&value.value())) paths = *many;
+    for (const std::string& path : paths) {
+      if (!path.empty()) (IsOutputOption(name) ? outputs : inputs).emplace_back(name, path);
+    }
+  }
+  for (const auto& [flag, output] : outputs) {
+    for (const auto& input : inputs) {
+      const std::string problem = OutputOverlap(output, input.second);
+      if (!problem.empty()) throw UsageError("--" + flag + " " + output + " " + problem + ": writing it would destroy it; choose another output");
+    }
+  }
+  for (std::size_t a = 0; a < outputs.size(); ++a) {
+    for (std::size_t b = a + 1; b < outputs.size(); ++b) {
+      const std::string problem = OutputsOverlap(outputs[a].second, outputs[b].second);
+      if (!problem.empty()) {
+        throw UsageError("--" + outputs[a].first + " " + outputs[a].second + " and --" + outputs[b].first + " " + outputs[b].second + " " + problem +
+                         ": one would replace the other; give each output its own name");
+      }
+    }
+  }
+}
+
 bool ParseArgs(const Args& args, const po::options_description& options, const po::positional_options_description& positional,
                po::variables_map& vm, std::ostream& out, const std::string& usage, bool output_is_folder) {
   // Exact option names only: a guessed abbreviation (--mod for --model) would change meaning when an option is added.
@@ -46,6 +87,7 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
     const std::string problem = OutputFileProblem(path);
     if (!problem.empty()) throw UsageError("--" + std::string(flag) + ": cannot write " + path + ": " + problem);
   }
+  CheckOutputsAgainstInputs(vm);
   return false;
 }
 
@@ -325,9 +367,9 @@ std::vector<std::string> ImageList(const std::vector<std::string>& args, std::is
   return images;
 }
 
-std::vector<std::string> UniqueStems(const std::vector<std::string>& images) {
+std::vector<std::string> UniqueStems(const std::vector<std::string>& images, const std::set<std::string>& reserved) {
   std::vector<std::string> stems(images.size());
-  std::set<std::string> used;
+  std::set<std::string> used = reserved;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const std::string stem = std::filesystem::path(images[i]).stem().string();
     std::string name = stem;

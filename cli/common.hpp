@@ -7,6 +7,7 @@
 #include <chrono>
 #include <istream>
 #include <map>
+#include <set>
 #include <ostream>
 #include <string>
 
@@ -85,6 +86,13 @@ inline void RequireFlag(bool ok, const std::string& flag, const std::string& exp
 }
 
 
+// The rule of every command's outputs, which ParseArgs applies: an output
+// (-o, --json, --csv, --plot, --events, --landmarks, --out, --out-dir,
+// --draw, ...) that is one of the inputs named on the command line, or a
+// folder holding one, would destroy it; two outputs that are one file (or
+// one inside the other) would lose one. Either is a UsageError.
+void CheckOutputsAgainstInputs(const po::variables_map& vm);
+
 // ParseArgs with the dataset as the positional argument.
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage);
 
@@ -112,8 +120,9 @@ std::vector<std::string> Shard(const std::vector<std::string>& items, const std:
 DetectOptions DetectOptionsFrom(const po::variables_map& vm);
 
 // Output names from the images' stems; images of the same stem (in other
-// folders) get -2, -3, ... in the order given, so none overwrites another.
-std::vector<std::string> UniqueStems(const std::vector<std::string>& images);
+// folders) get -2, -3, ... in the order given, so none overwrites another;
+// nor does any take a name in `reserved` (the command's own files).
+std::vector<std::string> UniqueStems(const std::vector<std::string>& images, const std::set<std::string>& reserved = {});
 
 // The models of a batch, one per reference, and the measurement to use.
 struct ModelsByReference {

@@ -17,6 +17,29 @@ namespace fapbayes::cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+// The files of the previous run in `dir`, as its detections.csv lists them (landmark files and drawings), and the list.
+void RemovePreviousDetections(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path previous = dir / "detections.csv";
+  if (!fs::exists(previous, ec)) return;
+  const std::string text = ReadTextFile(previous.string());
+  bool header = true;
+  for (std::string_view line : SplitLines(text)) {
+    if (header || Trim(line).empty()) {
+      header = false;
+      continue;
+    }
+    const auto f = SplitCsvLine(line, {previous.string(), 0});
+    std::string file = f.empty() ? std::string() : f.back();
+    file = file.substr(0, file.find('#'));
+    if (!file.empty() && file.find('/') == std::string::npos && file != "..") fs::remove(dir / file, ec);
+    if (!f.empty()) fs::remove(dir / (fs::path(f.front()).stem().string() + "_faces.png"), ec);
+  }
+  fs::remove(previous, ec);
+}
+}  // namespace
+
 int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("detect options", 110, 50);
   options.add_options()("help,h", "show this help")
@@ -46,42 +69,31 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   if (!vm.count("images")) throw UsageError("expected images (or - for a list on stdin)");
   const std::string format = vm["format"].as<std::string>();
   if (format != "pts" && format != "ckplus" && format != "openface-csv") throw UsageError("unknown --format \"" + format + "\": expected pts, ckplus or openface-csv");
+  const fs::path dir(vm["output"].as<std::string>());
+  std::error_code ec;
+  // The folder is checked before the predictor is loaded. Another run's files would mix with this one's: a
+  // non-empty folder needs --force, which replaces what the previous run wrote (listed in its detections.csv).
+  const std::string problem = OutputFolderProblem(dir.string());
+  if (!problem.empty()) throw UsageError("-o: cannot write " + dir.string() + ": " + problem);
+  const bool merge = fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
+  if (merge && !vm.count("force")) throw UsageError(dir.string() + " is not empty: choose another -o folder, or --force to replace the previous run's files");
   const std::vector<std::string> images = ImageList(vm["images"].as<std::vector<std::string>>(), std::cin);
   DetectOptions o = DetectOptionsFrom(vm);
   o.threshold = vm["threshold"].as<double>();
   const FaceLandmarker landmarker(o);
-  const fs::path dir(vm["output"].as<std::string>());
-  std::error_code ec;
-  // Another run's files would mix with this one's: a non-empty folder needs --force, which removes what the previous run wrote.
-  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
-    if (!vm.count("force")) throw UsageError(dir.string() + " is not empty: choose another -o folder, or --force to replace the previous run's files");
-    const fs::path previous = dir / "detections.csv";
-    if (fs::exists(previous, ec)) {
-      const std::string text = ReadTextFile(previous.string());
-      bool header = true;
-      for (std::string_view line : SplitLines(text)) {
-        if (header || Trim(line).empty()) {
-          header = false;
-          continue;
-        }
-        const auto f = SplitCsvLine(line, {previous.string(), 0});
-        std::string file = f.empty() ? std::string() : f.back();
-        file = file.substr(0, file.find('#'));
-        if (!file.empty() && file.find('/') == std::string::npos && file != "..") fs::remove(dir / file, ec);
-        if (!f.empty()) fs::remove(dir / (fs::path(f.front()).stem().string() + "_faces.png"), ec);
-      }
-      fs::remove(previous, ec);
-    }
-  } else if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw UsageError("-o: " + dir.string() + " is a file; expected a folder for the landmark files");
-  }
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw InputError(dir.string(), "cannot create the output folder");
+  // Everything is written into a folder beside the output first, and moved into place at the end: an interrupted
+  // or failed run leaves the output folder as it was, and the files of an image that failed are not left behind.
+  const fs::path target(FollowLinks(dir.string()));
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  const TemporaryPath stage(TemporaryPathBeside(target.string()));
+  if (!fs::create_directory(stage.path(), ec)) throw InputError(dir.string(), "cannot create the output folder: " + ec.message());
+  const fs::path staged(stage.path());
 
   const bool largest = vm.count("largest") > 0, draw = vm.count("draw") > 0;
   const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
   std::vector<std::string> summary(images.size()), errors(images.size());
   std::vector<std::size_t> face_counts(images.size(), 0);
+  std::vector<std::vector<std::string>> written(images.size());  // the files of each image
   const std::vector<std::string> stems = UniqueStems(images);
   Progress progress(err, "detect", "image", images.size());
   std::mutex progress_mutex;
@@ -94,25 +106,31 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       if (largest) faces.faces.resize(1);
       const std::string& stem = stems[i];
       std::string rows;
+      const auto write = [&](const std::string& file, const std::string& text) {
+        written[i].push_back(file);
+        WriteFileAtomically((staged / file).string(), text);
+      };
       for (std::size_t k = 0; k < faces.faces.size(); ++k) {
         const LandmarkSet& f = faces.faces[k];
         const std::string file = format == "openface-csv" ? stem + ext : stem + "_face" + std::to_string(k + 1) + ext;
-        if (format == "pts") WriteFileAtomically((dir / file).string(), FormatPts(f));
-        if (format == "ckplus") WriteFileAtomically((dir / file).string(), FormatCkplus(f));
+        if (format == "pts") write(file, FormatPts(f));
+        if (format == "ckplus") write(file, FormatCkplus(f));
         rows += CsvField(images[i]) + "," + std::to_string(k + 1) + "," + FormatNumber(f.box->left) + "," + FormatNumber(f.box->top) + "," +
                 FormatNumber(f.box->width) + "," + FormatNumber(f.box->height) + "," + FormatNumber(f.box->score.value_or(0.0)) + "," +
                 CsvField(format == "openface-csv" ? file + "#" + std::to_string(k + 1) : file) + "\n";
       }
-      if (format == "openface-csv") WriteFileAtomically((dir / (stem + ext)).string(), FormatOpenFaceCsv(faces.faces));
+      if (format == "openface-csv") write(stem + ext, FormatOpenFaceCsv(faces.faces));
       if (draw) {
-        const std::string path = (dir / (stem + "_faces.png")).string();
-        const std::vector<unsigned char> png = EncodePng(DrawFaces(bgr, faces), path);
-        WriteFileAtomically(path, std::string(png.begin(), png.end()));
+        const std::string name = stem + "_faces.png";
+        const std::vector<unsigned char> png = EncodePng(DrawFaces(bgr, faces), (dir / name).string());
+        write(name, std::string(png.begin(), png.end()));
       }
       summary[i] = rows;
       face_counts[i] = faces.faces.size();
     } catch (const InputError& e) {
       errors[i] = e.what();
+      std::error_code ignored;
+      for (const std::string& file : written[i]) fs::remove(staged / file, ignored);  // nothing of a failed image is left
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.Update(++done);
@@ -128,7 +146,16 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       err << "fapbayes detect: " << errors[i] << "\n";
     }
   }
-  WriteFileAtomically((dir / "detections.csv").string(), table);
+  WriteFileAtomically((staged / "detections.csv").string(), table);
+  if (merge) {
+    RemovePreviousDetections(target);
+    for (const auto& e : fs::directory_iterator(staged)) {
+      fs::rename(e.path(), target / e.path().filename(), ec);
+      if (ec) throw InputError(dir.string(), "cannot move " + e.path().filename().string() + " into place: " + ec.message());
+    }
+  } else {
+    MoveFolderIntoPlace(staged.string(), dir.string(), /*replace=*/false);
+  }
   err << "fapbayes detect: " << Counted(faces, "face") << " in " << images.size() - failed << " of " << Counted(images.size(), "image") << "\n";
   return failed > 0 ? 1 : 0;
 }

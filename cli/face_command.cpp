@@ -35,17 +35,16 @@ int RunFace(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   face.provenance = provenance + face.provenance;
   const std::string output_path = vm["output"].as<std::string>();
   if (vm.count("modes")) {
-    if (output_path == "-") throw UsageError("--modes needs -o FILE: the modes are written beside it");
+    std::error_code ec;
+    const auto status = std::filesystem::status(output_path, ec);
+    const bool device = output_path == "-" || output_path.rfind("/dev/", 0) == 0 || output_path.rfind("/proc/", 0) == 0 ||
+                        (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status));
+    if (device) throw UsageError("--modes needs -o FILE, a file of its own: the modes are written beside it, found " + output_path);
     ParseNeutralFaceModes(ReadTextFile(vm["modes"].as<std::string>()), vm["modes"].as<std::string>(), face);
   }
-  AtomicOutput output(output_path, &out);
-  output.stream() << FormatNeutralFace(face);
-  if (vm.count("modes")) {
-    AtomicOutput modes(ModesPathFor(output_path), nullptr);
-    modes.stream() << FormatNeutralFaceModes(face);
-    modes.Commit();
-  }
-  output.Commit();
+  std::vector<std::pair<std::string, std::string>> files = {{output_path, FormatNeutralFace(face)}};
+  if (vm.count("modes")) files.emplace_back(ModesPathFor(output_path), FormatNeutralFaceModes(face));
+  WriteFilesAtomically(files, &out);  // both or neither
   return 0;
 }
 

@@ -40,7 +40,7 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
       ("seed", po::value<std::uint64_t>()->default_value(1), "random seed; the same seed gives the same dataset anywhere")
       ("face", po::value<std::string>()->default_value(DefaultNeutralFacePath()), "the neutral face model (point,x,y,sd_x,sd_y)")
       ("face-size", po::value<double>()->default_value(200.0), "face size in pixels (eye distance = size / 2.3)")
-      ("force", "replace an existing output folder");
+      ("force", "replace an existing dataset that synth made (a folder with synth's synth-info.txt; any other folder is never replaced), or an existing FAP table file");
   po::variables_map vm;
   if (ParseArgs(args, options, {}, vm, out,
                 "usage: fapbayes synth --out DIR [--model M] [--per-class N] [--subjects S] [--format ckplus|pts|fp|fapcsv]\n"
@@ -87,9 +87,10 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
     err << "fapbayes synth: wrote " << n << " synthetic samples (FAPs) to " << out_dir << "\n";
     return 0;
   }
-  if (!vm.count("force") && std::filesystem::exists(out_dir, ec) && !(std::filesystem::is_directory(out_dir, ec) && std::filesystem::is_empty(out_dir, ec))) {
-    throw UsageError(out_dir + " exists and is not an empty folder: choose another --out, or --force to replace it");
-  }
+  const std::string folder_problem = OutputFolderProblem(out_dir);
+  if (!folder_problem.empty()) throw UsageError("--out: cannot write " + out_dir + ": " + folder_problem);
+  const std::string problem = SyntheticDatasetProblem(out_dir, vm.count("force") > 0);
+  if (!problem.empty()) throw UsageError("--out " + out_dir + " " + problem + (vm.count("force") ? "" : ": choose another --out, or --force to replace a dataset synth made"));
   const std::size_t n = WriteSyntheticDataset(model, face, o, model_path, vm["out"].as<std::string>(), vm.count("force") > 0);
   err << "fapbayes synth: wrote " << n << " synthetic samples to " << vm["out"].as<std::string>() << "\n";
   return 0;

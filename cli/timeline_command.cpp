@@ -4,6 +4,7 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "common.hpp"
@@ -275,7 +276,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   WriteEventsHeader(all_events);
   mapping << "input,output,faces,frames,events,status\n";
   std::vector<std::pair<std::string, std::string>> files;
-  const std::vector<std::string> stems = UniqueStems(inputs);
+  // An input named timelines.csv must not have its timeline replaced by the index.
+  const std::vector<std::string> stems = UniqueStems(inputs, format == TimelineFormat::kCsv ? std::set<std::string>{"timelines"} : std::set<std::string>{});
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Result& r = results[i];
     if (!r.error.empty()) {
@@ -300,17 +302,17 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       mapping << inputs[i] << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
     }
   }
-  if (failed == inputs.size()) {
+  if (inputs.empty()) {
+    // An empty shard of a cluster job: its outputs are empty (headers only), and that is no error.
+    err << "fapbayes timeline: " << (vm.count("shard") ? "shard " + vm["shard"].as<std::string>() + " has no inputs" : std::string("no inputs")) << "\n";
+  } else if (failed == inputs.size()) {
     err << "fapbayes timeline: no input could be read: nothing was written\n";
     return 1;
   }
   if (per_input) {
     files.emplace_back((fs::path(out_dir) / "timelines.csv").string(), mapping.str());
   } else {
-    AtomicOutput output(vm["output"].as<std::string>(), &out);
-    output.stream() << all.str();
-    CheckWritten(output.stream(), output.path() == "-" ? "standard output" : output.path());
-    output.Commit();
+    files.emplace_back(vm["output"].as<std::string>(), all.str());
   }
   if (vm.count("events")) files.emplace_back(vm["events"].as<std::string>(), all_events.str());
   if (vm.count("plot")) {
@@ -323,7 +325,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     }
     files.emplace_back(vm["plot"].as<std::string>(), RenderBands(TimelinesPlot(drawn), vm["plot"].as<std::string>()));
   }
-  WriteFilesAtomically(files);
+  WriteFilesAtomically(files, &out);  // all of them or none
   err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(frames, "frame") << ", " << Counted(events, "event");
   if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";
   err << "\n";

@@ -50,8 +50,57 @@ void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 // Several files committed together: every one is written to its temporary
 // file first; only when all are written are they renamed into place (so an
-// error leaves none of them).
-void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files);
+// error leaves none of them). "-" is `standard_output` (std::cout unless
+// given), written last, after the renames.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files, std::ostream* standard_output = nullptr);
+
+// A hidden name beside `path` for its temporary file or folder:
+// "." + name + ".tmp<pid>_<n>" (n counts up, process-wide and thread-safe);
+// with `keep_extension`, the extension stays last (".clip.tmp12_0.avi"), for
+// writers that choose the format by it.
+std::string TemporaryPathBeside(const std::string& path, bool keep_extension = false);
+
+// Temporary files and folders that a signal must not leave behind. Register
+// a path before creating it and forget it once it is renamed into place or
+// removed. After RemoveTemporariesOnSignals(), SIGINT, SIGTERM and SIGHUP
+// remove every registered path (folders with what they hold) and then end
+// the process as the signal would have (exit status 128 + the signal).
+void RegisterTemporary(const std::string& path);
+void ForgetTemporary(const std::string& path);
+// The paths registered now (for tests).
+std::vector<std::string> RegisteredTemporaries();
+// Blocks those three signals in the calling thread, and so in every thread
+// it starts afterwards, and starts the thread that waits for them. Call it
+// at the start of main, before any other thread exists. Programs that do
+// not call it (the Python module, the tests) keep their signals as they are.
+void RemoveTemporariesOnSignals();
+
+// A registered temporary path that is removed (with what it holds) when
+// the object goes out of scope, unless Keep() was called (it was moved
+// into place).
+class TemporaryPath {
+ public:
+  explicit TemporaryPath(std::string path);
+  ~TemporaryPath();
+  TemporaryPath(const TemporaryPath&) = delete;
+  TemporaryPath& operator=(const TemporaryPath&) = delete;
+  const std::string& path() const { return path_; }
+  void Keep();
+
+ private:
+  std::string path_;
+  bool keep_ = false;
+};
+
+// Moves the finished folder `temp` to `target` (both on one file system).
+// When `target` does not exist, or is an empty folder, the move fails if
+// another process made `target` meanwhile (so two runs never mix or replace
+// each other's output silently). With `replace`, an existing `target`
+// folder is exchanged with `temp` in one step (renameat2 RENAME_EXCHANGE:
+// at every moment `target` is either the old or the new folder whole), and
+// the old one, now at `temp`, is removed. InputError naming `target` when
+// the move fails; `temp` is then left for the caller to remove.
+void MoveFolderIntoPlace(const std::string& temp, const std::string& target, bool replace);
 
 // A write that failed (disk full, pipe closed): not a bad input item, so a
 // batch stops at once instead of going on.
@@ -65,7 +114,29 @@ void CheckWritten(const std::ostream& stream, const std::string& where);
 
 // What is wrong with `path` as an output file, before any work: "" when it
 // can be written; else e.g. "is a folder", "its folder does not exist",
-// "its folder is not writable". "-" (standard output) is always fine.
+// "its folder is not writable". "-" (standard output) is always fine. A
+// symbolic link is judged by where it leads (a dangling link: whether its
+// target can be made; a loop of links is a problem).
 std::string OutputFileProblem(const std::string& path);
+
+// The same for a folder of outputs that is made when missing (with its
+// missing parents): "" when it can be; else "is a file; expected a folder",
+// "is not writable", "its folder P is not writable".
+std::string OutputFolderProblem(const std::string& path);
+
+// The path a chain of symbolic links starting at `path` ends at (`path`
+// itself when it is no link; the last target need not exist). InputError
+// naming `path` for a loop (more than 40 links).
+std::string FollowLinks(const std::string& path);
+
+// Whether writing `output` (a file or a folder of outputs) would destroy
+// `input`: "" when not; else "is the input F" (the same file, however
+// spelt: links, "..", hard links) or "holds the input F" (`input` lies in
+// the folder `output`). "-", devices and paths that do not exist destroy
+// nothing.
+std::string OutputOverlap(const std::string& output, const std::string& input);
+// Whether two outputs of one command are the same file, or one lies in the
+// other (a folder of outputs): "" when not, else what they share.
+std::string OutputsOverlap(const std::string& a, const std::string& b);
 
 }  // namespace fapbayes

@@ -170,27 +170,44 @@ std::size_t WriteSyntheticFapTable(const Model& model, const NeutralFace& face, 
   return count;
 }
 
+namespace {
+constexpr const char* kSynthInfo = "synth-info.txt";
+constexpr const char* kSynthInfoStart = "Synthetic dataset made by `fapbayes synth`";
+}  // namespace
+
+std::string SyntheticDatasetProblem(const std::string& out_dir, bool replace) {
+  std::error_code ec;
+  const fs::path target(FollowLinks(out_dir));
+  const auto status = fs::status(target, ec);
+  if (!fs::exists(status)) return "";
+  if (!fs::is_directory(status)) return "is a file; expected a folder for the dataset";
+  // Replacing the folder the process (or its shell) stands in would leave them in a deleted folder.
+  const fs::path here = fs::current_path(ec), there = fs::canonical(target, ec);
+  if (!ec) {
+    const auto rel = here.lexically_relative(there);
+    if (!rel.empty() && *rel.begin() != ".." && !fs::is_empty(target, ec)) return "holds the current folder; expected a folder elsewhere";
+  }
+  if (fs::is_empty(target, ec)) return "";
+  if (!replace) return "exists and is not empty";
+  std::ifstream info(target / kSynthInfo, std::ios::binary);
+  std::string first;
+  std::getline(info, first);
+  if (first.rfind(kSynthInfoStart, 0) != 0) return "is not a dataset made by fapbayes synth (it has no synth-info.txt of synth's): it is never replaced";
+  return "";
+}
+
 std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
                                   const std::string& model_name, const std::string& out_dir, bool replace) {
   if (options.format == SynthFormat::kFapCsv) throw std::invalid_argument("WriteSyntheticDataset: a FAP table is a file: WriteSyntheticFapTable");
-  const fs::path target(out_dir);
+  const std::string problem = SyntheticDatasetProblem(out_dir, replace);
+  if (!problem.empty()) throw InputError(out_dir, problem + (replace ? "" : " (it is not replaced unless asked)"));
+  const fs::path target(FollowLinks(out_dir));
   std::error_code ec;
-  if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)) && !replace) {
-    throw InputError(out_dir, "the output folder exists and is not empty (it is not replaced unless asked)");
-  }
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
-  const fs::path temp = parent / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-  fs::remove_all(temp, ec);
+  const TemporaryPath guard(TemporaryPathBeside(target.string()));
+  const fs::path temp(guard.path());
   if (!fs::create_directories(temp, ec)) throw InputError(out_dir, "cannot create the output folder: " + ec.message());
-  struct Cleanup {
-    fs::path path;
-    bool keep = false;
-    ~Cleanup() {
-      std::error_code ignored;
-      if (!keep) fs::remove_all(path, ignored);
-    }
-  } cleanup{temp};
 
   std::size_t count = 0;
   const auto write_file = [&](const fs::path& path, const std::string& text) {
@@ -217,18 +234,15 @@ std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, c
   });
   list.close();
   if (!list) throw InputError(out_dir, "write error (disk full?); nothing was written");
-  std::string info = "Synthetic dataset made by `fapbayes synth` (not real faces).\n";
+  std::string info = std::string(kSynthInfoStart) + " (not real faces).\n";
   info += "model: " + model_name + " (source: " + model.provenance.source + ")\n";
   info += "samples: " + std::to_string(count) + ", per class: " + std::to_string(options.per_class) + ", subjects: " +
           std::to_string(options.subjects) + "\n";
   info += "reference: " + std::string(Name(options.reference)) + "\n";
   info += "seed: " + std::to_string(options.seed) + ", noise: " + FormatNumber(options.noise) + " px, pose: " + (options.pose ? "yes" : "no") +
           ", within range: " + (options.within_range ? "yes" : "no") + ", face size: " + FormatNumber(options.face_size) + " px\n";
-  write_file(temp / "synth-info.txt", info);
-  if (fs::exists(target, ec)) fs::remove_all(target, ec);
-  fs::rename(temp, target, ec);
-  if (ec) throw InputError(out_dir, "cannot move the finished dataset into place: " + ec.message());
-  cleanup.keep = true;
+  write_file(temp / kSynthInfo, info);
+  MoveFolderIntoPlace(temp.string(), out_dir, replace);
   return count;
 }
 

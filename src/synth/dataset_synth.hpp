@@ -78,11 +78,21 @@ std::unique_ptr<SampleSource> SyntheticSamples(const Model& model, const Neutral
 // emotion, intensity, gender, neutral, expressive, id) and landmarks/, or
 // plus synth-info.txt saying how it was made (the fapcsv format: a FAP
 // table file instead, WriteSyntheticFapTable).
-// The folder appears whole or not at all (built beside it, then renamed);
-// an existing non-empty folder is an error unless `replace`.
+// The folder appears whole or not at all (built beside it, then moved into
+// place: MoveFolderIntoPlace of core/output.hpp). An existing non-empty
+// folder is an error unless `replace`, and even then unless it is a dataset
+// that synth made (SyntheticDatasetProblem): synth never deletes anything
+// else. A link to a folder is kept (where it leads is replaced). Two runs
+// writing the same new folder at once: the second to finish fails.
 // Returns the number of samples.
 std::size_t WriteSyntheticDataset(const Model& model, const NeutralFace& face, const SynthOptions& options,
                                   const std::string& model_name, const std::string& out_dir, bool replace);
+
+// Why `out_dir` cannot take a new dataset, before any work: "" when it does
+// not exist, is an empty folder, or (with `replace`) is a dataset made by
+// synth (its synth-info.txt says so); else what is wrong ("is not empty",
+// "is not a dataset made by synth", "is a file", "holds the current folder").
+std::string SyntheticDatasetProblem(const std::string& out_dir, bool replace);
 
 // The fapcsv format: the drawn FAPs as one FAP table file at `path`
 // (written whole or not at all; no landmarks). Returns the number of samples.

@@ -84,13 +84,6 @@ std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landm
 }
 
 namespace {
-// "." + stem + ".tmp<pid>_<n>" + extension, beside `path` (the writer picks the container by the extension).
-std::string TemporaryBeside(const std::string& path) {
-  static int counter = 0;
-  const std::filesystem::path p(path);
-  return (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + p.extension().string())).string();
-}
-
 // One frame of the drawn video: each face's landmarks, box and label.
 cv::Mat DrawFrame(const cv::Mat& bgr, long frame, const std::vector<Sequence>& sequences, const std::vector<Timeline>& timelines, std::vector<std::size_t>& cursor) {
   std::vector<cv::Rect> boxes;
@@ -134,40 +127,46 @@ void DrawTimelineVideo(const std::string& source, const std::vector<std::string>
     video = VideoReader::OpenFile(source);
     if (video->fps() > 0) fps = video->fps();
   }
-  const std::string temp = TemporaryBeside(output);
+  const std::string target = FollowLinks(output);  // a link is kept; where it leads is replaced
+  const TemporaryPath temp(TemporaryPathBeside(target, /*keep_extension=*/true));  // the writer picks the container by the extension
   std::unique_ptr<VideoWriter> writer;
   std::vector<std::size_t> cursor(sequences.size(), 0);
   cv::Size size;
-  try {
-    cv::Mat frame;
-    for (long f = 1;; ++f) {
-      if (video) {
-        if (!video->Read(frame)) break;
-      } else {
-        if (static_cast<std::size_t>(f) > images.size()) break;
-        frame = ReadImage(images[static_cast<std::size_t>(f) - 1]);
-      }
-      if (!writer) {
-        size = frame.size();
-        writer = std::make_unique<VideoWriter>(temp, fps, size.width, size.height);
-      }
-      cv::Mat drawn = DrawFrame(frame, f, sequences, timelines, cursor);
-      if (drawn.size() != size) cv::resize(drawn, drawn, size);  // image frames of another size: the first frame's
-      writer->Write(drawn);
+  long written = 0;
+  cv::Mat frame;
+  for (long f = 1;; ++f) {
+    if (video) {
+      if (!video->Read(frame)) break;
+    } else {
+      if (static_cast<std::size_t>(f) > images.size()) break;
+      frame = ReadImage(images[static_cast<std::size_t>(f) - 1]);
     }
-    if (!writer) throw InputError(source, "no frame could be read again to draw");
-    writer.reset();  // closes the file
-  } catch (...) {
-    writer.reset();
-    std::remove(temp.c_str());
-    throw;
+    if (!writer) {
+      size = frame.size();
+      writer = std::make_unique<VideoWriter>(temp.path(), fps, size.width, size.height);
+    }
+    cv::Mat drawn = DrawFrame(frame, f, sequences, timelines, cursor);
+    if (drawn.size() != size) cv::resize(drawn, drawn, size);  // image frames of another size: the first frame's
+    writer->Write(drawn);
+    ++written;
+  }
+  if (!writer) throw InputError(source, "no frame could be read again to draw");
+  writer.reset();  // closes the file
+  // The writer does not report failed writes (a full disk): the file is read back, and must hold every frame.
+  long readable = 0;
+  try {
+    const auto check = VideoReader::OpenFile(temp.path());
+    while (check->Read(frame)) ++readable;
+  } catch (const InputError&) {
+    readable = 0;  // not even its header could be read
+  }
+  if (readable != written) {
+    throw InputError(output, "write error (disk full?): " + std::to_string(readable) + " of " + std::to_string(written) +
+                                 " drawn frames could be read back; nothing was written");
   }
   std::error_code ec;
-  std::filesystem::rename(temp, output, ec);
-  if (ec) {
-    std::remove(temp.c_str());
-    throw InputError(output, "cannot create output file: " + ec.message());
-  }
+  std::filesystem::rename(temp.path(), target, ec);
+  if (ec) throw InputError(output, "cannot create output file: " + ec.message());
 }
 
 }  // namespace fapbayes
