@@ -9,6 +9,7 @@
 #include "classify/prediction_io.hpp"
 #include "codec/codec.hpp"
 #include "common.hpp"
+#include "core/text.hpp"
 #include "core/output.hpp"
 #include "core/parallel.hpp"
 #include "detect/detect.hpp"
@@ -52,9 +53,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
   if (images.empty()) throw UsageError("--images: no photographs given");
   const std::string draw = vm.count("draw") ? vm["draw"].as<std::string>() : "";
   if (!draw.empty()) {
-    std::error_code ec;
-    fs::create_directories(draw, ec);
-    if (!fs::is_directory(draw)) throw UsageError("--draw: cannot create the folder " + draw);
+    PrepareOutputFolder("--draw", draw, vm.count("force") > 0, [](const std::string& name) { return EndsWith(name, "_emotions.png"); });
   }
   DetectOptions o = DetectOptionsFrom(vm);
   const FaceLandmarker landmarker(o);  // the shape predictor, loaded once
@@ -145,6 +144,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   options.add_options()
       ("images", po::value<std::vector<std::string>>()->multitoken(), "photographs (files, folders, - for paths on stdin): every face, against the mean neutral face")
       ("draw", po::value<std::string>(), "with --images: write <image>_emotions.png with each face's box and label into this folder")
+      ("force", "with --draw: write into a folder that is not empty, removing the drawings (*_emotions.png) of a previous run first")
       ("model", po::value<std::vector<std::string>>(), "the model; give one per reference for data with and without neutral frames (default: models/ckplus.json for samples with a neutral frame, models/ckplus-mean-neutral.json for those without)")
       ("classes", po::value<std::string>()->default_value("all"), "all, or six: leave the neutral class out (to compare with six-class results)")
       ("format", po::value<std::string>(), "table (default on a terminal), csv (default otherwise) or jsonl")

@@ -91,6 +91,23 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
   return false;
 }
 
+void PrepareOutputFolder(const std::string& flag, const std::string& dir, bool force, const std::function<bool(const std::string&)>& previous_run) {
+  namespace fs = std::filesystem;
+  const std::string problem = OutputFolderProblem(dir);
+  if (!problem.empty()) throw UsageError(flag + ": cannot write " + dir + ": " + problem);
+  std::error_code ec;
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+    if (!force) throw UsageError(flag + " " + dir + " is not empty: choose another folder, or --force to replace the previous run's files");
+    std::vector<fs::path> stale;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.is_regular_file() && previous_run(e.path().filename().string())) stale.push_back(e.path());
+    }
+    for (const auto& f : stale) fs::remove(f, ec);
+  }
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw UsageError(flag + ": cannot create the folder " + dir);
+}
+
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage) {
   po::positional_options_description positional;
   positional.add("dataset", 1);

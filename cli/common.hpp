@@ -5,6 +5,7 @@
 #include <boost/program_options.hpp>
 
 #include <chrono>
+#include <functional>
 #include <istream>
 #include <map>
 #include <set>
@@ -92,6 +93,14 @@ inline void RequireFlag(bool ok, const std::string& flag, const std::string& exp
 // folder holding one, would destroy it; two outputs that are one file (or
 // one inside the other) would lose one. Either is a UsageError.
 void CheckOutputsAgainstInputs(const po::variables_map& vm);
+
+// A folder that a command writes several outputs into (`flag` names it in
+// messages), made when missing. A folder that is not empty would mix this
+// run's files with a previous run's: a UsageError unless `force`, which
+// removes the previous run's files first (those `previous_run` says are
+// its, by name); other files are kept. Also a UsageError when the folder
+// cannot be written (OutputFolderProblem).
+void PrepareOutputFolder(const std::string& flag, const std::string& dir, bool force, const std::function<bool(const std::string&)>& previous_run);
 
 // ParseArgs with the dataset as the positional argument.
 bool ParseDatasetArgs(const Args& args, const po::options_description& options, po::variables_map& vm, std::ostream& out, const std::string& usage);

@@ -6,8 +6,10 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "common.hpp"
+#include "core/text.hpp"
 #include "core/output.hpp"
 #include "codec/video.hpp"
 #include "core/parallel.hpp"
@@ -121,7 +123,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("upsample", po::value<int>()->default_value(1), "folders of image frames: upsample this many times to find small faces")
       ("faces", po::value<std::string>()->default_value("one"), "videos and image frames: one (the largest face) or all (every face, each with its own face_id)")
       ("draw", po::value<std::string>(), "videos and image frames: write the frames with the landmarks and the filtered label drawn, as an MJPG AVI (one input: this file; several: this folder, one <input>.avi each)")
-      ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters");
+      ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters")
+      ("force", "with --out-dir or --draw DIR: write into a folder that is not empty, removing the previous run's files first (those its timelines.csv lists; drawn .avi)");
   AddClassifierOptions(options);
   po::positional_options_description positional;
   positional.add("inputs", -1);
@@ -164,9 +167,20 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   std::string out_dir;
   if (per_input) {
     out_dir = vm["out-dir"].as<std::string>();
+    // The previous run's files: its index and the files it lists.
+    std::set<std::string> previous = {"timelines.csv"};
+    const fs::path index = fs::path(out_dir) / "timelines.csv";
     std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (!fs::is_directory(out_dir)) throw UsageError("--out-dir: cannot create the folder " + out_dir);
+    if (fs::is_regular_file(index, ec) && vm.count("force")) {
+      bool header = true;
+      const std::string text = ReadTextFile(index.string());  // kept alive: the lines are views into it
+      for (std::string_view line : SplitLines(text)) {
+        if (std::exchange(header, false) || Trim(line).empty()) continue;
+        const auto fields = SplitCsvLine(line, {index.string(), 0});
+        if (fields.size() > 1 && !fields[1].empty()) previous.insert(fs::path(fields[1]).filename().string());
+      }
+    }
+    PrepareOutputFolder("--out-dir", out_dir, vm.count("force") > 0, [&](const std::string& name) { return previous.count(name) > 0; });
   }
 
   // The models, checked before any work.
@@ -218,9 +232,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       if (fs::path(draw).extension() != ".avi") throw UsageError("--draw " + draw + ": the drawn video is an MJPG AVI; name it .avi");
       drawn_videos[0] = draw;
     } else {
-      std::error_code ec;
-      fs::create_directories(draw, ec);
-      if (!fs::is_directory(draw)) throw UsageError("--draw: cannot create the folder " + draw);
+      if (fs::path(draw).extension() == ".avi") throw UsageError("--draw " + draw + ": several inputs are drawn into a folder, one .avi each; name a folder, not a video");
+      PrepareOutputFolder("--draw", draw, vm.count("force") > 0, [](const std::string& name) { return EndsWith(name, ".avi"); });
       const std::vector<std::string> stems = UniqueStems(inputs);
       for (std::size_t i = 0; i < inputs.size(); ++i) drawn_videos[i] = (fs::path(draw) / (stems[i] + ".avi")).string();
     }

@@ -400,5 +400,50 @@ TEST(NewUserRound3, FaceModesAreNeverWrittenBesideADevice) {
   EXPECT_TRUE(fs::exists(dir / "f-modes.csv"));
 }
 
+TEST(NewUserRound3, ATimelineFolderOfAPreviousRunNeedsForceAndLosesOnlyThatRunsFiles) {
+  TempDir dir;
+  fs::create_directories(dir / "seqs");
+  for (const char* name : {"s1.csv", "s2.csv"}) {
+    ASSERT_EQ(RunCli({"animate", "neutral@0", "joy:strong@1", "neutral@2", "-o", dir / "a.fap", "--landmarks", dir / (std::string("seqs/") + name)}).status, 0);
+  }
+  ASSERT_EQ(RunCli({"timeline", dir / "seqs", "--out-dir", dir / "tl"}).status, 0);
+  WriteText(dir / "tl/notes.txt", "mine\n");
+  const auto refused = RunCli({"timeline", dir / "seqs/s1.csv", "--out-dir", dir / "tl"});
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_TRUE(Contains(refused.err, "is not empty")) << refused.err;
+  const auto forced = RunCli({"timeline", dir / "seqs/s1.csv", "--out-dir", dir / "tl", "--force"});
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(dir / "tl/s2.csv")) << "a stale timeline of the previous run is left; " << forced.err << ReadAll(dir / "tl/timelines.csv");
+  EXPECT_TRUE(fs::exists(dir / "tl/s1.csv"));
+  EXPECT_EQ(ReadAll(dir / "tl/notes.txt"), "mine\n");
+  EXPECT_FALSE(Contains(ReadAll(dir / "tl/timelines.csv"), "s2.csv"));
+}
+
+TEST(NewUserRound3, SeveralDrawnTimelinesGoToAFolderNotToAFileNamedLikeAVideo) {
+  TempDir dir;
+  for (const char* folder : {"frames", "frames2"}) {
+    fs::create_directories(dir / folder);
+    fs::copy_file(kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg", dir / (std::string(folder) + "/f1.jpg"));
+  }
+  const auto r = RunCli({"timeline", dir / "frames", dir / "frames2", "--draw", dir / "x.avi", "-o", dir / "two.csv"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.avi"));
+}
+
+TEST(NewUserRound3, DrawingsIntoAUsedFolderNeedForceAndReplaceOnlyDrawings) {
+  TempDir dir;
+  WriteText(dir / "draw/old_emotions.png", "stale\n");
+  WriteText(dir / "draw/notes.txt", "mine\n");
+  const std::string photo = kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg";
+  const auto refused = RunCli({"classify", "--images", photo, "--draw", dir / "draw"});
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_TRUE(Contains(refused.err, "is not empty")) << refused.err;
+  const auto forced = RunCli({"classify", "--images", photo, "--draw", dir / "draw", "--force"});
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(dir / "draw/old_emotions.png"));
+  EXPECT_TRUE(fs::exists(dir / "draw/Tom_Cruise_avp_2014_4_emotions.png"));
+  EXPECT_EQ(ReadAll(dir / "draw/notes.txt"), "mine\n");
+}
+
 }  // namespace
 }  // namespace fapbayes

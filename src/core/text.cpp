@@ -288,6 +288,8 @@ std::string ToLower(std::string_view s) {
   return out;
 }
 
+bool EndsWith(std::string_view s, std::string_view suffix) { return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix; }
+
 std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
   // open + fstat + read + close: the fewest system calls, since CK+ trees
   // are many small files.

@@ -47,6 +47,7 @@ std::vector<std::string_view> SplitWhitespace(std::string_view s);
 // Without allocating: stores at most max_tokens tokens, returns how many there are.
 std::size_t SplitWhitespace(std::string_view s, std::string_view* tokens, std::size_t max_tokens);
 bool StartsWith(std::string_view s, std::string_view prefix);
+bool EndsWith(std::string_view s, std::string_view suffix);
 std::string ToLower(std::string_view s);
 // A-Z to a-z, every other byte as it is (what std::tolower does in the "C"
 // locale, without its call per character: labels are compared on every row).
