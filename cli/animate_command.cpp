@@ -1,4 +1,6 @@
 // fapbayes animate: key frames of emotions -> an MPEG-4 .fap animation.
+#include <cmath>
+
 #include "common.hpp"
 #include "measure/neutral_face.hpp"
 #include "synth/sequence_synth.hpp"
@@ -77,6 +79,21 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   o.fps = vm["fps"].as<double>();
   o.sigmoid = {vm["slope"].as<double>(), vm["delay"].as<double>()};
   RequireFlag(o.fps > 0 && o.fps <= 1000, "--fps", "in (0, 1000]");
+  // The .fap header holds a whole frame rate.
+  if (vm.count("output")) RequireFlag(o.fps >= 1 && o.fps == std::floor(o.fps), "--fps", "a whole number of frames per second (the .fap header holds an integer)");
+  // Every key frame is a frame of its own: two keys on one frame would drop one silently.
+  for (std::size_t k = 1; k < keys.size(); ++k) {
+    if (std::lround(keys[k].time * o.fps) == std::lround(keys[k - 1].time * o.fps)) {
+      throw UsageError("the key frames " + keys[k - 1].text + " and " + keys[k].text + " fall on the same frame at " + FormatNumber(o.fps) +
+                       " fps: put them at least " + FormatNumber(1.0 / o.fps) + " s apart, or raise --fps");
+    }
+  }
+  // Options that would change nothing are errors, not silently ignored.
+  if (!vm.count("landmarks")) {
+    if (!vm["noise"].defaulted()) throw UsageError("--noise is landmark noise of --landmarks; this run writes no landmarks");
+    if (vm.count("no-motion")) throw UsageError("--no-motion is for --landmarks; this run writes no landmarks");
+  }
+  if (!vm["seed"].defaulted() && !vm.count("sample") && !vm.count("landmarks")) throw UsageError("--seed is for --sample (or the noise of --landmarks); nothing here is random");
   RequireFlag(o.sigmoid.slope > 0, "--slope", "> 0");
   const auto gender = ParseGender(vm["gender"].as<std::string>());
   if (!gender) throw UsageError("unknown --gender \"" + vm["gender"].as<std::string>() + "\": expected female or male");
@@ -85,6 +102,10 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   o.seed = vm["seed"].as<std::uint64_t>();
   const std::string model_path = vm["model"].as<std::string>();
   const Model model = ReadModel(model_path);
+  if (model.provenance.reference != Reference::kOwnNeutral) {
+    throw UsageError("--model " + model_path + " holds " + std::string(Name(model.provenance.reference)) +
+                     " statistics (FAPs against the mean neutral face); key frames are FAPs against the face's own neutral, from an own-neutral model");
+  }
   NoteGenderFallback("animate", vm, model, model_path, err);
   const Animation animation = Animate(model, keys, o, model_path);
   const std::string name = vm["name"].as<std::string>();
@@ -101,7 +122,7 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   }
   if (vm.count("plot")) files.emplace_back(vm["plot"].as<std::string>(), RenderCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>()));
   WriteFilesAtomically(files);
-  err << "fapbayes animate: wrote " << animation.values.rows() << " frames at " << o.fps << " fps to " << files.front().first << (files.size() > 1 ? " (and more)" : "") << "\n";
+  err << "fapbayes animate: wrote " << Counted(static_cast<std::size_t>(animation.values.rows()), "frame") << " at " << o.fps << " fps to " << files.front().first << (files.size() > 1 ? " (and more)" : "") << "\n";
   return 0;
 }
 

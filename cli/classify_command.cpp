@@ -1,10 +1,13 @@
 // fapbayes classify: FAPs (or landmark pairs, single frames, photographs) -> emotions with posteriors.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include "classify/prediction_io.hpp"
 #include "codec/codec.hpp"
@@ -133,7 +136,8 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
       << without << " without a face)";
   if (failed_images + failed_faces > 0) err << "; " << Counted(failed_images, "photograph") << " and " << Counted(failed_faces, "face") << " failed";
   err << "\n";
-  return failed_images + failed_faces > 0 ? 1 : 0;
+  // A photograph without a face is reported and counted, as detect does: the exit status says so too.
+  return failed_images + failed_faces + without > 0 ? 1 : 0;
 }
 }  // namespace
 
@@ -170,6 +174,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const PredictionFormat format = ForFlag("--format", [&] { return ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv"); });
   const std::string classes = vm["classes"].as<std::string>();
   if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
+  if (format == PredictionFormat::kTable && !vm["precision"].defaulted()) throw UsageError("--precision is for csv and jsonl; the table shows posteriors to 3 decimals");
   const int precision = vm["precision"].as<int>();
   if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
   const bool images = vm.count("images") > 0;
@@ -189,8 +194,17 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   const ModelsByReference models = LoadModels(vm, defaults, needed, classes == "six");
   const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
   std::map<Reference, std::unique_ptr<Classifier>> classifiers;
+  // --intensity none is the neutral class, which only a model without neutral frames has: the default own-neutral
+  // model, loaded in case the data has neutral frames, is not refused for it (a sample that needs it fails alone).
+  const bool none = vm["intensity"].as<std::string>() == "none";
   for (const auto& [r, model] : models.models) {
-    CheckRequestedLabels("classify", vm, model, models.names.at(r), err);
+    const bool unused_default = none && r == Reference::kOwnNeutral && !vm.count("model") &&
+                                std::find(needed.begin(), needed.end(), Reference::kOwnNeutral) == needed.end();
+    if (unused_default) {
+      NoteGenderFallback("classify", vm, model, models.names.at(r), err);
+    } else {
+      CheckRequestedLabels("classify", vm, model, models.names.at(r), err);
+    }
     classifiers.emplace(r, MakeClassifier(model, classifier_options, models.names.at(r)));
   }
   const MeasureOptions measure = ForFlag("--measurement", [&] { return MeasureOptionsByName(models.measurement); });
@@ -206,6 +220,14 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   std::map<Reference, ColumnSelection> columns;
   for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));
   ConfusionMatrix cm;
+  // Labels a model cannot predict (an emotion it has no cell of) count as wrong, and are said to; with
+  // --classes six, samples labelled neutral are left out of the accuracy.
+  std::map<Reference, std::set<Emotion>> known;
+  for (const auto& [r, model] : models.models) {
+    for (const auto& [key, cell] : model.cells()) known[r].insert(key.emotion);
+  }
+  std::map<Emotion, std::size_t> unknown_labels;
+  std::size_t neutral_left_out = 0;
   Progress progress(err, "classify");
   // Rows are classified in blocks of 4,096 (the batch kernel), written in
   // their order; the block's rows are assigned over, not made anew (no allocation per row).
@@ -227,7 +249,13 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
         continue;
       }
       rows.push_back({block[k].id, block[k].emotion, block[k].reference, &predictions.prediction(k)});
-      if (block[k].emotion) cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
+      if (!block[k].emotion) continue;
+      if (classes == "six" && *block[k].emotion == Emotion::kNeutral) {
+        ++neutral_left_out;
+        continue;
+      }
+      if (!known[block[k].reference].count(*block[k].emotion)) ++unknown_labels[*block[k].emotion];
+      cm.Add(*block[k].emotion, predictions.prediction(k).emotion);
     }
     writer.WriteRows(rows, threads);  // formatted on every core, written in order
     CheckWritten(output.stream(), output_name);
@@ -242,6 +270,18 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   summary.failed += block_failed;
   summary.processed -= block_failed;
   writer.Close();
+  progress.Clear();
+  if (neutral_left_out > 0) err << "fapbayes classify: " << Counted(neutral_left_out, "sample") << " labelled neutral left out of the accuracy (--classes six)\n";
+  if (!unknown_labels.empty()) {
+    std::size_t n = 0;
+    std::string which;
+    for (const auto& [e, count] : unknown_labels) {
+      n += count;
+      which += (which.empty() ? "" : ", ") + std::string(Name(e)) + " " + std::to_string(count);
+    }
+    err << "fapbayes classify: warning: " << Counted(n, "labelled sample") << " (" << which
+        << ") have an emotion the model cannot predict: they count as wrong in the accuracy\n";
+  }
   if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
   // Nothing classified and something failed: no output at all rather than a header alone.
   if (summary.processed > 0 || summary.failed == 0) output.Commit();

@@ -201,7 +201,7 @@ void AddClassifierOptions(po::options_description& options) {
   options.add_options()
       ("priors", po::value<std::string>()->default_value("uniform"), "class priors: uniform or trained (the model's training counts)")
       ("variance", po::value<std::string>()->default_value("sample"), "sample (the model's sd^2) or ml (m2/n, as scikit-learn)")
-      ("var-smoothing", po::value<double>()->default_value(1e-9), "variance floor: this times the largest pooled FAP variance")
+      ("var-smoothing", po::value<double>()->default_value(1e-9, "1e-9"), "variance floor: this times the largest pooled FAP variance")
       ("covariance", po::value<std::string>(), "shared (one covariance per intensity; the default for models with scatter matrices) or diagonal (naive Bayes, the paper's)");
 }
 
@@ -216,8 +216,9 @@ void CheckRequestedLabels(const std::string& command, const po::variables_map& v
   NoteGenderFallback(command, vm, model, where, err);
   const auto intensity = ParseIntensity(vm["intensity"].as<std::string>());
   if (intensity && *intensity != Intensity::kUnknown && !model.HasIntensity(*intensity)) {
-    throw InputError(where, "the model has no " + std::string(Name(*intensity)) + " cells: it cannot classify --intensity " +
-                                std::string(Name(*intensity)));
+    throw InputError(where, *intensity == Intensity::kNone ? "the model has no neutral class (intensity none): it cannot classify --intensity none"
+                                                           : "the model has no " + std::string(Name(*intensity)) + " cells: it cannot classify --intensity " +
+                                                                 std::string(Name(*intensity)));
   }
 }
 
@@ -237,8 +238,10 @@ void AddDatasetOptions(po::options_description& options, bool pairs) {
   options.add_options()
       ("predictor", po::value<std::string>()->default_value(kDefaultPredictorPath), "with photographs: dlib's 68-point shape predictor")
       ("upsample", po::value<int>()->default_value(1), "with photographs: upsample this many times to find small faces")
-      ("intensity", po::value<std::string>()->default_value(""), "mild, strong or none (neutral): of the pair, or of every sample (replaces the dataset's labels)")
-      ("gender", po::value<std::string>()->default_value(""), "female or male: of the pair, or of every sample (replaces the dataset's labels)")
+      ("intensity", po::value<std::string>()->default_value(""), pairs ? "mild, strong or none (neutral): of the pair, or of every sample (replaces the dataset's labels)"
+                                                                       : "mild, strong or none (neutral): of every sample (replaces the dataset's labels)")
+      ("gender", po::value<std::string>()->default_value(""), pairs ? "female or male: of the pair, or of every sample (replaces the dataset's labels)"
+                                                                    : "female or male: of every sample (replaces the dataset's labels)")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "FAP measurement of landmark data: ckplus-reference, no-rigid or raw")
       ("strict", "stop at the first bad sample")
       ("threads", po::value<int>()->default_value(0), "threads reading landmark files (0 = every core); results keep the dataset's order");
@@ -304,6 +307,7 @@ std::unique_ptr<DatasetReader> OpenDatasetReader(const po::variables_map& vm) {
   if (!pair) {
     if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root or manifest), --neutral A --expressive B, or --expressive B alone");
     RefusePhotographAsDataset(vm["dataset"].as<std::string>());
+    CheckReadableInput(vm["dataset"].as<std::string>());
     return DatasetReader::Open(vm["dataset"].as<std::string>());
   }
   // A neutral frame alone is not a sample; an expressive one alone is (measured against the mean face).

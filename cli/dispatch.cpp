@@ -61,6 +61,10 @@ int RunCli(const Args& argv, std::ostream& out, std::ostream& err) {
     } catch (const UsageError& e) {
       err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
       return 2;
+    } catch (const po::too_many_positional_options_error&) {
+      err << prefix << "too many arguments: every input is named once, options start with -- (quote a path with spaces)\n(see fapbayes " << c.name
+          << " --help)\n";
+      return 2;
     } catch (const po::error& e) {
       err << prefix << e.what() << "\n(see fapbayes " << c.name << " --help)\n";
       return 2;

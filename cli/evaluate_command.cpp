@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include "common.hpp"
 #include "core/output.hpp"
@@ -112,6 +113,14 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     throw UsageError("--folds-in fixes the folds: it goes with neither --loso nor --repeats");
   }
   if (vm.count("synthetic") && (vm.count("dataset") || vm.count("neutral"))) throw UsageError("give a dataset or --synthetic, not both");
+  // Options that would change nothing are errors, not silently ignored.
+  if (!vm.count("synthetic")) {
+    for (const char* flag : {"per-class", "subjects", "noise", "pose"}) {
+      if (vm.count(flag) && !vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " is for --synthetic data; this run reads a dataset");
+    }
+    if (fixed && !vm["seed"].defaulted()) throw UsageError("--seed draws fold plans or --synthetic data; --no-train on a dataset uses neither");
+  }
+  if (vm.count("loso") && vm["repeats"].as<int>() != 1) throw UsageError("--repeats draws other fold plans; --loso has only one, so every repeat would be the same");
 
   Rows data;
   Progress progress(err, "evaluate");
@@ -174,8 +183,12 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
         cv.fixed_fold_count = plan.folds;
       }
       result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
+      // Fewer subjects than folds: the folds made were one subject each (the protocol run is named, not the one asked for).
+      const std::size_t n_subjects = std::set<std::string>(subjects.begin(), subjects.end()).size();
+      const bool fell_back = !vm.count("folds-in") && !cv.leave_one_subject_out && n_subjects < static_cast<std::size_t>(cv.folds);
       method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
                : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
+               : fell_back ? "leave-one-subject-out cross-validation (" + Counted(n_subjects, "subject") + ", fewer than the " + std::to_string(cv.folds) + " folds asked for)"
                                           : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
       if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
       method += ", a model trained per fold on the other folds";
@@ -189,6 +202,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     reports.push_back(Summarize(result, data.rows, method, options, data.skipped, data.failed, vm["seed"].as<std::uint64_t>()));
     results.push_back(std::move(result));
   }
+  progress.Clear();  // the report and notes on lines of their own
   std::vector<Comparison> comparisons;
   for (std::size_t a = 0; a < reports.size(); ++a) {
     for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));

@@ -24,7 +24,9 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   }
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const TableFormat format = ForFlag("--format", [&] { return ParseTableFormat(vm["format"].as<std::string>()); });
-  auto source = FapSource::FromDataset(OpenDataset(vm), measure);
+  auto dataset = OpenDataset(vm);
+  dataset->KeepUnlabelled(true);  // unlabelled sequences too (emotion empty), as classify reads them
+  auto source = FapSource::FromDataset(std::move(dataset), measure);
   AtomicOutput output(vm["output"].as<std::string>(), &out);
   FapTableWriter writer(output.stream(), measure.faps, format);
   Progress progress(err, "extract");
@@ -33,6 +35,7 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
                                                  writer.Write(row);
                                                  CheckWritten(output.stream(), output.path() == "-" ? "standard output" : output.path());
                                                });
+  progress.Clear();  // the closing lines on a line of their own
   output.Commit();
   return FinishBatch("extract", summary, err);
 }

@@ -28,8 +28,8 @@ void ShowCorrelations(const Model& model, double threshold, const std::string& w
     const Eigen::VectorXd inv_sd = pooled.covariance.diagonal().cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd r = inv_sd.asDiagonal() * pooled.covariance * inv_sd.asDiagonal();
     char line[200];
-    std::snprintf(line, sizeof line, "\n%s: pooled covariance of %zu mixt cells, %.0f samples, %.0f degrees of freedom; OAS shrinkage %.4f\n",
-                  std::string(Name(i)).c_str(), pooled.cells.size(), pooled.samples, pooled.dof, shared.ShrinkageOf(i));
+    std::snprintf(line, sizeof line, "\n%s: pooled covariance of %s, %.0f samples, %.0f degrees of freedom; OAS shrinkage %.4f\n",
+                  std::string(Name(i)).c_str(), Counted(pooled.cells.size(), "mixt cell").c_str(), pooled.samples, pooled.dof, shared.ShrinkageOf(i));
     out << line;
     int shown = 0;
     for (Eigen::Index a = 0; a < r.rows(); ++a) {
@@ -84,7 +84,7 @@ void Show(const Model& model, double threshold, const std::string& where, std::o
 }
 }  // namespace
 
-int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
+int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
   po::options_description options("model options", 110, 50);
   options.add_options()("help,h", "show this help")
       ("action", po::value<std::string>(), "import, show or merge")
@@ -94,7 +94,7 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
       ("notes", po::value<std::string>()->default_value(""), "import: provenance notes")
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "import: the FAP measurement the statistics were made with")
       ("reference", po::value<std::string>()->default_value("own-neutral"), "import of a ckplus-2 folder: own-neutral or mean-neutral")
-      ("min-correlation", po::value<double>()->default_value(0.8), "show: list the pooled correlations at least this large in absolute value");
+      ("min-correlation", po::value<double>()->default_value(0.8, "0.8"), "show: list the pooled correlations at least this large in absolute value");
   po::positional_options_description positional;
   positional.add("action", 1).add("inputs", -1);
   po::variables_map vm;
@@ -119,6 +119,15 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
     if (!vm.count("output")) throw UsageError(action + " needs -o MODEL.json");
     return vm["output"].as<std::string>();
   };
+  // Options of another action would change nothing: errors, not silently ignored.
+  const auto only_for = [&](const char* flag, const std::string& for_action) {
+    if (vm.count(flag) && !vm[flag].defaulted() && action != for_action) {
+      throw UsageError(std::string("--") + flag + " is for model " + for_action + ", not model " + action);
+    }
+  };
+  for (const char* flag : {"source", "notes", "measurement", "reference"}) only_for(flag, "import");
+  only_for("min-correlation", "show");
+  if (action == "show" && vm.count("output")) throw UsageError("model show prints to standard output; -o is for import and merge (fapbayes model show M > FILE)");
   if (action == "import") {
     need(1);
     const std::string path = output();
@@ -143,22 +152,33 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& /*err*/) {
     if (inputs.size() < 2) throw UsageError("merge expects two or more models, got " + std::to_string(inputs.size()));
     const std::string path = output();
     // A file merged with itself would count its samples twice.
-    std::vector<std::string> texts;
+    // The same model however stored (a copy, re-indented, another order of keys): the same statistics when written again.
+    std::vector<Model> models;
+    std::vector<std::string> statistics;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
-      texts.push_back(ReadTextFile(inputs[k]));
+      models.push_back(ReadModel(inputs[k]));
+      Model bare = models.back();
+      bare.provenance = Provenance{};
+      bare.provenance.reference = models.back().provenance.reference;
+      statistics.push_back(FormatModel(bare));
       for (std::size_t j = 0; j < k; ++j) {
         std::error_code ec;
-        if (std::filesystem::equivalent(inputs[j], inputs[k], ec) || texts[j] == texts[k]) {
-          throw InputError(inputs[k], "the same model as " + inputs[j] + ": merging a model with itself would count its samples twice");
+        if (std::filesystem::equivalent(inputs[j], inputs[k], ec) || statistics[j] == statistics[k]) {
+          throw UsageError(inputs[k] + " is the same model as " + inputs[j] + ": merging a model with itself would count its samples twice");
         }
       }
     }
-    Model merged = ParseModel(texts[0], inputs[0]);
+    Model merged = models[0];
     std::string names = inputs[0];
     for (std::size_t k = 1; k < inputs.size(); ++k) {
-      merged = MergeModels(merged, ParseModel(texts[k], inputs[k]), names, inputs[k]);
-      names += " + " + inputs[k];
+      if (merged.has_scatter() != models[k].has_scatter()) {
+        err << "fapbayes model merge: note: " << (merged.has_scatter() ? inputs[k] : names) << " has no scatter matrices: the merged model has none either,"
+            << " so it is for the diagonal covariance only\n";
+      }
+      merged = MergeModels(merged, models[k], names, inputs[k]);
+      names += (k + 1 == inputs.size() ? std::string(" and ") : std::string(", ")) + inputs[k];
     }
+    if (inputs.size() > 2) merged.provenance.notes = "merged from " + names;
     merged.provenance.created = Today();
     WriteModel(merged, path);
     return 0;

@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "core/output.hpp"
+#include "core/text.hpp"
 #include "model/model_io.hpp"
 #include "synth/dataset_synth.hpp"
 
@@ -78,13 +79,17 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string out_dir = vm["out"].as<std::string>();
   std::error_code ec;
   if (o.format == SynthFormat::kFapCsv) {  // a FAP table is a file
+    // Options of landmark files would change nothing in a table of FAPs: errors, not silently ignored.
+    for (const char* flag : {"noise", "pose", "face-size", "face"}) {
+      if (vm.count(flag) && !vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " shapes landmark files; --format fapcsv writes FAPs only");
+    }
     const std::string problem = OutputFileProblem(out_dir);
     if (!problem.empty()) throw UsageError("--out: cannot write " + out_dir + ": " + problem);
     if (!vm.count("force") && std::filesystem::is_regular_file(out_dir, ec)) {
       throw UsageError(out_dir + " exists: choose another --out, or --force to replace it");
     }
     const std::size_t n = WriteSyntheticFapTable(model, face, o, model_path, out_dir);
-    err << "fapbayes synth: wrote " << n << " synthetic samples (FAPs) to " << out_dir << "\n";
+    err << "fapbayes synth: wrote " << Counted(n, "synthetic sample") << " (FAPs) to " << out_dir << "\n";
     return 0;
   }
   const std::string folder_problem = OutputFolderProblem(out_dir);
@@ -92,7 +97,7 @@ int RunSynth(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string problem = SyntheticDatasetProblem(out_dir, vm.count("force") > 0);
   if (!problem.empty()) throw UsageError("--out " + out_dir + " " + problem + (vm.count("force") ? "" : ": choose another --out, or --force to replace a dataset synth made"));
   const std::size_t n = WriteSyntheticDataset(model, face, o, model_path, vm["out"].as<std::string>(), vm.count("force") > 0);
-  err << "fapbayes synth: wrote " << n << " synthetic samples to " << vm["out"].as<std::string>() << "\n";
+  err << "fapbayes synth: wrote " << Counted(n, "synthetic sample") << " to " << vm["out"].as<std::string>() << "\n";
   return 0;
 }
 

@@ -1,4 +1,5 @@
 // fapbayes timeline: landmark sequences (OpenFace CSVs, folders of landmark files) -> per-frame emotion timelines.
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -93,7 +94,8 @@ std::vector<std::string> ImageFrames(const std::string& path) {
 struct Result {
   std::vector<Timeline> timelines;
   std::string error;
-  std::size_t frames = 0;
+  std::size_t frames = 0;        // rows: every face's frames
+  std::size_t video_frames = 0;  // frames of the input
 };
 
 }  // namespace
@@ -143,6 +145,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   if (!vm.count("inputs") && !vm.count("camera")) throw UsageError("timeline needs at least one input (an OpenFace CSV, a video, a folder) or --camera N");
   TimelineOptions o;
   o.neutral = ParseNeutralSpec(vm["neutral"].as<std::string>());
+  if (o.neutral.kind == NeutralSpec::Kind::kFile) ReadLandmarkFile(o.neutral.file);  // a bad neutral file is its own error, before any input
   o.filter.stay = vm["stay"].as<double>();
   RequireFlag(o.filter.stay > 0 && o.filter.stay < 1, "--stay", "in (0, 1)");
   o.lag = vm["lag"].as<int>();
@@ -212,6 +215,13 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     image_frames[i] = ImageFrames(inputs[i]);
     any_images = any_images || !image_frames[i].empty() || IsVideoPath(inputs[i]);
   }
+  // Options of face tracking would change nothing for landmark inputs: errors, not silently ignored.
+  if (!vm.count("camera") && !vm["frames"].defaulted()) throw UsageError("--frames is the number of frames read from --camera; no camera is read");
+  if (!any_images) {
+    for (const char* flag : {"redetect", "faces", "upsample", "predictor"}) {
+      if (!vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " is for videos and folders of image frames (faces tracked); these inputs are landmarks already");
+    }
+  }
   TrackOptions track;
   track.redetect = vm["redetect"].as<int>();
   RequireFlag(track.redetect >= 0, "--redetect", "a number of frames >= 0");
@@ -275,6 +285,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       for (const Sequence& s : sequences) {
         results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
         results[i].frames += s.frames.size();  // rows: frames of each face
+        results[i].video_frames = std::max(results[i].video_frames, s.frames.size());
       }
       if (!drawn_videos[i].empty()) DrawTimelineVideo(inputs[i], image_frames[i], sequences, results[i].timelines, fps, drawn_videos[i]);
     } catch (const InputError& e) {
@@ -283,10 +294,10 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   });
   progress.Clear();
 
-  std::size_t failed = 0, frames = 0, events = 0;
+  std::size_t failed = 0, frames = 0, events = 0, video_frames = 0, faces_tracked = 0;
   std::ostringstream all, all_events, mapping;
   WriteTimelineHeader(all, format, faps);
-  WriteEventsHeader(all_events);
+  WriteEventsHeader(all_events, format);
   mapping << "input,output,faces,frames,events,status\n";
   std::vector<std::pair<std::string, std::string>> files;
   // An input named timelines.csv must not have its timeline replaced by the index.
@@ -304,10 +315,12 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     std::size_t n_events = 0;
     for (const Timeline& t : r.timelines) {
       WriteTimeline(per_input ? one : all, t, format, faps);
-      WriteEvents(all_events, t);
+      WriteEvents(all_events, t, format);
       n_events += t.events.size();
     }
     frames += r.frames;
+    video_frames += r.video_frames;
+    faces_tracked += r.timelines.size();
     events += n_events;
     if (per_input) {
       const std::string path = (fs::path(out_dir) / (stems[i] + (format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
@@ -339,7 +352,10 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     files.emplace_back(vm["plot"].as<std::string>(), RenderBands(TimelinesPlot(drawn), vm["plot"].as<std::string>()));
   }
   WriteFilesAtomically(files, &out);  // all of them or none
-  err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(frames, "frame") << ", " << Counted(events, "event");
+  // Frames of the inputs; with several faces, also how many faces and rows (one per face and frame).
+  err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(video_frames, "frame");
+  if (faces_tracked > inputs.size() - failed) err << " (" << Counted(faces_tracked, "face") << ", " << Counted(frames, "row") << ")";
+  err << ", " << Counted(events, "event");
   if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";
   err << "\n";
   return failed ? 1 : 0;

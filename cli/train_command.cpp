@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <optional>
 
+#include <set>
+
 #include "common.hpp"
 #include "core/version.hpp"
 #include "model/model_io.hpp"
@@ -41,6 +43,7 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
     }
     if (!trainer.Add(row.emotion, row.gender, row.intensity, row.values)) ++unusable;
   });
+  progress.Clear();  // the closing lines on a line of their own
   if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";
   if (trainer.incomplete() > 0) {
     err << "fapbayes train: " << trainer.incomplete() << " samples lack some FAPs: the cells they fall in have no scatter matrix, so the model is for the diagonal covariance only\n";
@@ -70,6 +73,14 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   }
   if (usable == 0) {
     throw InputError(input, "no cell has 2 or more samples (" + degenerate + "): such a model could classify nothing; nothing was written");
+  }
+  std::set<Emotion> emotions;
+  for (const auto& [key, cell] : model.cells()) {
+    if (model.CellCount(key) >= 2) emotions.insert(key.emotion);
+  }
+  if (emotions.size() == 1) {
+    err << "fapbayes train: warning: the model knows one emotion only (" << Name(*emotions.begin()) << "): it labels every sample "
+        << Name(*emotions.begin()) << "\n";
   }
   WriteModel(model, vm["output"].as<std::string>());
   return FinishBatch("train", summary, err);

@@ -124,7 +124,8 @@ using test::TempDir;
 using test::WriteText;
 
 // A CK+ tree of synthetic sequences whose FAPs are known: extract gives
-// them back, one row per labelled sequence.
+// them back, one row per sequence (an unlabelled one too, its emotion
+// empty, as classify reads it).
 TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
   TempDir dir;
   const Model m = ReadModel(std::string(FAPBAYES_SOURCE_DIR) + "/models/ckplus-strong.json");
@@ -149,11 +150,18 @@ TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
   WriteText(dir / "Landmarks/S200/002/S200_002_00000002_landmarks.txt", FormatCkplus(samples[0].neutral));
   const auto r = RunCli({"extract", dir.path().string(), "-o", dir / "faps.csv"});
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("skipped 1 entry"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("skipped"), std::string::npos) << r.err;
   FapTableReader table(dir / "faps.csv");
   FapRow row;
   std::size_t k = 0;
   while (table.Next(row)) {
+    if (k == samples.size()) {  // the unlabelled sequence, last
+      EXPECT_EQ(row.id, "S200_002");
+      EXPECT_FALSE(row.emotion);
+      EXPECT_LT(row.values.cwiseAbs().maxCoeff(), 1e-5);  // neutral against neutral
+      ++k;
+      continue;
+    }
     ASSERT_LT(k, samples.size());
     EXPECT_EQ(row.id, "S" + std::to_string(100 + k) + "_001");
     EXPECT_EQ(row.emotion, samples[k].emotion);
@@ -161,7 +169,7 @@ TEST(CliExtract, ReadsACkplusTreeAndMeasuresTheKnownFaps) {
     EXPECT_LT((row.values - samples[k].faps).cwiseAbs().maxCoeff(), 1e-5);  // CK+ text keeps every digit
     ++k;
   }
-  EXPECT_EQ(k, 6u);
+  EXPECT_EQ(k, 7u);
   // classify needs no label: the unlabelled sequence is classified too, its true emotion empty.
   const auto c = RunCli({"classify", dir.path().string(), "--format", "csv"});
   EXPECT_EQ(c.status, 0) << c.err;

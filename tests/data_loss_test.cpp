@@ -31,11 +31,10 @@ using test::RunShell;
 using test::TempDir;
 using test::WriteText;
 
-const std::string kRepo = FAPBAYES_SOURCE_DIR;
-const std::string kManifest = kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv";
-const std::string kModel = kRepo + "/models/ckplus.json";
-
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using test::Contains;
+using test::kManifest;
+using test::kModel;
+using test::kRepo;
 
 // The hidden temporaries ("." + name + ".tmp...") left in a folder.
 std::vector<std::string> Leftovers(const fs::path& dir) {

@@ -228,7 +228,7 @@ TEST(MeanNeutral, ClassifyImagesFindsEveryAnnotatedFaceAndDrawsEachPhoto) {
   TempDir dir;
   const std::string faces = shared + "/data/dlib-faces";
   const auto r = RunCli({"classify", "--images", faces, "--draw", dir / "draw", "-o", dir / "faces.csv"});
-  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.status, 1) << r.err;  // a photograph without a face is reported, and so is the exit status (as detect's)
   EXPECT_NE(r.err.find("dogs.jpg: no face found"), std::string::npos) << r.err;
   const auto rows = CsvRows(test::ReadAll(dir / "faces.csv"));
   ASSERT_GT(rows.size(), 1u);

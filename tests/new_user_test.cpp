@@ -201,7 +201,7 @@ TEST(NewUser, ModelMergeTakesAnyNumberButNotAModelTwice) {
   EXPECT_NE(test::ReadAll(dir / "abc.json").find("{\"emotion\":\"joy\",\"intensity\":\"mild\",\"n\":6.0}"), std::string::npos)
       << test::ReadAll(dir / "abc.json").substr(0, 2000);
   const auto twice = RunCli({"model", "merge", dir / "a.json", dir / "b.json", dir / "a.json", "-o", dir / "aba.json"});
-  EXPECT_EQ(twice.status, 1);
+  EXPECT_EQ(twice.status, 2);
   EXPECT_NE(twice.err.find("merging a model with itself"), std::string::npos) << twice.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "aba.json"));
   EXPECT_EQ(RunCli({"model", "merge", dir / "a.json", "-o", dir / "x.json"}).status, 2);

@@ -49,6 +49,13 @@ inline std::string ReadAll(const std::string& path) {
   return ss.str();
 }
 
+// The repository, its shipped synthetic manifest and default model.
+inline const std::string kRepo = FAPBAYES_SOURCE_DIR;
+inline const std::string kManifest = kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv";
+inline const std::string kModel = kRepo + "/models/ckplus.json";
+
+inline bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
 // ../shared beside the repository, or "" when it is absent.
 inline std::string SharedDir() {
   const fs::path p = fs::path(FAPBAYES_SOURCE_DIR).parent_path() / "shared";

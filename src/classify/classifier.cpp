@@ -44,6 +44,9 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     : model_(model), options_(options), where_(std::move(where)), classes_(model.Emotions()) {
   if (classes_.empty()) throw InputError(where_, "the model has no cells: nothing to classify with");
   log_prior_.fill(kNegInf);
+  if (options_.variance == VarianceEstimate::kMaximumLikelihood && !model_.has_counts()) {
+    throw InputError(where_, "the model records no training counts, which the maximum-likelihood variance needs (its standard deviations are used as they are: the sample variance)");
+  }
   if (options_.trained_priors) {
     if (!model_.has_counts()) throw InputError(where_, "the model records no training counts, which trained priors need (uniform priors work)");
     std::array<double, kNumEmotions> n{};

@@ -208,14 +208,14 @@ void PredictionWriter::Close() {
   if (table_.empty()) return;
   std::vector<std::size_t> width(table_.front().size(), 0);
   for (const auto& row : table_) {
-    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+    for (std::size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], DisplayWidth(row[c]));
   }
   std::string text;
   for (const auto& row : table_) {
     std::string line;
     for (std::size_t c = 0; c < row.size(); ++c) {
       line += row[c];
-      if (c + 1 < row.size()) line += std::string(width[c] - row[c].size() + 2, ' ');
+      if (c + 1 < row.size()) line += std::string(width[c] - DisplayWidth(row[c]) + 2, ' ');
     }
     text += line + "\n";
   }

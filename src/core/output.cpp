@@ -394,7 +394,11 @@ void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>
 }
 
 void CheckWritten(const std::ostream& stream, const std::string& where) {
-  if (!stream) throw WriteError(where + ": write error (disk full, or the reader of a pipe gone?): the output is incomplete");
+  if (stream) return;
+  // Standard output and devices are written in place: part of the output is out. A file's temporary is not renamed: nothing is.
+  if (where == "standard output") throw WriteError(where + ": write error (disk full, or the reader of a pipe gone?): the output is incomplete");
+  if (where.rfind("/dev/", 0) == 0 || where.rfind("/proc/", 0) == 0) throw WriteError(where + ": write error (disk full?): the output is incomplete");
+  throw WriteError(where + ": write error (disk full?); nothing was written");
 }
 
 std::string OutputFileProblem(const std::string& given) {

@@ -288,12 +288,49 @@ std::string ToLower(std::string_view s) {
   return out;
 }
 
+std::string Significant(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+std::size_t DisplayWidth(std::string_view text) {
+  std::size_t width = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    const std::size_t n = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    bool valid = n > 0 && i + n <= text.size();
+    char32_t cp = n == 1 ? b : n == 2 ? b & 0x1F : n == 3 ? b & 0x0F : b & 0x07;
+    for (std::size_t k = 1; valid && k < n; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      valid = (c & 0xC0) == 0x80;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    if (!valid) {
+      ++width;
+      ++i;
+      continue;
+    }
+    i += n;
+    const bool combining = (cp >= 0x0300 && cp <= 0x036F) || (cp >= 0x1AB0 && cp <= 0x1AFF) || (cp >= 0x20D0 && cp <= 0x20FF) || (cp >= 0xFE20 && cp <= 0xFE2F) ||
+                           cp == 0x200B || cp == 0x200D;
+    const bool wide = (cp >= 0x1100 && cp <= 0x115F) || (cp >= 0x2E80 && cp <= 0x303E) || (cp >= 0x3041 && cp <= 0x33FF) || (cp >= 0x3400 && cp <= 0x4DBF) ||
+                      (cp >= 0x4E00 && cp <= 0x9FFF) || (cp >= 0xA000 && cp <= 0xA4CF) || (cp >= 0xAC00 && cp <= 0xD7A3) || (cp >= 0xF900 && cp <= 0xFAFF) ||
+                      (cp >= 0xFE30 && cp <= 0xFE4F) || (cp >= 0xFF00 && cp <= 0xFF60) || (cp >= 0xFFE0 && cp <= 0xFFE6) || (cp >= 0x1F300 && cp <= 0x1F64F) ||
+                      (cp >= 0x1F900 && cp <= 0x1F9FF) || (cp >= 0x20000 && cp <= 0x3FFFD);
+    width += combining ? 0 : wide ? 2 : 1;
+  }
+  return width;
+}
+
 bool EndsWith(std::string_view s, std::string_view suffix) { return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix; }
 
 std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
   // open + fstat + read + close: the fewest system calls, since CK+ trees
   // are many small files.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a named pipe without a writer opens at once (and reads as empty) instead of blocking for ever.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd >= 0) ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // then reads wait for data as usual
   if (fd < 0) {
     if (errno == ENOENT || errno == ENOTDIR) throw InputError(path, "no such file");
     throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
@@ -328,6 +365,7 @@ std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
     if (used > max_bytes) throw too_large();
   }
   text.resize(used);
+  if (StartsWith(text, kUtf8Bom)) text.erase(0, kUtf8Bom.size());  // a byte-order mark is no content
   if (Trim(text).empty()) throw InputError(path, "empty file");
   const auto nul = text.find('\0');
   if (nul != std::string::npos) {
@@ -394,6 +432,7 @@ bool LineReader::Next(std::string_view& line) {
   if (!in_chunk) found = buffer_;
   if (std::memchr(found.data(), 0, found.size())) throw InputError(where_, line_number_, "expected text, found binary data (a NUL byte)");
   if (!found.empty() && found.back() == '\r') found.remove_suffix(1);
+  if (line_number_ == 1 && StartsWith(found, kUtf8Bom)) found.remove_prefix(kUtf8Bom.size());  // Excel's "CSV UTF-8"
   line = found;
   return true;
 }

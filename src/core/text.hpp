@@ -58,6 +58,15 @@ constexpr char AsciiLower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<ch
 // max_bytes, and binary data (a NUL byte), each with a message naming the path.
 std::string ReadTextFile(const std::string& path, std::size_t max_bytes = std::size_t{64} << 20);
 
+// The UTF-8 byte-order mark that some editors (Excel's "CSV UTF-8") put at
+// the start of a file: ReadTextFile and LineReader drop it.
+inline constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+// The columns `text` takes on a terminal: UTF-8 code points, East Asian
+// wide and fullwidth ones (CJK, Hangul, fullwidth forms) 2, combining marks
+// 0; a byte that is not valid UTF-8 counts 1.
+std::size_t DisplayWidth(std::string_view text);
+
 // Splits text into lines (LF or CRLF); a final line without a newline counts.
 std::vector<std::string_view> SplitLines(std::string_view text);
 
@@ -99,6 +108,8 @@ std::string CsvField(std::string_view field);
 void AppendCsvField(std::string& out, std::string_view field);
 // Shortest decimal text that parses back to the same double.
 std::string FormatNumber(double value);
+// `value` to `digits` significant digits, as printf's %g (for figures a person reads: 0.0009766).
+std::string Significant(double value, int digits);
 // The same appended to `out` (no string made per number: for writers of many rows).
 void AppendNumber(std::string& out, double value);
 // `value` to `precision` significant digits (1-17), the text of printf's

@@ -44,7 +44,7 @@ FoldPlan StratifiedGroupFolds(const std::vector<std::string>& subjects, const st
   const int n_subjects = static_cast<int>(names.size());
   if (n_subjects < k) {
     plan.notes.push_back("only " + Counted(static_cast<std::size_t>(n_subjects), "subject") + " for " + std::to_string(k) +
-                         " folds: fell back to leave-one-subject-out (" + std::to_string(n_subjects) + " folds)");
+                         " folds: fell back to leave-one-subject-out (" + Counted(static_cast<std::size_t>(n_subjects), "fold") + ")");
     FoldPlan loso = LeaveOneSubjectOut(subjects);
     loso.notes = plan.notes;
     return loso;
@@ -149,6 +149,16 @@ FoldPlan ReadFoldFile(const std::string& path, const std::vector<std::string>& i
   }
   if (n_missing > 0) throw InputError(path, "expected a fold for every sample; missing for " + std::to_string(n_missing) + " ids: " + missing);
   if (plan.folds < 2) throw InputError(path, "expected at least 2 folds, found " + std::to_string(plan.folds));
+  // Grouped by subject: a subject in two folds would be tested on a model that has seen them.
+  std::unordered_map<std::string, std::size_t> first_of_subject;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const auto [it, fresh] = first_of_subject.emplace(subjects[i], i);
+    if (!fresh && plan.fold[i] != plan.fold[it->second]) {
+      throw InputError(path, "subject " + Quote(subjects[i]) + " is in two folds (id " + Quote(ids[it->second]) + " in fold " +
+                                 std::to_string(fold_of[ids[it->second]]) + ", id " + Quote(ids[i]) + " in fold " + std::to_string(fold_of[ids[i]]) +
+                                 "); expected every sample of a subject in one fold, so that no subject is both trained and tested on");
+    }
+  }
   return plan;
 }
 

@@ -302,7 +302,7 @@ std::string FormatComparisons(const std::vector<Comparison>& comparisons) {
     out += "\ncomparison: " + std::string(Name(c.first)) + " accuracy " + Fixed(c.accuracy_first) + ", " + std::string(Name(c.second)) +
            " accuracy " + Fixed(c.accuracy_second) + "; on the same test predictions " + std::to_string(c.test.only_first) + " right only with " +
            std::string(Name(c.first)) + ", " + std::to_string(c.test.only_second) + " right only with " + std::string(Name(c.second)) +
-           "; McNemar's exact test p = " + FormatNumber(c.test.p_value) + "\n";
+           "; McNemar's exact test p = " + Significant(c.test.p_value, 4) + "\n";
   }
   return out;
 }

@@ -99,7 +99,7 @@ LandmarkSet ParseCkplus(std::string_view text, const std::string& where) {
     const std::size_t n = SplitWhitespace(line, tokens, 3);
     if (n == 0) continue;
     const Location at{where, line_no};
-    if (n != 2) Fail(at, "expected 2 numbers (x y), found " + std::to_string(n) + " fields: " + Quote(JoinTokens(SplitWhitespace(line))));
+    if (n != 2) Fail(at, "expected 2 numbers (x y), found " + Counted(SplitWhitespace(line).size(), "field") + ": " + Quote(JoinTokens(SplitWhitespace(line))));
     if (count == kNumIbugPoints) Fail(at, "expected 68 points, found more");
     set.points(0, count) = ParseDouble(tokens[0], at, "an x coordinate");
     set.points(1, count) = ParseDouble(tokens[1], at, "a y coordinate");
@@ -327,7 +327,7 @@ LandmarkSet ParseFpFile(std::string_view text, const std::string& where) {
     if (tokens.empty()) continue;
     const Location at{where, line_no};
     if (tokens.size() < 3 || tokens.size() > 4) {
-      Fail(at, "expected \"<group>.<index> x y [z]\", found " + std::to_string(tokens.size()) + " fields: " + Quote(JoinTokens(tokens)));
+      Fail(at, "expected \"<group>.<index> x y [z]\", found " + Counted(tokens.size(), "field") + ": " + Quote(JoinTokens(tokens)));
     }
     if (!LooksLikeFpId(tokens[0])) Fail(at, "expected a feature point such as 3.5, found " + Quote(tokens[0]));
     const auto dot = tokens[0].find('.');
@@ -347,7 +347,24 @@ LandmarkSet ParseFpFile(std::string_view text, const std::string& where) {
   return set;
 }
 
-LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
+namespace {
+// Coordinates far beyond any image (or infinite) are errors naming the point: their arithmetic would overflow later.
+LandmarkFile CheckedMagnitudes(LandmarkFile file, const std::string& where) {
+  for (std::size_t s = 0; s < file.sets.size(); ++s) {
+    const auto& p = file.sets[s].points;
+    for (Eigen::Index c = 0; c < p.cols(); ++c) {
+      for (Eigen::Index r = 0; r < p.rows(); ++r) {
+        const double v = p(r, c);
+        if (std::isnan(v) || std::abs(v) <= kMaxLandmarkCoordinate) continue;
+        throw InputError(where, "point " + std::to_string(c + 1) + (file.sets.size() > 1 ? " of set " + std::to_string(s + 1) : std::string()) +
+                                    ": expected coordinates within +-" + FormatNumber(kMaxLandmarkCoordinate) + " pixels, found " + FormatNumber(v));
+      }
+    }
+  }
+  return file;
+}
+
+LandmarkFile ParseAnyLandmarks(std::string_view text, const std::string& where) {
   const LandmarkFormat format = DetectLandmarkFormat(text, where);
   switch (format) {
     case LandmarkFormat::kCkplus: return {format, {ParseCkplus(text, where)}, 0, {}};
@@ -358,6 +375,9 @@ LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) {
   }
   throw InputError(where, "unrecognised landmark file");
 }
+}  // namespace
+
+LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) { return CheckedMagnitudes(ParseAnyLandmarks(text, where), where); }
 
 LandmarkFile ReadLandmarkFile(const std::string& path) { return ParseLandmarks(ReadTextFile(path), path); }
 

@@ -52,6 +52,12 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where);
 LandmarkFile ParseImglabXml(std::string_view text, const std::string& where);
 LandmarkSet ParseFpFile(std::string_view text, const std::string& where);
 
+// The largest landmark coordinate read, in pixels (larger or infinite ones
+// are errors naming the point; NaN stays: no point).
+inline constexpr double kMaxLandmarkCoordinate = 1e7;
+
+// Any of those formats, told by DetectLandmarkFormat; coordinates are checked
+// against kMaxLandmarkCoordinate.
 LandmarkFile ParseLandmarks(std::string_view text, const std::string& where);
 LandmarkFile ReadLandmarkFile(const std::string& path);
 

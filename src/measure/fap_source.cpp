@@ -1,6 +1,9 @@
 #include "measure/fap_source.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <fstream>
 #include <exception>
 #include <array>
 #include <condition_variable>
@@ -233,6 +236,23 @@ class SampleRows : public FapSource {
 
 }  // namespace
 
+void CheckReadableInput(const std::string& path) {
+  if (path == "-") {
+    throw InputError("standard input", "datasets and FAP tables are read from files, not from standard input (their kind is told from their start, and a manifest's paths are relative to its folder): save it to a file first");
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+    throw InputError(path, "is a pipe or a device: datasets and FAP tables are read from files (their kind is told from their start, and a manifest's paths are relative to its folder); save it to a file first");
+  }
+  if (S_ISREG(st.st_mode)) {
+    std::ifstream in(path, std::ios::binary);
+    char c = ' ';
+    while (in.get(c) && (c == ' ' || c == '\n' || c == '\r' || c == '\t')) {
+    }
+    if (in && c == '{') throw InputError(path, 1, "expected a FAP table (CSV) or a manifest, found JSON lines: FAP rows written as JSONL are not read back; write them as CSV");
+  }
+}
+
 BatchSummary FapSource::ForEach(const BatchOptions& options, const std::function<void(const FapRow&)>& fn) {
   return ForEachRow(options, [&](FapRow& row) {
     if (gender_) row.gender = *gender_;
@@ -243,6 +263,7 @@ BatchSummary FapSource::ForEach(const BatchOptions& options, const std::function
 
 std::unique_ptr<FapSource> FapSource::Open(const std::string& path, const MeasureOptions& measurement, ImageLandmarker images,
                                            MeanFaceReference mean_face, bool keep_unlabelled) {
+  CheckReadableInput(path);
   if (!IsDirectory(path) && LooksLikeFapTable(path)) return std::make_unique<TableSource>(path);
   auto dataset = DatasetReader::Open(path);
   dataset->KeepUnlabelled(keep_unlabelled);

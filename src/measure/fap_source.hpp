@@ -26,6 +26,12 @@
 
 namespace fapbayes {
 
+// Why `path` cannot be read as a dataset or FAP table before anything is
+// read: InputError for standard input ("-"), a pipe or device (their start
+// would be consumed telling their kind), and JSON lines. FapSource::Open
+// calls it.
+void CheckReadableInput(const std::string& path);
+
 class FapSource {
  public:
   // A FAP table when the file starts like one, else a dataset.

@@ -121,7 +121,7 @@ bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
       std::errc ec{};
       const bool plus = *p == '+' && p + 1 < end && p[1] != '+' && p[1] != '-';  // as ParseDouble: one leading + before a digit or point
       const char* const q = FromCharsDoubleLong(plus ? p + 1 : p, end, v, ec);
-      if (ec != std::errc() || q == p || !std::isfinite(v)) return false;
+      if (ec != std::errc() || q == p || !(std::abs(v) <= kMaxFapMagnitude)) return false;  // NaN, inf and huge: the general way
       p = q;
       while (p < end && Blank(*p)) ++p;
     }
@@ -133,6 +133,7 @@ bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
       return false;  // more fields, or text after the number
     }
   }
+  if (!row.values.array().isFinite().any()) return false;  // no FAP at all: the general way, which says so
   const auto emotion = IsUnknownLabel(label[2]) ? std::optional<Emotion>() : ParseEmotion(label[2]);
   const auto intensity = ParseIntensity(label[3]);
   const auto gender = ParseGender(label[4]);
@@ -192,7 +193,20 @@ void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, F
   row.values.resize(static_cast<Eigen::Index>(faps_.size()));
   for (std::size_t k = 0; k < faps_.size(); ++k) {
     const std::string_view cell = f[first_fap_ + k];
-    row.values[static_cast<Eigen::Index>(k)] = cell.empty() ? std::nan("") : ParseDouble(cell, at, value_names_[k]);
+    // Empty (or nan, as numpy writes it): unavailable, marginalised by the classifier.
+    if (cell.empty() || ToLower(cell) == "nan") {
+      row.values[static_cast<Eigen::Index>(k)] = std::nan("");
+      continue;
+    }
+    const double v = ParseDouble(cell, at, value_names_[k]);
+    if (!(std::abs(v) <= kMaxFapMagnitude)) {
+      Fail(at, "expected " + value_names_[k] + " within +-" + FormatNumber(kMaxFapMagnitude) + " FAPU (a FAP is a movement in fractions of the face's own size), found " +
+                   Quote(cell));
+    }
+    row.values[static_cast<Eigen::Index>(k)] = v;
+  }
+  if (!row.values.array().isFinite().any()) {
+    Fail(at, "expected at least one FAP value, found every one empty (unavailable): a row without any measurement cannot be classified or trained on");
   }
 }
 
@@ -201,6 +215,7 @@ bool LooksLikeFapTable(const std::string& path) {
   std::string first(256, '\0');
   in.read(first.data(), static_cast<std::streamsize>(first.size()));
   first.resize(static_cast<std::size_t>(in.gcount()));
+  if (StartsWith(first, kUtf8Bom)) first.erase(0, kUtf8Bom.size());
   return StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f");
 }
 

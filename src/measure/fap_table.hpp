@@ -77,6 +77,13 @@ class FapTableReader {
   std::size_t first_fap_ = 5;              // column of the first FAP (6 with a reference column)
 };
 
+// The largest FAP magnitude read from a table, in FAPU: a FAP is a movement
+// in 1/1024ths of the face's own size (angles: 1e-5 rad, so a half turn is
+// 314159), and real ones stay within a few thousand; larger values are
+// refused as errors naming the value (they would overflow the classifier's
+// arithmetic and void the other rows of their batch).
+inline constexpr double kMaxFapMagnitude = 1e6;
+
 // True when the file starts like a FAP table (its first line names the
 // identity columns and at least one f<number>_<name> column).
 bool LooksLikeFapTable(const std::string& path);

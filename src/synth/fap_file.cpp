@@ -20,7 +20,7 @@ FapAnimation ParseFapFile(const std::string& text, const std::string& where) {
   };
   FapAnimation a;
   const auto [header, hline] = next("the header \"2.1 <name> <fps> <frames>\"");
-  if (header.size() != 4) Fail({where, hline}, "expected the header \"<version> <name> <fps> <frames>\" (4 fields), found " + std::to_string(header.size()) + " fields");
+  if (header.size() != 4) Fail({where, hline}, "expected the header \"<version> <name> <fps> <frames>\" (4 fields), found " + Counted(header.size(), "field"));
   a.version = std::string(header[0]);
   ParseDouble(header[0], {where, hline}, "a version number such as 2.1");
   a.name = std::string(header[1]);

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "mpeg4/ibug68.hpp"
 
@@ -99,8 +100,8 @@ std::vector<Sequence> ReadSequences(const std::string& path, double fps) {
   }
   const LandmarkFile file = ReadLandmarkFile(path);
   if (file.format != LandmarkFormat::kOpenFaceCsv) {
-    throw InputError(path, "expected a landmark sequence (an OpenFace CSV, or a folder of landmark files), found a " + std::string(Name(file.format)) +
-                               " file of one frame");
+    throw InputError(path, "expected a landmark sequence (an OpenFace CSV, or a folder of landmark files), found " + std::string(Name(file.format)) +
+                               " landmarks (" + Counted(file.sets.size(), "set") + "), which are no sequence of frames");
   }
   return FromOpenFace(file, path, fps);
 }

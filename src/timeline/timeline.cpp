@@ -424,28 +424,8 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
 }
 
 namespace {
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return out + "\"";
-}
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
+// One escaping for every writer (core/text): CSV fields quoted where they need it, JSON strings escaped.
+std::string JsonString(const std::string& s) { return "\"" + JsonEscape(s) + "\""; }
 }  // namespace
 
 void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps) {
@@ -519,11 +499,19 @@ void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, 
   }
 }
 
-void WriteEventsHeader(std::ostream& out) { out << "source,face_id,emotion,onset,apex,offset,onset_frame,apex_frame,offset_frame,peak\n"; }
+void WriteEventsHeader(std::ostream& out, TimelineFormat format) {
+  if (format == TimelineFormat::kCsv) out << "source,face_id,emotion,onset,apex,offset,onset_frame,apex_frame,offset_frame,peak\n";
+}
 
-void WriteEvents(std::ostream& out, const Timeline& t) {
+void WriteEvents(std::ostream& out, const Timeline& t, TimelineFormat format) {
   for (const TimelineEvent& e : t.events) {
     const TimelineFrame &a = t.frames[e.onset], &b = t.frames[e.apex], &c = t.frames[e.offset];
+    if (format == TimelineFormat::kJsonl) {
+      out << "{\"source\":" << JsonString(t.source) << ",\"face_id\":" << t.face_id << ",\"emotion\":\"" << Name(e.emotion) << "\",\"onset\":" << FormatNumber(a.time)
+          << ",\"apex\":" << FormatNumber(b.time) << ",\"offset\":" << FormatNumber(c.time) << ",\"onset_frame\":" << a.frame << ",\"apex_frame\":" << b.frame
+          << ",\"offset_frame\":" << c.frame << ",\"peak\":" << FormatNumber(e.peak) << "}\n";
+      continue;
+    }
     out << CsvField(t.source) << ',' << t.face_id << ',' << Name(e.emotion) << ',' << FormatNumber(a.time) << ',' << FormatNumber(b.time) << ','
         << FormatNumber(c.time) << ',' << a.frame << ',' << b.frame << ',' << c.frame << ',' << FormatNumber(e.peak) << '\n';
   }

@@ -126,7 +126,8 @@ enum class TimelineFormat { kCsv, kJsonl };
 void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps);
 void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, const std::vector<int>* faps);
 // Events as CSV: source, face_id, emotion, onset, apex, offset (seconds), onset_frame, apex_frame, offset_frame, peak.
-void WriteEventsHeader(std::ostream& out);
-void WriteEvents(std::ostream& out, const Timeline& t);
+// The events as CSV (with its header) or as JSON lines (no header), as the timelines are.
+void WriteEventsHeader(std::ostream& out, TimelineFormat format = TimelineFormat::kCsv);
+void WriteEvents(std::ostream& out, const Timeline& t, TimelineFormat format = TimelineFormat::kCsv);
 
 }  // namespace fapbayes
