@@ -1,5 +1,6 @@
 // The table of subcommands and the dispatcher (RunCli), shared by main and the tests.
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -73,6 +74,9 @@ int RunCli(const Args& argv, std::ostream& out, std::ostream& err) {
       return 1;
     } catch (const WriteError& e) {
       err << prefix << e.what() << "\n";
+      return 1;
+    } catch (const std::bad_alloc&) {
+      err << prefix << "out of memory: the work needs more memory than this process could get (a smaller input, fewer repeats or inputs at a time)\n";
       return 1;
     } catch (const std::exception& e) {
       err << prefix << "error: " << e.what() << "\n";

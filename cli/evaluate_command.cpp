@@ -98,7 +98,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       ForFlag("--measurement", [&] { return MeasureOptionsByName(fixed_model ? fixed_model->measurement : vm["measurement"].as<std::string>()); });
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
   RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
-  RequireFlag(vm["repeats"].as<int>() >= 1, "--repeats", "at least 1");
+  RequireFlag(vm["repeats"].as<int>() >= 1 && vm["repeats"].as<int>() <= 1000, "--repeats", "from 1 to 1000");
   if (fixed && vm.count("folds-out")) throw UsageError("--folds-out is for cross-validation; --no-train makes no folds");
   if (fixed && (vm.count("loso") || vm.count("folds-in") || !vm["repeats"].defaulted())) {
     throw UsageError(std::string(vm.count("loso") ? "--loso" : vm.count("folds-in") ? "--folds-in" : "--repeats") +

@@ -96,6 +96,7 @@ struct Result {
   std::string error;
   std::size_t frames = 0;        // rows: every face's frames
   std::size_t video_frames = 0;  // frames of the input
+  std::vector<std::string> unreadable;  // image frames that could not be read (lost frames)
 };
 
 }  // namespace
@@ -272,7 +273,8 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
         const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
         sequences = TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted), on_frame);
       } else if (!image_frames[i].empty()) {
-        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps, on_frame);
+        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps, on_frame,
+                                     [&](const InputError& e) { results[i].unreadable.push_back(std::string(e.what()) + " (the frame is counted as lost)"); });
       } else if (IsVideoPath(inputs[i])) {
         const auto video = VideoReader::OpenFile(inputs[i]);
         sequences = TrackVideo(*video, *landmarker, track, fps, std::numeric_limits<std::size_t>::max(), on_frame);
@@ -302,8 +304,11 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   std::vector<std::pair<std::string, std::string>> files;
   // An input named timelines.csv must not have its timeline replaced by the index.
   const std::vector<std::string> stems = UniqueStems(inputs, format == TimelineFormat::kCsv ? std::set<std::string>{"timelines"} : std::set<std::string>{});
+  std::size_t unreadable = 0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Result& r = results[i];
+    for (const std::string& message : r.unreadable) err << "fapbayes timeline: " << message << "\n";
+    unreadable += r.unreadable.size();
     if (!r.error.empty()) {
       err << "fapbayes timeline: " << r.error << "\n";
       ++failed;
@@ -357,8 +362,9 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   if (faces_tracked > inputs.size() - failed) err << " (" << Counted(faces_tracked, "face") << ", " << Counted(frames, "row") << ")";
   err << ", " << Counted(events, "event");
   if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";
+  if (unreadable) err << "; " << Counted(unreadable, "image frame") << " could not be read (see above)";
   err << "\n";
-  return failed ? 1 : 0;
+  return failed || unreadable ? 1 : 0;
 }
 
 }  // namespace fapbayes::cli

@@ -127,7 +127,7 @@ TEST(BadInputCorpus, ImpossibleOptions) {
   const std::string data = std::string(FAPBAYES_SOURCE_DIR) + "/data/synthetic-ckplus/synthetic-manifest.csv";
   const std::vector<Case> cases = {
       {"folds 1", {"evaluate", data, "--folds", "1"}, 2, {"--folds must be at least 2"}},
-      {"repeats 0", {"evaluate", data, "--repeats", "0", "--json", "OUT"}, 2, {"--repeats must be at least 1"}},
+      {"repeats 0", {"evaluate", data, "--repeats", "0", "--json", "OUT"}, 2, {"--repeats must be from 1 to 1000"}},
       {"per-class 0", {"synth", "--out", "OUT", "--per-class", "0"}, 2, {"--per-class must be at least 1"}},
       {"negative noise", {"synth", "--out", "OUT", "--noise", "-1"}, 2, {"--noise"}},
       {"fps", {"animate", "neutral@0", "joy@1", "--fps", "-3", "-o", "OUT"}, 2, {"--fps"}},

@@ -205,6 +205,11 @@ TEST(MeanNeutral, LabelsOfNearbyFacesNeverOverlap) {
     EXPECT_EQ((at[a] & cv::Rect(0, 0, 220, 200)), at[a]) << a;
     for (std::size_t b = a + 1; b < at.size(); ++b) EXPECT_EQ((at[a] & at[b]).area(), 0) << a << " " << b;
   }
+  // A face right above another: the lower face's label goes where it covers no face (not just above its box).
+  const std::vector<cv::Rect> stacked = {{50, 60, 40, 40}, {50, 5, 40, 50}};
+  const auto placed = PlaceLabels(stacked, {cv::Size(30, 10), cv::Size(30, 10)}, cv::Size(200, 200));
+  EXPECT_EQ((placed[0] & stacked[1]).area(), 0) << placed[0];
+  EXPECT_EQ((placed[1] & stacked[0]).area(), 0) << placed[1];
   // A lone face gets its label just above its box.
   const auto one = PlaceLabels({{50, 60, 40, 40}}, {cv::Size(30, 10)}, cv::Size(200, 200));
   EXPECT_EQ(one[0], cv::Rect(50, 48, 30, 10));

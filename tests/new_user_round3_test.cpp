@@ -13,7 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "core/text.hpp"
+#include "plot/plot.hpp"
 #include "test_util.hpp"
 
 namespace fapbayes {
@@ -326,6 +329,66 @@ TEST(NewUserRound3, WordingSaysWhatHappened) {
   const std::vector<std::string> events = Lines(ReadAll(dir / "e.jsonl"));
   ASSERT_FALSE(events.empty());
   for (const auto& l : events) EXPECT_EQ(l.substr(0, 11), "{\"source\":\"") << l;
+}
+
+TEST(NewUserRound3, EveryPanelOfATimelinePlotIsWhollyInTheImage) {
+  for (std::size_t n : {1u, 2u, 3u, 5u}) {
+    BandPlot plot;
+    plot.title = "t";
+    plot.x_label = "time (s)";
+    plot.bands = {"a", "b"};
+    for (std::size_t k = 0; k < n; ++k) {
+      BandPanel p;
+      p.title = "panel " + std::to_string(k);
+      p.x = {0, 1, 2};
+      p.values = Eigen::MatrixXd::Constant(3, 2, 0.5);
+      plot.panels.push_back(p);
+    }
+    const std::string png = RenderBands(plot, "t.png");
+    const cv::Mat img = cv::imdecode(std::vector<unsigned char>(png.begin(), png.end()), cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty());
+    // Each panel is framed by a black rectangle: two rows of black across the plot's width, both in the image,
+    // the last with room below it for its ticks and the axis title.
+    std::vector<int> borders;
+    for (int y = 0; y < img.rows; ++y) {
+      int black = 0;
+      for (int x = 100; x < img.cols - 50; ++x) black += img.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 0);
+      if (black > (img.cols - 150) * 9 / 10) borders.push_back(y);
+    }
+    EXPECT_EQ(borders.size(), 2 * n) << n << " panels";
+    if (!borders.empty()) EXPECT_GE(img.rows - borders.back(), 45) << n << " panels: the last panel's ticks and the axis title are cut";
+  }
+}
+
+TEST(NewUserRound3, AnUnreadableImageFrameIsLostNotTheWholeSequence) {
+  if (!fs::exists("/usr/share/dlib/shape_predictor_68_face_landmarks.dat")) GTEST_SKIP() << "no shape predictor (apt-get install libdlib-data)";
+  TempDir dir;
+  const std::string photo = kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg";
+  fs::create_directories(dir / "frames");
+  for (int k = 1; k <= 4; ++k) fs::copy_file(photo, dir / ("frames/f0" + std::to_string(k) + ".jpg"));
+  const std::string text = ReadAll(photo);
+  WriteText(dir / "frames/f02.jpg", text.substr(0, 2000));  // truncated
+  const auto r = RunCli({"timeline", dir / "frames", "-o", dir / "t.csv"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(Contains(r.err, "f02.jpg")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "counted as lost")) << r.err;
+  const std::vector<std::string> rows = Lines(ReadAll(dir / "t.csv"));
+  ASSERT_EQ(rows.size(), 5u) << ReadAll(dir / "t.csv");  // a header and the 4 frames
+  EXPECT_TRUE(Contains(rows[2], ",2,")) << rows[2];
+  EXPECT_TRUE(Contains(rows[2], ",lost,")) << rows[2];
+  EXPECT_FALSE(Contains(rows[3], ",lost,")) << rows[3];
+}
+
+TEST(NewUserRound3, InternalMessagesDoNotReachTheUser) {
+  TempDir dir;
+  WriteText(dir / "bad.dat", "not a predictor\n");
+  const auto r = RunCli({"detect", kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg", "-o", dir / "d", "--predictor", dir / "bad.dat"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(Contains(r.err, "cannot read the shape predictor model")) << r.err;
+  EXPECT_FALSE(Contains(r.err, "ERROR:")) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // A count that could only exhaust memory is refused up front.
+  EXPECT_EQ(RunCli({"evaluate", kManifest, "--repeats", "100000000"}).status, 2);
 }
 
 }  // namespace

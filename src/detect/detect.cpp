@@ -33,7 +33,13 @@ FaceLandmarker::FaceLandmarker(DetectOptions options) : options_(std::move(optio
   try {
     dlib::deserialize(options_.predictor) >> impl_->predictor;
   } catch (const std::exception& e) {
-    throw InputError(options_.predictor, std::string("cannot read the shape predictor model: ") + e.what() + hint);
+    // dlib's message spans lines ("\nERROR: Error deserializing object of type int\n   while deserializing ..."): its first words suffice.
+    std::string what = e.what();
+    const auto start = what.find_first_not_of(" \n\t");
+    what = start == std::string::npos ? std::string() : what.substr(start);
+    what = what.substr(0, what.find('\n'));
+    if (what.rfind("ERROR: ", 0) == 0) what.erase(0, 7);
+    throw InputError(options_.predictor, "cannot read the shape predictor model (not a dlib shape predictor, or damaged: " + what + ")" + hint);
   }
   if (impl_->predictor.num_parts() != 68) {
     throw InputError(options_.predictor, "expected a 68-point shape predictor, found " + std::to_string(impl_->predictor.num_parts()) + " points");
@@ -291,21 +297,30 @@ std::vector<cv::Rect> PlaceLabels(const std::vector<cv::Rect>& boxes, const std:
     std::vector<cv::Rect> candidates = {cv::Rect(clamp_x(b.x), b.y - z.height - 2, z.width, z.height),
                                         cv::Rect(clamp_x(b.x), b.y + b.height + 2, z.width, z.height),
                                         cv::Rect(clamp_x(b.x), b.y + 2, z.width, z.height)};
+    // Beside the box too (left, right), at its top and its bottom.
+    for (int y : {b.y, b.y + b.height - z.height}) {
+      candidates.emplace_back(b.x - z.width - 2, y, z.width, z.height);
+      candidates.emplace_back(b.x + b.width + 2, y, z.width, z.height);
+    }
     for (int step = 1; step <= 2 * static_cast<int>(boxes.size()) + 2; ++step) {
       candidates.emplace_back(clamp_x(b.x), b.y - z.height - 2 - step * (z.height + 2), z.width, z.height);
       candidates.emplace_back(clamp_x(b.x), b.y + b.height + 2 + step * (z.height + 2), z.width, z.height);
     }
-    const auto free = [&](const cv::Rect& r, bool inside) {
+    // Free: inside the image (if asked), over no label placed and (if asked) over no other face.
+    const auto free = [&](const cv::Rect& r, bool inside, bool off_faces) {
       if (inside && (r & frame) != r) return false;
       for (const cv::Rect& p : placed) {
         if ((r & p).area() > 0) return false;
       }
+      for (std::size_t j = 0; off_faces && j < boxes.size(); ++j) {
+        if (j != k && (r & boxes[j]).area() > 0) return false;
+      }
       return true;
     };
     std::optional<cv::Rect> chosen;
-    for (bool inside : {true, false}) {  // inside the image if at all possible
-      for (const cv::Rect& c : candidates) {
-        if (!chosen && free(c, inside)) chosen = c;
+    for (const auto& [inside, off_faces] : {std::pair{true, true}, std::pair{false, true}, std::pair{true, false}, std::pair{false, false}}) {
+      for (const cv::Rect& c : candidates) {  // off other faces and inside the image if at all possible
+        if (!chosen && free(c, inside, off_faces)) chosen = c;
       }
     }
     if (!chosen) {  // below everything placed so far

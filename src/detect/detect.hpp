@@ -117,10 +117,12 @@ class FaceTracker {
 cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces);
 
 // Where to put a text label of size sizes[k] for each face box boxes[k]
-// (pixels) so that no two labels overlap and each lies inside the image
-// (when it fits): the first free place among just above the box, just
-// below it, inside its top edge, then further above and below in steps of a
-// label's height. Faces are placed in the order given (largest first).
+// (pixels) so that no two labels overlap, none covers another face and each
+// lies inside the image (when there is such a place; then without the
+// image, then over faces): the first free place among just above the box,
+// just below it, inside its top edge, left and right of it, then further
+// above and below in steps of a label's height. Faces are placed in the
+// order given (largest first).
 std::vector<cv::Rect> PlaceLabels(const std::vector<cv::Rect>& boxes, const std::vector<cv::Size>& sizes, cv::Size image);
 
 // The image with each face's box and its label (e.g. "joy 0.97"), placed by PlaceLabels.

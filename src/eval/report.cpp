@@ -263,6 +263,7 @@ HeatMap ConfusionHeatMap(const EvalReport& r) {
 ReliabilityPlot CalibrationPlot(const std::vector<EvalReport>& reports) {
   ReliabilityPlot plot;
   plot.title = "Reliability of the top posterior (" + std::to_string(kCalibrationBins) + " equal-width bins)";
+  if (!reports.empty()) plot.subtitle = reports.front().method;
   const auto panel = [](const std::string& title, const Calibration& c) {
     ReliabilityPanel p;
     p.title = title + ": ECE " + Fixed(c.ece, 3) + ", log-loss " + Fixed(c.log_loss, 3);

@@ -123,8 +123,9 @@ std::array<int, 3> BandColour(std::size_t k, std::size_t n) {
 
 std::string RenderBands(const BandPlot& plot, const std::string& png_path) {
   const std::size_t K = plot.bands.size();
-  const int legend = 30, top_margin = 40, bottom_margin = 45, events = 34;
-  const int height = top_margin + legend + static_cast<int>(plot.panels.size()) * (plot.panel_height + events) + bottom_margin;
+  // Per panel: its events row, its bands, then its time ticks and the gap to the next one (the last one's ticks and the axis title inside the image).
+  const int legend = 30, top_margin = 40, bottom_margin = 40, events = 34, after = 36;
+  const int height = top_margin + legend + static_cast<int>(plot.panels.size()) * (events + plot.panel_height + after) + bottom_margin;
   cv::Mat img(height, plot.width, CV_8UC3, kWhite);
   Text(img, plot.title, {20, 28}, 0.7, kBlack, 2);
   const int left = 80, right = plot.width - 30;
@@ -175,16 +176,17 @@ std::string RenderBands(const BandPlot& plot, const std::string& png_path) {
       cv::line(img, {px(x), band_bottom}, {px(x), band_bottom + 5}, kBlack);
       Text(img, Tick(x), {px(x) - 8, band_bottom + 18}, 0.4);
     }
-    y0 = band_bottom + 24;
+    y0 = band_bottom + after;
   }
-  Text(img, plot.x_label, {plot.width / 2 - 30, height - 12});
+  Text(img, plot.x_label, {plot.width / 2 - TextWidth(plot.x_label) / 2, height - 14});
   return EncodedPng(img, png_path);
 }
 
 std::string RenderHeatMap(const HeatMap& map, const std::string& png_path) {
   const int n_rows = static_cast<int>(map.rows.size()), n_cols = static_cast<int>(map.columns.size());
   const int cell = 90, left = 170, top = 130;
-  const int width = std::max(left + n_cols * cell + 140, TextWidth(map.subtitle, 0.42) + 40), height = top + n_rows * cell + 40;
+  const int width = std::max({left + n_cols * cell + 140, TextWidth(map.subtitle, 0.42) + 40, TextWidth(map.column_label, 0.6) + 40});
+  const int height = top + n_rows * cell + 40;
   cv::Mat img(height, width, CV_8UC3, kWhite);
   const auto colour = [](double v) {
     v = std::min(1.0, std::max(0.0, v));
@@ -213,7 +215,9 @@ std::string RenderHeatMap(const HeatMap& map, const std::string& png_path) {
   }
   Text(img, map.title, {20, 32}, 0.7, kBlack, 2);
   if (!map.subtitle.empty()) Text(img, map.subtitle, {20, 56}, 0.42);
-  Text(img, map.column_label, {left + n_cols * cell / 2 - TextWidth(map.column_label, 0.6) / 2, top - 45}, 0.6);
+  // Centred over the columns, but never cut at the left edge (one column is narrower than its title).
+  const int label_x = std::clamp(left + n_cols * cell / 2 - TextWidth(map.column_label, 0.6) / 2, 10, std::max(10, width - TextWidth(map.column_label, 0.6) - 10));
+  Text(img, map.column_label, {label_x, top - 45}, 0.6);
   cv::Mat label(30, TextWidth(map.row_label, 0.6) + 10, CV_8UC3, kWhite);
   Text(label, map.row_label, {5, 20}, 0.6);
   cv::Mat rotated;
@@ -234,15 +238,20 @@ std::string RenderHeatMap(const HeatMap& map, const std::string& png_path) {
 }
 
 std::string RenderReliability(const ReliabilityPlot& plot, const std::string& png_path) {
-  const int side = 420, margin = 70, top = 90;
-  const int width = std::max<int>(1, static_cast<int>(plot.panels.size())) * (side + 2 * margin), height = top + side + 90;
+  // Panels in rows of at most 3, under the title and the protocol.
+  const int side = 420, margin = 70, head = 110, top = 50, below = 90;
+  const int n = std::max<int>(1, static_cast<int>(plot.panels.size())), columns = std::min(n, 3), rows = (n + columns - 1) / columns;
+  const int width = std::max(columns * (side + 2 * margin), TextWidth(plot.subtitle, 0.45) + 40), height = head + rows * (top + side + below);
   cv::Mat img(height, width, CV_8UC3, kWhite);
   Text(img, plot.title, {20, 32}, 0.65, kBlack, 2);
+  if (!plot.subtitle.empty()) Text(img, plot.subtitle, {20, 58}, 0.45);
   for (std::size_t k = 0; k < plot.panels.size(); ++k) {
     const ReliabilityPanel& p = plot.panels[k];
-    const int x0 = static_cast<int>(k) * (side + 2 * margin) + margin, y0 = top + side;
+    const int column = static_cast<int>(k) % columns, row = static_cast<int>(k) / columns;
+    const int panel_top = head + row * (top + side + below) + top;
+    const int x0 = column * (side + 2 * margin) + margin, y0 = panel_top + side;
     const auto at = [&](double x, double y) { return cv::Point(x0 + static_cast<int>(std::lround(x * side)), y0 - static_cast<int>(std::lround(y * side))); };
-    Text(img, p.title, {x0, top - 14}, 0.55, kBlack, 1);
+    Text(img, p.title, {x0, panel_top - 14}, 0.55, kBlack, 1);
     for (double v = 0; v <= 1.0001; v += 0.2) {
       cv::line(img, at(0, v), at(1, v), kLight, 1);
       Text(img, Tick(v), {x0 - 38, at(0, v).y + 5}, 0.45);
@@ -261,7 +270,7 @@ std::string RenderReliability(const ReliabilityPlot& plot, const std::string& pn
     cv::line(img, at(0, 0), at(1, 1), kGrey, 1, cv::LINE_AA);
     cv::rectangle(img, at(0, 1), at(1, 0), kBlack, 1);
     Text(img, "top posterior (bins; dot: its mean; grey: count)", {x0, y0 + 62}, 0.45);
-    Text(img, "accuracy (bars)", {x0 - 60, top - 40}, 0.45);
+    Text(img, "accuracy (bars)", {x0 - 60, panel_top - 30}, 0.45);
   }
   return EncodedPng(img, png_path);
 }

@@ -68,7 +68,8 @@ struct BandPlot {
 std::array<int, 3> BandColour(std::size_t k, std::size_t n);
 std::string RenderBands(const BandPlot& plot, const std::string& name);
 
-// One reliability diagram per panel, side by side: per equal-width bin of
+// One reliability diagram per panel, in rows of at most three under the
+// title and the protocol (subtitle): per equal-width bin of
 // the top posterior over [0, 1], a bar up to the bin's accuracy, a dot at
 // its mean top posterior, the bin's count under it; the diagonal is
 // perfect calibration. Empty bins (count 0) are left blank.
@@ -79,6 +80,7 @@ struct ReliabilityPanel {
 };
 struct ReliabilityPlot {
   std::string title;
+  std::string subtitle;  // the protocol the posteriors come from
   std::vector<ReliabilityPanel> panels;
 };
 void DrawReliability(const ReliabilityPlot& plot, const std::string& png_path);

@@ -60,10 +60,21 @@ std::vector<Sequence> SequenceTracker::Finish() const {
 }
 
 std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vector<std::string>& images, const FaceLandmarker& landmarker,
-                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame) {
+                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame,
+                                       const std::function<void(const InputError&)>& on_unreadable) {
   SequenceTracker tracker(source, landmarker, options);
+  cv::Size size(64, 64);
   for (std::size_t k = 0; k < images.size(); ++k) {
-    tracker.Add(ReadImage(images[k]), images[k], static_cast<double>(k) / fps);
+    cv::Mat bgr;
+    try {
+      bgr = ReadImage(images[k]);
+      size = bgr.size();
+    } catch (const InputError& e) {
+      if (!on_unreadable) throw;
+      on_unreadable(e);
+      bgr = cv::Mat::zeros(size, CV_8UC3);  // a frame without a face: lost, and the track found again after it
+    }
+    tracker.Add(bgr, images[k], static_cast<double>(k) / fps);
     if (on_frame) on_frame();
   }
   return tracker.Finish();
@@ -139,7 +150,12 @@ void DrawTimelineVideo(const std::string& source, const std::vector<std::string>
       if (!video->Read(frame)) break;
     } else {
       if (static_cast<std::size_t>(f) > images.size()) break;
-      frame = ReadImage(images[static_cast<std::size_t>(f) - 1]);
+      try {
+        frame = ReadImage(images[static_cast<std::size_t>(f) - 1]);
+      } catch (const InputError&) {
+        if (!writer) throw;  // (TrackImageFrames reported it; a frame that cannot be read is drawn black)
+        frame = cv::Mat::zeros(size, CV_8UC3);
+      }
     }
     if (!writer) {
       size = frame.size();

@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/error.hpp"
 #include "codec/video.hpp"
 #include "detect/detect.hpp"
 #include "timeline/sequence.hpp"
@@ -48,8 +49,11 @@ class SequenceTracker {
 
 // A folder of image frames (the paths in frame order), frame k at time (k - 1) / fps.
 // `on_frame` (optional) is called after each frame, on the calling thread (progress).
+// A frame that cannot be read is an InputError, unless `on_unreadable` is
+// given: then it is told, and the frame is one without a face (lost).
 std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vector<std::string>& images, const FaceLandmarker& landmarker,
-                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame = {});
+                                       const TrackOptions& options, double fps, const std::function<void()>& on_frame = {},
+                                       const std::function<void(const InputError&)>& on_unreadable = {});
 // A video file or a camera, read to its end or `max_frames`; InputError when no frame could be read.
 std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps,
                                  std::size_t max_frames = std::numeric_limits<std::size_t>::max(), const std::function<void()>& on_frame = {});

@@ -20,7 +20,16 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::cout << "usage: detect_bench [FOLDER]   (default: ../shared/data/dlib-faces): detection and landmarks per photograph, timed\n";
+    return 0;
+  }
   const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::path(FAPBAYES_SOURCE_DIR) / ".." / "shared" / "data" / "dlib-faces";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    std::cerr << "detect_bench: " << dir << " is no folder (../shared beside the repository, or give a folder of .jpg photographs)\n";
+    return 1;
+  }
   std::vector<std::string> paths;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() == ".jpg") paths.push_back(e.path().string());

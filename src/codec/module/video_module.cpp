@@ -1,6 +1,7 @@
 // libfapbayes_video.so: OpenCV's videoio behind C entry points (video_module.hpp).
 #include "codec/module/video_module.hpp"
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 extern "C" {
@@ -8,6 +9,8 @@ extern "C" {
 int fapbayes_video_abi() { return FAPBAYES_VIDEO_ABI; }
 
 void* fapbayes_video_open(const char* path, int camera, std::string* error) {
+  // OpenCV's own warnings ("[ WARN:0@3.397] ... can't open camera by index") are not for the user: what failed is said by *error.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   try {
     // Files through FFmpeg (then OpenCV's own MJPEG reader), cameras through
     // V4L2: never GStreamer, whose plugin registry leaks at exit (libusb) and
