@@ -217,6 +217,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   }
   auto source = OpenFapSource(vm, measure, /*keep_unlabelled=*/true);  // classifying needs no label
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
+  CheckSameMeasurement(*source, models.measurement, input);
   std::map<Reference, ColumnSelection> columns;
   for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));
   ConfusionMatrix cm;

@@ -67,14 +67,21 @@ bool ParseArgs(const Args& args, const po::options_description& options, const p
                po::variables_map& vm, std::ostream& out, const std::string& usage, bool output_is_folder) {
   // Exact option names only: a guessed abbreviation (--mod for --model) would change meaning when an option is added.
   const int style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+  // Positional arguments have names inside (--dataset, --inputs, ...), not documented as options: typed, they are refused.
+  std::set<std::string> positional_names;
+  for (unsigned k = 0; k < std::min(positional.max_total_count(), 16u); ++k) positional_names.insert(positional.name_for_position(k));
+  for (const std::string& a : args) {
+    if (a == "--") break;
+    if (a.rfind("--", 0) != 0) continue;
+    const std::string name = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+    if (positional_names.count(name)) throw UsageError("unrecognised option '" + a + "': the " + name + " is given as a plain argument, without --" + name);
+  }
   po::store(po::command_line_parser(args).options(options).positional(positional).style(style).run(), vm);
   if (vm.count("help")) {
     // Positional arguments are in the usage lines, not listed as --options.
-    std::set<std::string> positionals;
-    for (unsigned k = 0; k < std::min(positional.max_total_count(), 16u); ++k) positionals.insert(positional.name_for_position(k));
     po::options_description visible("options", 110, 50);
     for (const auto& option : options.options()) {
-      if (!positionals.count(option->long_name())) visible.add(option);
+      if (!positional_names.count(option->long_name())) visible.add(option);
     }
     out << usage << "\n\n" << visible << "\n";
     return true;
@@ -357,6 +364,13 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
   }
   source->OverrideLabels(gender, intensity);
   return source;
+}
+
+void CheckSameMeasurement(const FapSource& source, const std::string& measurement, const std::string& input) {
+  const std::string rows = source.measurement().empty() ? std::string(kDefaultTableMeasurement) : source.measurement();
+  if (rows == measurement) return;
+  throw InputError(input, "its FAPs were measured with " + rows + (source.measurement().empty() ? " (a FAP table without a measurement column)" : "") +
+                              ", the model with " + measurement + ": FAPs of two measurements do not compare (train a model on this table, or extract the FAPs again with the model's measurement)");
 }
 
 std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in) {

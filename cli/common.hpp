@@ -18,6 +18,7 @@
 #include "detect/detect.hpp"
 #include "landmarks/dataset.hpp"
 #include "measure/fap_source.hpp"
+#include "measure/fap_table.hpp"
 #include "model/model.hpp"
 
 namespace fapbayes::cli {
@@ -115,6 +116,13 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // with --gender and --intensity (when given) replacing every row's labels.
 // `keep_unlabelled`: CK+ sequences without an emotion file too (for classify).
 std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled = false);
+
+// A FAP table's rows against models of another measurement would be scored
+// wrongly: InputError naming `input` and both measurements when `source`
+// (a table that says its measurement, or the default when it does not) and
+// `measurement` (the models') differ. Landmark data is measured with the
+// models' measurement, so it always agrees.
+void CheckSameMeasurement(const FapSource& source, const std::string& measurement, const std::string& input);
 
 // The photographs named by args: files, folders (their photographs, in name
 // order) and "-" (one path per line of `in`). InputError for a folder without photographs.

@@ -128,6 +128,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     data = SyntheticRows(vm, measure, err);
   } else {
     auto source = OpenFapSource(vm, measure);
+    if (fixed_model) CheckSameMeasurement(*source, fixed_model->measurement, vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
     data.faps = source->faps();
     const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm, err, progress), [&](const FapRow& row) {
       if (row.emotion) {

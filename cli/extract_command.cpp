@@ -28,7 +28,7 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   dataset->KeepUnlabelled(true);  // unlabelled sequences too (emotion empty), as classify reads them
   auto source = FapSource::FromDataset(std::move(dataset), measure);
   AtomicOutput output(vm["output"].as<std::string>(), &out);
-  FapTableWriter writer(output.stream(), measure.faps, format);
+  FapTableWriter writer(output.stream(), measure.faps, format, measure.name);  // a table of another measurement than the default says so
   Progress progress(err, "extract");
   const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm, err, progress),
                                                [&](const FapRow& row) {

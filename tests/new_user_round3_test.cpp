@@ -331,6 +331,41 @@ TEST(NewUserRound3, WordingSaysWhatHappened) {
   for (const auto& l : events) EXPECT_EQ(l.substr(0, 11), "{\"source\":\"") << l;
 }
 
+TEST(NewUserRound3, AFapTableSaysItsMeasurementAndAModelOfAnotherIsRefused) {
+  TempDir dir;
+  ASSERT_EQ(RunCli({"extract", kManifest, "--measurement", "no-rigid", "-o", dir / "nr.csv"}).status, 0);
+  EXPECT_EQ(Lines(ReadAll(dir / "nr.csv")).front().substr(0, 52), "id,subject,emotion,intensity,gender,reference,measur");
+  // Classified with the default (ckplus-reference) model: refused, not silently wrong.
+  const auto wrong = RunCli({"classify", dir / "nr.csv"});
+  EXPECT_EQ(wrong.status, 1) << wrong.err;
+  EXPECT_TRUE(Contains(wrong.err, "measured with no-rigid, the model with ckplus-reference")) << wrong.err;
+  EXPECT_TRUE(wrong.out.empty()) << wrong.out.substr(0, 100);
+  // A model trained on it is of its measurement, and classifies it.
+  ASSERT_EQ(RunCli({"train", dir / "nr.csv", "-o", dir / "nr.json"}).status, 0);
+  EXPECT_TRUE(Contains(ReadAll(dir / "nr.json"), "\"measurement\":\"no-rigid\""));
+  EXPECT_EQ(RunCli({"classify", dir / "nr.csv", "--model", dir / "nr.json"}).status, 0);
+  EXPECT_EQ(RunCli({"evaluate", dir / "nr.csv", "--no-train", "--model", kModel}).status, 1);
+  // A table of the default measurement has no such column (as before), and a no-rigid model refuses it.
+  const std::string table = FapTable(dir);
+  EXPECT_FALSE(Contains(Lines(table).front(), "measurement"));
+  EXPECT_EQ(RunCli({"classify", dir / "x.csv", "--model", dir / "nr.json"}).status, 1);
+  // One table, one measurement: a row of another is an error of that row.
+  const std::string nr = ReadAll(dir / "nr.csv");
+  WriteText(dir / "mixed.csv", WithField(nr, 4, 6, "raw"));
+  const auto mixed = RunCli({"classify", dir / "mixed.csv", "--model", dir / "nr.json"});
+  EXPECT_EQ(mixed.status, 1) << mixed.err;
+  EXPECT_TRUE(Contains(mixed.err, ":5: expected the measurement no-rigid")) << mixed.err;
+  EXPECT_TRUE(Contains(mixed.err, "1 of 48 samples failed")) << mixed.err;
+}
+
+TEST(NewUserRound3, APositionalArgumentIsNoOption) {
+  const auto r = RunCli({"classify", "--dataset", kManifest});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(Contains(r.err, "without --dataset")) << r.err;
+  EXPECT_EQ(RunCli({"timeline", "--inputs", kManifest}).status, 2);
+  EXPECT_EQ(RunCli({"classify", kManifest, "-o", "/dev/null"}).status, 0);
+}
+
 TEST(NewUserRound3, EveryPanelOfATimelinePlotIsWhollyInTheImage) {
   for (std::size_t n : {1u, 2u, 3u, 5u}) {
     BandPlot plot;

@@ -27,7 +27,7 @@ class TableSource : public FapSource {
  public:
   explicit TableSource(const std::string& path) : reader_(path) {}
   const std::vector<int>& faps() const override { return reader_.faps(); }
-  std::string measurement() const override { return ""; }
+  std::string measurement() const override { return reader_.measurement(); }
   BatchSummary ForEachRow(const BatchOptions& options, const std::function<void(FapRow&)>& fn) override {
     Pipeline pipeline(reader_, ThreadCount(options.threads));
     Block* current = nullptr;

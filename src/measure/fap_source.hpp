@@ -51,7 +51,7 @@ class FapSource {
 
   virtual ~FapSource() = default;
   virtual const std::vector<int>& faps() const = 0;
-  // The measurement the rows were made with, when known ("" for a FAP table).
+  // The measurement the rows were made with, when known ("" for a FAP table that does not say: FapTableReader::measurement).
   virtual std::string measurement() const = 0;
   // Calls fn for every row; bad rows or samples count as failed (see ForEachSample).
   BatchSummary ForEach(const BatchOptions& options, const std::function<void(const FapRow&)>& fn);

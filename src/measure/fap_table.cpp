@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "landmarks/landmark_io.hpp"
+#include "measure/measure.hpp"
 #include "mpeg4/faps.hpp"
 
 namespace fapbayes {
@@ -21,11 +22,12 @@ TableFormat ParseTableFormat(const std::string& name) {
   throw UsageError("unknown FAP table format \"" + name + "\": expected csv or jsonl");
 }
 
-FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format)
-    : out_(out), faps_(std::move(faps)), format_(format) {
+FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement)
+    : out_(out), faps_(std::move(faps)), format_(format), measurement_(measurement == kDefaultTableMeasurement ? std::string() : std::move(measurement)) {
   if (format_ != TableFormat::kCsv) return;
   for (const auto& c : kIdentityColumns) out_ << c << ',';
   out_ << "reference,";
+  if (!measurement_.empty()) out_ << "measurement,";
   for (std::size_t k = 0; k < faps_.size(); ++k) out_ << FapColumnName(faps_[k]) << (k + 1 < faps_.size() ? "," : "\n");
 }
 
@@ -34,6 +36,7 @@ void FapTableWriter::Write(const FapRow& row) {
   if (format_ == TableFormat::kCsv) {
     out_ << CsvField(row.id) << ',' << CsvField(row.subject) << ',' << emotion << ',' << Name(row.intensity) << ','
          << Name(row.gender) << ',' << Name(row.reference);
+    if (!measurement_.empty()) out_ << ',' << measurement_;
     for (Eigen::Index k = 0; k < row.values.size(); ++k) {
       out_ << ',';
       if (!std::isnan(row.values[k])) out_ << FormatNumber(row.values[k]);
@@ -48,6 +51,7 @@ void FapTableWriter::Write(const FapRow& row) {
     out_ << "null";
   }
   out_ << ",\"intensity\":\"" << Name(row.intensity) << "\",\"gender\":\"" << Name(row.gender) << "\",\"reference\":\"" << Name(row.reference) << '"';
+  if (!measurement_.empty()) out_ << ",\"measurement\":\"" << JsonEscape(measurement_) << '"';
   for (std::size_t k = 0; k < faps_.size(); ++k) {
     const double v = row.values[static_cast<Eigen::Index>(k)];
     out_ << ",\"" << FapColumnName(faps_[k]) << "\":" << (std::isnan(v) ? std::string("null") : FormatNumber(v));
@@ -67,7 +71,29 @@ FapTableReader::FapTableReader(const std::string& path) : path_(path), file_(pat
                            Quote(c < names.size() ? names[c] : std::string("end of line")) + " as column " + std::to_string(c + 1));
     }
   }
-  first_fap_ = kIdentityColumns.size() + (names.size() > kIdentityColumns.size() && names[kIdentityColumns.size()] == "reference");
+  has_reference_ = names.size() > kIdentityColumns.size() && names[kIdentityColumns.size()] == "reference";
+  has_measurement_ = has_reference_ && names.size() > kIdentityColumns.size() + 1 && names[kIdentityColumns.size() + 1] == "measurement";
+  first_fap_ = kIdentityColumns.size() + has_reference_ + has_measurement_;
+  if (has_measurement_) {
+    // The table's measurement is its first row's: read before any row is consumed, so that it can be checked before the work.
+    std::ifstream peek(path, std::ios::binary);
+    LineReader lines(peek, path);
+    std::string_view line;
+    lines.Next(line);
+    while (lines.Next(line) && Trim(line).empty()) {
+    }
+    if (!Trim(line).empty()) {
+      const auto f = SplitCsvLine(line, {path_, lines.line_number()});
+      if (f.size() > kIdentityColumns.size() + 1) {
+        measurement_ = f[kIdentityColumns.size() + 1];
+        try {
+          MeasureOptionsByName(measurement_);  // a known one, else an error naming it
+        } catch (const UsageError&) {
+          Fail({path_, lines.line_number()}, "expected a known FAP measurement (ckplus-reference, no-rigid or raw) in the measurement column, found " + Quote(measurement_));
+        }
+      }
+    }
+  }
   for (std::size_t c = first_fap_; c < names.size(); ++c) {
     const auto fap = ParseFapColumnName(names[c]);
     if (!fap) Fail({path_, 1}, "expected a FAP column such as f31_raise_l_i_eyebrow, found " + Quote(names[c]));
@@ -137,8 +163,9 @@ bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
   const auto emotion = IsUnknownLabel(label[2]) ? std::optional<Emotion>() : ParseEmotion(label[2]);
   const auto intensity = ParseIntensity(label[3]);
   const auto gender = ParseGender(label[4]);
-  const auto reference = first_fap_ > kIdentityColumns.size() ? ParseReference(label[kIdentityColumns.size()]) : std::optional<Reference>(Reference::kOwnNeutral);
+  const auto reference = has_reference_ ? ParseReference(label[kIdentityColumns.size()]) : std::optional<Reference>(Reference::kOwnNeutral);
   if ((!emotion && !IsUnknownLabel(label[2])) || !intensity || !gender || !reference) return false;
+  if (has_measurement_ && label[kIdentityColumns.size() + 1] != measurement_) return false;
   row.id.assign(label[0]);
   row.subject.assign(label[1]);
   row.emotion = emotion;
@@ -185,10 +212,13 @@ void FapTableReader::ParseLine(std::string_view line, std::size_t line_number, F
   if (!gender) Fail(at, "expected a gender (female, male, unknown), found " + Quote(f[4]));
   row.gender = *gender;
   row.reference = Reference::kOwnNeutral;
-  if (first_fap_ > kIdentityColumns.size()) {
+  if (has_reference_) {
     const auto reference = ParseReference(f[kIdentityColumns.size()]);
     if (!reference) Fail(at, "expected a reference (own-neutral, mean-neutral), found " + Quote(f[kIdentityColumns.size()]));
     row.reference = *reference;
+  }
+  if (has_measurement_ && f[kIdentityColumns.size() + 1] != measurement_) {
+    Fail(at, "expected the measurement " + measurement_ + " (as on the first row: a table holds FAPs of one measurement), found " + Quote(f[kIdentityColumns.size() + 1]));
   }
   row.values.resize(static_cast<Eigen::Index>(faps_.size()));
   for (std::size_t k = 0; k < faps_.size(); ++k) {
@@ -216,7 +246,8 @@ bool LooksLikeFapTable(const std::string& path) {
   in.read(first.data(), static_cast<std::streamsize>(first.size()));
   first.resize(static_cast<std::size_t>(in.gcount()));
   if (StartsWith(first, kUtf8Bom)) first.erase(0, kUtf8Bom.size());
-  return StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f");
+  return StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f") ||
+         StartsWith(first, "id,subject,emotion,intensity,gender,reference,measurement,f");
 }
 
 }  // namespace fapbayes

@@ -34,20 +34,29 @@ struct FapRow {
 enum class TableFormat { kCsv, kJsonl };
 TableFormat ParseTableFormat(const std::string& name);  // "csv", "jsonl"; UsageError otherwise
 
+// The measurement every FAP table is taken to be made with when it does not
+// say (the default; a table of another measurement has a measurement column).
+inline constexpr const char* kDefaultTableMeasurement = "ckplus-reference";
+
 class FapTableWriter {
  public:
-  FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format);
+  // `measurement`: the name of the FAP measurement the rows were made with;
+  // any but the default is written in a measurement column (after
+  // reference), so that a reader knows it.
+  FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement = kDefaultTableMeasurement);
   void Write(const FapRow& row);
 
  private:
   std::ostream& out_;
   std::vector<int> faps_;
   TableFormat format_;
+  std::string measurement_;  // "" for the default (no column)
 };
 
 // Streams a FAP CSV. The header must start with id, subject, emotion,
-// intensity, gender (and may have reference next); the other columns must
-// all be FAP columns.
+// intensity, gender (and may have reference next, then measurement); the
+// other columns must all be FAP columns. Every row's measurement must be the
+// first row's.
 class FapTableReader {
  public:
   explicit FapTableReader(const std::string& path);
@@ -67,6 +76,9 @@ class FapTableReader {
   bool FastParseLine(std::string_view line, FapRow& row) const;
   const std::string& path() const { return path_; }
   std::size_t line_number() const { return lines_->line_number(); }
+  // The measurement of the rows as the table says it (its measurement column, first row); "" when it does not say
+  // (a table of the default measurement, kDefaultTableMeasurement, or one written before tables said).
+  const std::string& measurement() const { return measurement_; }
 
  private:
   std::string path_;
@@ -74,7 +86,10 @@ class FapTableReader {
   std::unique_ptr<LineReader> lines_;
   std::vector<int> faps_;
   std::vector<std::string> value_names_;  // "a value of f3_open_jaw", ... for messages
-  std::size_t first_fap_ = 5;              // column of the first FAP (6 with a reference column)
+  std::size_t first_fap_ = 5;              // column of the first FAP (6 with a reference column, 7 with a measurement column too)
+  bool has_reference_ = false;
+  bool has_measurement_ = false;            // column 6
+  std::string measurement_;
 };
 
 // The largest FAP magnitude read from a table, in FAPU: a FAP is a movement

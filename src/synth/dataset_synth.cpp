@@ -160,7 +160,8 @@ std::unique_ptr<SampleSource> SyntheticSamples(const Model& model, const Neutral
 std::size_t WriteSyntheticFapTable(const Model& model, const NeutralFace& face, const SynthOptions& options, const std::string& model_name,
                                    const std::string& path) {
   AtomicOutput out(path);
-  FapTableWriter table(out.stream(), model.faps(), TableFormat::kCsv);
+  FapTableWriter table(out.stream(), model.faps(), TableFormat::kCsv,
+                       model.provenance.measurement.empty() ? std::string(kDefaultTableMeasurement) : model.provenance.measurement);
   std::size_t count = 0;
   GenerateSamples(model, face, options, model_name, [&](const SynthSample& s) {
     table.Write(FapRow{s.id, s.subject, s.emotion, s.intensity, s.gender, s.reference, s.faps});

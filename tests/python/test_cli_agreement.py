@@ -19,7 +19,7 @@ def posteriors(rows, columns):
 
 def test_faps_equal_cli_extract(cli, manifest, tmp_path):
     out = tmp_path / "faps.csv"
-    cli("extract", "--dataset", manifest, "-o", out)
+    cli("extract", manifest, "-o", out)
     rows = read_csv(out)
     names = fapbayes.fap_names()
     expected = np.array([[float(r[n]) if r[n] else np.nan for n in names] for r in rows])
@@ -37,7 +37,7 @@ def test_faps_equal_cli_extract(cli, manifest, tmp_path):
 def test_posteriors_equal_cli_classify(cli, manifest, tmp_path, covariance):
     out = tmp_path / "p.csv"
     model = fapbayes._default_model_path()
-    cli("classify", "--dataset", manifest, "--model", model, "--covariance", covariance, "--precision", "0", "-o", out)
+    cli("classify", manifest, "--model", model, "--covariance", covariance, "--precision", "0", "-o", out)
     rows = read_csv(out)
     d = fapbayes.read_dataset(manifest)
     X = fapbayes.measure_faps(d.expressive, d.neutral)
@@ -59,7 +59,7 @@ def test_generated_data_agrees_with_cli(cli, tmp_path):
     cli("synth", "--per-class", 5, "--subjects", 4, "--seed", 11, "--noise", 0.5, "--pose", "-o", out_dir)
     manifest = out_dir / "synthetic-manifest.csv"
     out = tmp_path / "p.csv"
-    cli("classify", "--dataset", manifest, "--model", fapbayes._default_model_path(), "--precision", "0", "-o", out)
+    cli("classify", manifest, "--model", fapbayes._default_model_path(), "--precision", "0", "-o", out)
     rows = read_csv(out)
     d = fapbayes.read_dataset(manifest)
     assert len(d) == 30 == len(rows)
@@ -72,7 +72,7 @@ def test_generated_data_agrees_with_cli(cli, tmp_path):
 
 def test_trained_model_equals_cli_train(cli, manifest, tmp_path):
     out = tmp_path / "m.json"
-    cli("train", "--dataset", manifest, "-o", out)
+    cli("train", manifest, "-o", out)
     expected = fapbayes.Model.load(str(out))
     t = fapbayes.extract(manifest)
     got = fapbayes.train(t.values, t.emotion, gender=t.gender, intensity=t.intensity)

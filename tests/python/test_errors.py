@@ -44,7 +44,7 @@ def test_nan_is_marginalised_as_the_cli_does(cli, manifest, tmp_path):
     table = tmp_path / "faps.csv"
     frame.to_csv(table, index=False, na_rep="")
     out = tmp_path / "p.csv"
-    cli("classify", "--dataset", table, "--model", fapbayes._default_model_path(), "--precision", "0", "-o", out)
+    cli("classify", table, "--model", fapbayes._default_model_path(), "--precision", "0", "-o", out)
     import csv
     rows = list(csv.DictReader(open(out)))
     X = frame[t.columns].to_numpy()
