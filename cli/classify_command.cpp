@@ -217,7 +217,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   }
   auto source = OpenFapSource(vm, measure, /*keep_unlabelled=*/true);  // classifying needs no label
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
-  CheckSameMeasurement(*source, models.measurement, input);
+  CheckTableMeasurement(*source, models.measurement, input);
   std::map<Reference, ColumnSelection> columns;
   for (const auto& [r, model] : models.models) columns.emplace(r, ColumnSelection(source->faps(), model.faps(), input));
   ConfusionMatrix cm;
@@ -273,16 +273,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   writer.Close();
   progress.Clear();
   if (neutral_left_out > 0) err << "fapbayes classify: " << Counted(neutral_left_out, "sample") << " labelled neutral left out of the accuracy (--classes six)\n";
-  if (!unknown_labels.empty()) {
-    std::size_t n = 0;
-    std::string which;
-    for (const auto& [e, count] : unknown_labels) {
-      n += count;
-      which += (which.empty() ? "" : ", ") + std::string(Name(e)) + " " + std::to_string(count);
-    }
-    err << "fapbayes classify: warning: " << Counted(n, "labelled sample") << " (" << which
-        << ") have an emotion the model cannot predict: they count as wrong in the accuracy\n";
-  }
+  err << UnpredictableLabelsWarning("classify", unknown_labels);
   if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
   // Nothing classified and something failed: no output at all rather than a header alone.
   if (summary.processed > 0 || summary.failed == 0) output.Commit();

@@ -366,11 +366,22 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
   return source;
 }
 
-void CheckSameMeasurement(const FapSource& source, const std::string& measurement, const std::string& input) {
+void CheckTableMeasurement(const FapSource& source, const std::string& measurement, const std::string& input) {
   const std::string rows = source.measurement().empty() ? std::string(kDefaultTableMeasurement) : source.measurement();
   if (rows == measurement) return;
   throw InputError(input, "its FAPs were measured with " + rows + (source.measurement().empty() ? " (a FAP table without a measurement column)" : "") +
                               ", the model with " + measurement + ": FAPs of two measurements do not compare (train a model on this table, or extract the FAPs again with the model's measurement)");
+}
+
+std::string UnpredictableLabelsWarning(const std::string& command, const std::map<Emotion, std::size_t>& unknown) {
+  if (unknown.empty()) return "";
+  std::size_t n = 0;
+  std::string which;
+  for (const auto& [e, count] : unknown) {
+    n += count;
+    which += (which.empty() ? "" : ", ") + std::string(Name(e)) + " " + std::to_string(count);
+  }
+  return "fapbayes " + command + ": warning: " + Counted(n, "labelled sample") + " (" + which + ") have an emotion the model cannot predict: they count as wrong in the accuracy\n";
 }
 
 std::vector<std::string> ImageList(const std::vector<std::string>& args, std::istream& in) {
@@ -451,7 +462,11 @@ ModelsByReference LoadModels(std::vector<std::string> paths, const po::variables
   for (const auto& [r, model] : out.models) {
     const std::string& m = model.provenance.measurement;
     if (explicit_measurement) {
-      CheckSameMeasurement(m, r, out.names.at(r), asked, r, "--measurement " + asked);
+      try {  // an explicit --measurement that the model was not made with: a usage error
+        CheckSameMeasurement(m, r, out.names.at(r), asked, r, "--measurement " + asked);
+      } catch (const InputError& e) {
+        throw UsageError(e.what());
+      }
     } else if (!out.measurement.empty()) {
       CheckSameMeasurement(out.measurement, r, out.names.begin()->second, m, r, out.names.at(r));
     }

@@ -122,7 +122,11 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
 // (a table that says its measurement, or the default when it does not) and
 // `measurement` (the models') differ. Landmark data is measured with the
 // models' measurement, so it always agrees.
-void CheckSameMeasurement(const FapSource& source, const std::string& measurement, const std::string& input);
+void CheckTableMeasurement(const FapSource& source, const std::string& measurement, const std::string& input);
+
+// The warning for labelled samples whose emotion the model has no cell of
+// (they count as wrong): "" when there are none, else one line.
+std::string UnpredictableLabelsWarning(const std::string& command, const std::map<Emotion, std::size_t>& unknown);
 
 // The photographs named by args: files, folders (their photographs, in name
 // order) and "-" (one path per line of `in`). InputError for a folder without photographs.

@@ -1,6 +1,7 @@
 // fapbayes evaluate: cross-validation by subject, confusion matrices, reports.
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -128,7 +129,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     data = SyntheticRows(vm, measure, err);
   } else {
     auto source = OpenFapSource(vm, measure);
-    if (fixed_model) CheckSameMeasurement(*source, fixed_model->measurement, vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
+    if (fixed_model) CheckTableMeasurement(*source, fixed_model->measurement, vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
     data.faps = source->faps();
     const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm, err, progress), [&](const FapRow& row) {
       if (row.emotion) {
@@ -152,6 +153,17 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     }
   }
   if (data.rows.empty()) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to evaluate");
+  if (fixed_model) {  // a fixed model without some emotion of the data can never get those samples right: said
+    std::set<Emotion> known;
+    for (const auto& [r, model] : fixed_model->models) {
+      for (const auto& [key, cell] : model.cells()) known.insert(key.emotion);
+    }
+    std::map<Emotion, std::size_t> unknown;
+    for (const FapRow& row : data.rows) {
+      if (!known.count(*row.emotion)) ++unknown[*row.emotion];
+    }
+    err << UnpredictableLabelsWarning("evaluate", unknown);
+  }
 
   std::vector<std::string> ids, subjects;
   for (const auto& r : data.rows) {

@@ -329,9 +329,9 @@ TEST(MeanNeutral, AManifestMixesSamplesWithAndWithoutANeutralFrame) {
   const auto one = RunCli({"classify", "--expressive", frame, "--format", "csv"});
   ASSERT_EQ(one.status, 0) << one.err;
   EXPECT_EQ(CsvRows(one.out)[1][4], "mean-neutral");
-  // A model measured with another measurement is refused, naming both.
+  // A model measured with another measurement is refused, naming both: the explicit option is the usage error.
   const auto raw = RunCli({"classify", "--expressive", frame, "--measurement", "raw"});
-  EXPECT_EQ(raw.status, 1);
+  EXPECT_EQ(raw.status, 2);
   EXPECT_NE(raw.err.find("\"raw\""), std::string::npos) << raw.err;
   EXPECT_NE(raw.err.find("ckplus-reference"), std::string::npos) << raw.err;
 }

@@ -142,6 +142,10 @@ TEST(NewUserRound3, ModelsThatCannotBeRightAreWarnedOf) {
   const auto c = RunCli({"classify", dir / "x.csv", "--model", kRepo + "/models/paper-table2.json", "--covariance", "diagonal"});
   EXPECT_TRUE(Contains(c.err, "32 labelled samples")) << c.err;
   EXPECT_TRUE(Contains(c.err, "cannot predict")) << c.err;
+  const auto fixed = RunCli({"evaluate", dir / "x.csv", "--no-train", "--model", kRepo + "/models/paper-table2.json", "--covariance", "diagonal"});
+  EXPECT_TRUE(Contains(fixed.err, "32 labelled samples")) << fixed.err;
+  // An explicit --measurement the model was not made with: a usage error.
+  EXPECT_EQ(RunCli({"classify", kManifest, "--measurement", "no-rigid"}).status, 2);
   const auto fine = RunCli({"classify", dir / "x.csv"});
   EXPECT_FALSE(Contains(fine.err, "cannot predict")) << fine.err;
 }
