@@ -81,6 +81,8 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   RequireFlag(o.fps > 0 && o.fps <= 1000, "--fps", "in (0, 1000]");
   // The .fap header holds a whole frame rate.
   if (vm.count("output")) RequireFlag(o.fps >= 1 && o.fps == std::floor(o.fps), "--fps", "a whole number of frames per second (the .fap header holds an integer)");
+  // At most 10,000,000 frames (checked before the arithmetic can overflow).
+  if (!(keys.back().time * o.fps <= 1e7)) throw UsageError("the key frame " + keys.back().text + " lies beyond 10000000 frames at " + FormatNumber(o.fps) + " fps");
   // Every key frame is a frame of its own: two keys on one frame would drop one silently.
   for (std::size_t k = 1; k < keys.size(); ++k) {
     if (std::lround(keys[k].time * o.fps) == std::lround(keys[k - 1].time * o.fps)) {

@@ -461,6 +461,13 @@ ModelsByReference LoadModels(std::vector<std::string> paths, const po::variables
   const std::string asked = vm["measurement"].as<std::string>();
   for (const auto& [r, model] : out.models) {
     const std::string& m = model.provenance.measurement;
+    if (!m.empty()) {  // a model file's own field: its error names the file, not an option the user did not give
+      try {
+        MeasureOptionsByName(m);
+      } catch (const UsageError&) {
+        throw InputError(out.names.at(r), "provenance.measurement: expected a known FAP measurement (ckplus-reference, no-rigid or raw), found " + Quote(m));
+      }
+    }
     if (explicit_measurement) {
       try {  // an explicit --measurement that the model was not made with: a usage error
         CheckSameMeasurement(m, r, out.names.at(r), asked, r, "--measurement " + asked);

@@ -362,6 +362,36 @@ TEST(NewUserRound3, AFapTableSaysItsMeasurementAndAModelOfAnotherIsRefused) {
   EXPECT_TRUE(Contains(mixed.err, "1 of 48 samples failed")) << mixed.err;
 }
 
+TEST(NewUserRound3, DamagedFieldsAreBlamedWhereTheyAre) {
+  TempDir dir;
+  // A model's unknown measurement is the model file's fault, not an option's.
+  std::string model = ReadAll(kModel);
+  const std::string field = "\"measurement\":\"ckplus-reference\"";
+  const std::size_t at = model.find(field);
+  ASSERT_NE(at, std::string::npos);
+  model.replace(at, field.size(), "\"measurement\":\"bogus\"");
+  WriteText(dir / "bogus.json", model);
+  const auto r = RunCli({"classify", kManifest, "--model", dir / "bogus.json"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(Contains(r.err, "bogus.json: provenance.measurement")) << r.err;
+  EXPECT_FALSE(Contains(r.err, "--measurement:")) << r.err;
+  // OpenFace frame numbers and face ids that do not fit: errors naming them, not wrapped numbers.
+  ASSERT_EQ(RunCli({"animate", "neutral@0", "joy:strong@1", "-o", dir / "a.fap", "--landmarks", dir / "s.csv"}).status, 0);
+  std::vector<std::string> lines = Lines(ReadAll(dir / "s.csv"));
+  ASSERT_EQ(lines[1].substr(0, 2), "1,") << lines[1].substr(0, 40);
+  lines[1] = "1e30" + lines[1].substr(1);
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  WriteText(dir / "big-frame.csv", text);
+  const auto t = RunCli({"timeline", dir / "big-frame.csv"});
+  EXPECT_EQ(t.status, 1) << t.err;
+  EXPECT_TRUE(Contains(t.err, "expected a frame number")) << t.err;
+  // Key frames far beyond the frame limit: a usage error, not an allocator's message.
+  const auto huge = RunCli({"animate", "neutral@0", "joy@1e308", "-o", dir / "h.fap"});
+  EXPECT_EQ(huge.status, 2) << huge.err;
+  EXPECT_TRUE(Contains(huge.err, "beyond 10000000 frames")) << huge.err;
+}
+
 TEST(NewUserRound3, APositionalArgumentIsNoOption) {
   const auto r = RunCli({"classify", "--dataset", kManifest});
   EXPECT_EQ(r.status, 2) << r.err;

@@ -247,6 +247,13 @@ LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
     const auto meta = [&](int m) { return meta_cols[m] >= 0 ? values[kMeta + m] : std::nan(""); };
     info.frame = meta(0);
     info.face_id = meta(1);
+    // Frame numbers and face ids are whole numbers that fit (a 1e30 would wrap to a negative one).
+    const auto whole = [&](double v, double max, const char* what) {
+      if (std::isnan(v) || (v >= 0 && v <= max && v == std::floor(v))) return;
+      throw InputError(where, r + 1, std::string("expected ") + what + " (a whole number from 0 to " + FormatNumber(max) + "), found " + FormatNumber(v));
+    };
+    whole(info.frame, 1e15, "a frame number");
+    whole(info.face_id, 2147483647.0, "a face_id");
     info.timestamp = meta(2);
     info.confidence = meta(3);
     info.success = !(success_col >= 0 && values[kMeta + 4] == 0.0);
