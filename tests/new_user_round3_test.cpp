@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -16,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/text.hpp"
+#include "landmarks/landmark_io.hpp"
 #include "plot/plot.hpp"
 #include "test_util.hpp"
 
@@ -386,10 +388,66 @@ TEST(NewUserRound3, DamagedFieldsAreBlamedWhereTheyAre) {
   const auto t = RunCli({"timeline", dir / "big-frame.csv"});
   EXPECT_EQ(t.status, 1) << t.err;
   EXPECT_TRUE(Contains(t.err, "expected a frame number")) << t.err;
+  // Old Mac line endings: the same frames as with LF.
+  std::string cr = ReadAll(dir / "s.csv");
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  WriteText(dir / "cr.csv", cr);
+  const auto lf_run = RunCli({"timeline", dir / "s.csv"}), cr_run = RunCli({"timeline", dir / "cr.csv"});
+  EXPECT_EQ(cr_run.status, 0) << cr_run.err;
+  EXPECT_EQ(Lines(cr_run.out).size(), Lines(lf_run.out).size());
+  // Timestamps: one throughout is read as frame / fps (the joy event still found); a run that stands still is an error.
+  const auto set_timestamps = [&](const std::function<std::string(std::size_t)>& value) {
+    std::vector<std::string> rows = Lines(ReadAll(dir / "s.csv"));
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+      std::vector<std::string> f;
+      std::stringstream ss(rows[k]);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      f.at(2) = value(k);  // frame, face_id, timestamp, ...
+      rows[k].clear();
+      for (std::size_t c = 0; c < f.size(); ++c) rows[k] += (c ? "," : "") + f[c];
+    }
+    std::string out;
+    for (const auto& r : rows) out += r + "\n";
+    return out;
+  };
+  ASSERT_TRUE(Contains(Lines(ReadAll(dir / "s.csv")).front(), "timestamp"));
+  WriteText(dir / "ts0.csv", set_timestamps([](std::size_t) { return std::string(" 0"); }));
+  const auto ts0 = RunCli({"timeline", dir / "ts0.csv", "--events", dir / "ev0.csv", "-o", "/dev/null"});
+  EXPECT_EQ(ts0.status, 0) << ts0.err;
+  EXPECT_TRUE(Contains(ReadAll(dir / "ev0.csv"), ",joy,")) << ReadAll(dir / "ev0.csv");
+  WriteText(dir / "still.csv", set_timestamps([](std::size_t k) { return k >= 10 && k < 20 ? std::string(" 0.36") : " " + FormatNumber((k - 1) * 0.04); }));
+  const auto still = RunCli({"timeline", dir / "still.csv"});
+  EXPECT_EQ(still.status, 1) << still.err;
+  EXPECT_TRUE(Contains(still.err, "stand still")) << still.err;
+  // file#0 is no set number.
+  const auto zero = RunCli({"classify", "--expressive", kRepo + "/data/synthetic-ckplus/landmarks/synth001/synth001_anger_0001_expressive.txt#0"});
+  EXPECT_EQ(zero.status, 1) << zero.err;
+  EXPECT_TRUE(Contains(zero.err, "found #0")) << zero.err;
   // Key frames far beyond the frame limit: a usage error, not an allocator's message.
   const auto huge = RunCli({"animate", "neutral@0", "joy@1e308", "-o", dir / "h.fap"});
   EXPECT_EQ(huge.status, 2) << huge.err;
   EXPECT_TRUE(Contains(huge.err, "beyond 10000000 frames")) << huge.err;
+}
+
+TEST(NewUserRound3, ALargeImglabFileNamesTheLineOfItsError) {
+  // 3,000 boxes of 68 parts, one element a line: box b starts at line 3 + 70 b, its part k at the line after + k.
+  std::string xml = "<?xml version='1.0'?>\n<dataset><images><image file='a.jpg'>\n";
+  for (int b = 0; b < 3000; ++b) {
+    xml += "<box top='0' left='0' width='10' height='10'>\n";
+    for (int k = 0; k < 68; ++k) {
+      const bool bad = b == 2999 && k == 67;
+      xml += "<part name='" + std::string(k < 10 ? "0" : "") + std::to_string(k) + "' x='" + (bad ? "oops" : "1") + "' y='2'/>\n";
+    }
+    xml += "</box>\n";
+  }
+  xml += "</image></images></dataset>\n";
+  const std::size_t line = 3 + 70 * 2999 + 1 + 67;
+  try {
+    ParseLandmarks(xml, "big.xml");
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), line) << e.what();
+  }
 }
 
 TEST(NewUserRound3, APositionalArgumentIsNoOption) {

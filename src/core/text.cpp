@@ -366,6 +366,8 @@ std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
   }
   text.resize(used);
   if (StartsWith(text, kUtf8Bom)) text.erase(0, kUtf8Bom.size());  // a byte-order mark is no content
+  // Old Mac line endings (CR alone): read as lines, not as one long line.
+  if (text.find('\n') == std::string::npos && text.find('\r') != std::string::npos) std::replace(text.begin(), text.end(), '\r', '\n');
   if (Trim(text).empty()) throw InputError(path, "empty file");
   const auto nul = text.find('\0');
   if (nul != std::string::npos) {

@@ -402,11 +402,12 @@ LandmarkSet ReadOneLandmarkSet(const std::string& spec, const ImageLandmarker& i
     return images(spec);
   }
   std::string path = spec;
-  long long index = 0;
+  long long index = 0;  // 0: no #k given
   const auto hash = spec.rfind('#');
   if (hash != std::string::npos && hash + 1 < spec.size() && spec.find_first_not_of("0123456789", hash + 1) == std::string::npos) {
     path = spec.substr(0, hash);
     index = ParseInteger(std::string_view(spec).substr(hash + 1), {spec, 0}, "a set number after '#'");
+    if (index == 0) throw InputError(path, "expected a set number from 1 after '#', found #0");
   }
   LandmarkFile file = ReadLandmarkFile(path);
   const auto n = static_cast<long long>(file.sets.size());

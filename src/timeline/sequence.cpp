@@ -31,6 +31,11 @@ std::vector<Sequence> FromOpenFace(const LandmarkFile& file, const std::string& 
   std::map<int, Sequence> by_face;
   bool times = true;
   for (const OpenFaceRow& r : file.rows) times = times && !std::isnan(r.timestamp);
+  // One timestamp throughout (OpenFace writes 0 for a folder of images) says nothing of time: frame / fps instead.
+  if (times && file.rows.size() > 1 &&
+      std::all_of(file.rows.begin(), file.rows.end(), [&](const OpenFaceRow& r) { return r.timestamp == file.rows.front().timestamp; })) {
+    times = false;
+  }
   long row_number = 0;
   for (const OpenFaceRow& r : file.rows) {
     ++row_number;
@@ -48,6 +53,11 @@ std::vector<Sequence> FromOpenFace(const LandmarkFile& file, const std::string& 
     if (!s.frames.empty() && f.time < s.frames.back().time) {
       throw InputError(path, "the frames of face " + std::to_string(face) + " go back in time at frame " + std::to_string(f.frame) +
                                  " (timestamp " + std::to_string(f.time) + " after " + std::to_string(s.frames.back().time) + ")");
+    }
+    // Frames at one time would freeze the filter (no time passes, no state can change).
+    if (!s.frames.empty() && f.time == s.frames.back().time) {
+      throw InputError(path, "the timestamps of face " + std::to_string(face) + " stand still at frame " + std::to_string(f.frame) + " (timestamp " +
+                                 FormatNumber(f.time) + " again): expected increasing timestamps (or one timestamp throughout, read as frame / fps)");
     }
     s.frames.push_back(std::move(f));
   }

@@ -6,7 +6,9 @@
 //    frame, face_id, timestamp, confidence, success, x_0..x_67, y_0..y_67;
 //    spaces after commas as OpenFace writes them). Rows with success 0 are
 //    kept as gaps (status "missing"); timestamps are used when the file has
-//    them; one sequence per face_id;
+//    them and they increase (one timestamp throughout, as OpenFace writes
+//    for a folder of images, is read as frame / fps; a face's timestamp that
+//    stands still or goes back is an error); one sequence per face_id;
 //  - a folder of landmark files, one frame each, in name order (a CK+
 //    sequence folder Landmarks/Sxxx/yyy/ is one), at a given frame rate.
 // Units: pixels, image x right, y down; times in seconds.
