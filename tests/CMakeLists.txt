@@ -1,9 +1,11 @@
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# Debian's python3-sklearn installs for the system interpreter.
-find_program(FAPBAYES_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT FAPBAYES_PYTHON)
-  set(FAPBAYES_PYTHON python3)
+# Debian's python3-sklearn installs for the system interpreter. (Its own
+# name: FAPBAYES_PYTHON is the module's ON/OFF/AUTO switch, whose cached
+# "AUTO" once stood in for the interpreter and skipped every comparison.)
+find_program(FAPBAYES_TEST_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FAPBAYES_TEST_PYTHON)
+  set(FAPBAYES_TEST_PYTHON python3)
 endif()
 include(GoogleTest)
 
@@ -15,7 +17,7 @@ set(FAPBAYES_CORE_TESTS model_test.cpp naive_bayes_test.cpp shared_covariance_te
 add_executable(fapbayes_core_tests ${FAPBAYES_CORE_TESTS} test_util.cpp)
 target_include_directories(fapbayes_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fapbayes_core_tests PRIVATE fapbayes_classify fapbayes_synth fapbayes_measure fapbayes_model fapbayes_warnings nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(fapbayes_core_tests PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+target_compile_definitions(fapbayes_core_tests PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAPBAYES_PYTHON="${FAPBAYES_TEST_PYTHON}")
 gtest_discover_tests(fapbayes_core_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 # ... and the build says so: the executable links no OpenCV, dlib or Boost library.
 add_test(NAME Layout.CoreTestsLinkNoOpenCvDlibOrBoost
@@ -34,7 +36,7 @@ target_include_directories(fapbayes_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(fapbayes_tests PRIVATE
   FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>"
-  FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+  FAPBAYES_PYTHON="${FAPBAYES_TEST_PYTHON}")
 if(FAPBAYES_SANITIZE)
   target_compile_definitions(fapbayes_tests PRIVATE FAPBAYES_SANITIZED)
 endif()
@@ -46,7 +48,7 @@ add_executable(fapbayes_alloc_tests alloc/allocation_test.cpp test_util.cpp test
 target_include_directories(fapbayes_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fapbayes_alloc_tests PRIVATE fapbayes_cli fapbayes_warnings nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(fapbayes_alloc_tests PRIVATE FAPBAYES_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAPBAYES_BINARY="$<TARGET_FILE:fapbayes>"
-                                                        FAPBAYES_PYTHON="${FAPBAYES_PYTHON}")
+                                                        FAPBAYES_PYTHON="${FAPBAYES_TEST_PYTHON}")
 gtest_discover_tests(fapbayes_alloc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
 # The Python module's tests (pytest, Debian's python3-pytest), one ctest per
