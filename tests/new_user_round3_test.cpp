@@ -450,6 +450,29 @@ TEST(NewUserRound3, ALargeImglabFileNamesTheLineOfItsError) {
   }
 }
 
+TEST(NewUserRound3, MadeIdsAndGivenIdsNeverCollideSilently) {
+  TempDir dir;
+  const std::string base = kRepo + "/data/synthetic-ckplus/landmarks/synth001/";
+  const std::string n = base + "synth001_anger_0001_neutral.txt", e = base + "synth001_anger_0001_expressive.txt";
+  const std::string stem = "synth001_anger_0001_expressive";
+  // (no id), (no id) -> stem_row3 made, then stem_row3 given: the error says line 3 made it, not gave it.
+  WriteText(dir / "a.csv", "subject,emotion,intensity,gender,neutral,expressive,id\ns1,anger,mild,," + n + "," + e + ",\ns2,anger,mild,," + n + "," + e +
+                               ",\ns3,anger,mild,," + n + "," + e + "," + stem + "_row3\n");
+  const auto a = RunCli({"extract", dir / "a.csv"});
+  EXPECT_EQ(a.status, 1) << a.err;
+  EXPECT_TRUE(Contains(a.err, ":4: expected a unique id, found \"" + stem + "_row3\" again (line 3 has it as the id made from its file name)")) << a.err;
+  // stem_row3 given first, then (no id), (no id): the made one that would repeat it takes a count.
+  WriteText(dir / "b.csv", "subject,emotion,intensity,gender,neutral,expressive,id\ns1,anger,mild,," + n + "," + e + "," + stem + "_row4\ns2,anger,mild,," + n + "," + e +
+                               ",\ns3,anger,mild,," + n + "," + e + ",\n");
+  const auto b = RunCli({"extract", dir / "b.csv"});
+  EXPECT_EQ(b.status, 0) << b.err;
+  const std::vector<std::string> rows = Lines(b.out);
+  ASSERT_EQ(rows.size(), 4u) << b.out;
+  EXPECT_EQ(rows[1].substr(0, rows[1].find(',')), stem + "_row4");
+  EXPECT_EQ(rows[2].substr(0, rows[2].find(',')), stem);
+  EXPECT_EQ(rows[3].substr(0, rows[3].find(',')), stem + "_row4-2");
+}
+
 TEST(NewUserRound3, APositionalArgumentIsNoOption) {
   const auto r = RunCli({"classify", "--dataset", kManifest});
   EXPECT_EQ(r.status, 2) << r.err;

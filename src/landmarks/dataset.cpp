@@ -167,11 +167,19 @@ class ManifestReader : public DatasetReader {
       // given twice is an error. (64-bit hashes: 16 bytes or so a row.)
       const bool given = id_ >= 0 && !field(id_).empty();
       ref.id = given ? field(id_) : fs::path(field(expressive_)).stem().string();
-      const auto seen = ids_.emplace(std::hash<std::string>()(ref.id), at.line);
+      // (The value: line * 2, + 1 when the id was made from a file name rather than given.)
+      const auto seen = ids_.emplace(std::hash<std::string>()(ref.id), at.line * 2 + (given ? 0 : 1));
       if (!seen.second) {
-        if (given) Fail(at, "expected a unique id, found " + Quote(ref.id) + " again (first at line " + std::to_string(seen.first->second) + ")");
-        ref.id += "_row" + std::to_string(at.line);
-        ids_.emplace(std::hash<std::string>()(ref.id), at.line);
+        const std::size_t line = seen.first->second / 2;
+        const bool made = seen.first->second % 2 == 1;
+        if (given) {
+          Fail(at, "expected a unique id, found " + Quote(ref.id) + " again (" +
+                       (made ? "line " + std::to_string(line) + " has it as the id made from its file name" : "first at line " + std::to_string(line)) + ")");
+        }
+        // A made id: the row's line added, and a count after it should that be taken too (by an id given earlier).
+        const std::string base = ref.id + "_row" + std::to_string(at.line);
+        ref.id = base;
+        for (int k = 2; !ids_.emplace(std::hash<std::string>()(ref.id), at.line * 2 + 1).second; ++k) ref.id = base + "-" + std::to_string(k);
       }
       out = std::move(ref);
       return true;
@@ -194,7 +202,7 @@ class ManifestReader : public DatasetReader {
   fs::path base_;
   std::size_t columns_ = 0;
   int subject_ = -1, emotion_ = -1, intensity_ = -1, gender_ = -1, neutral_ = -1, expressive_ = -1, id_ = -1;
-  std::unordered_map<std::size_t, std::size_t> ids_;  // hash of each id -> its line
+  std::unordered_map<std::size_t, std::size_t> ids_;  // hash of each id -> its line * 2 (+ 1: made from the file name)
 };
 
 class PairReader : public DatasetReader {
