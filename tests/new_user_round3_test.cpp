@@ -231,6 +231,13 @@ TEST(NewUserRound3, AByteOrderMarkIsNoContent) {
 TEST(NewUserRound3, InputsThatCannotBeReadAsTablesSaySoBeforeReading) {
   TempDir dir;
   ASSERT_EQ(RunCli({"extract", kManifest, "--format", "jsonl", "-o", dir / "e.jsonl"}).status, 0);
+  // A FAP table with its columns in another order, or without id: told so, not "missing: neutral, expressive".
+  const std::string table = FapTable(dir);
+  WriteText(dir / "shuffled.csv", "subject,id" + table.substr(std::string("id,subject").size()));
+  const auto shuffled = RunCli({"classify", dir / "shuffled.csv"});
+  EXPECT_EQ(shuffled.status, 1) << shuffled.err;
+  EXPECT_TRUE(Contains(shuffled.err, "expected FAP table columns")) << shuffled.err;
+  EXPECT_FALSE(Contains(shuffled.err, "missing: neutral")) << shuffled.err;
   const auto jsonl = RunCli({"classify", dir / "e.jsonl"});
   EXPECT_EQ(jsonl.status, 1) << jsonl.err;
   EXPECT_TRUE(Contains(jsonl.err, "JSON lines")) << jsonl.err;

@@ -246,8 +246,22 @@ bool LooksLikeFapTable(const std::string& path) {
   in.read(first.data(), static_cast<std::streamsize>(first.size()));
   first.resize(static_cast<std::size_t>(in.gcount()));
   if (StartsWith(first, kUtf8Bom)) first.erase(0, kUtf8Bom.size());
-  return StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f") ||
-         StartsWith(first, "id,subject,emotion,intensity,gender,reference,measurement,f");
+  if (StartsWith(first, "id,subject,emotion,intensity,gender,f") || StartsWith(first, "id,subject,emotion,intensity,gender,reference,f") ||
+      StartsWith(first, "id,subject,emotion,intensity,gender,reference,measurement,f")) {
+    return true;
+  }
+  // Columns in another order, or without id: still a FAP table (FAP columns, no landmark files), so that the
+  // reader's message names the column out of place instead of a manifest's missing columns.
+  const std::string_view header = std::string_view(first).substr(0, first.find('\n'));
+  bool fap_column = false, landmark_column = false;
+  for (std::size_t start = 0; start <= header.size();) {
+    const std::size_t comma = std::min(header.find(',', start), header.size());
+    const std::string name(Trim(header.substr(start, comma - start)));
+    fap_column = fap_column || ParseFapColumnName(name).has_value();
+    landmark_column = landmark_column || name == "neutral" || name == "expressive";
+    start = comma + 1;
+  }
+  return fap_column && !landmark_column;
 }
 
 }  // namespace fapbayes
