@@ -181,7 +181,8 @@ TEST(NewUserRound3, ModelMergeKnowsAModelHoweverStoredAndSaysWhatItDrops) {
   // A model with scatter matrices merged with one without: said.
   ASSERT_EQ(RunCli({"train", kManifest, "-o", dir / "t.json"}).status, 0);
   const auto diagonal = RunCli({"model", "merge", dir / "t.json", kRepo + "/models/ckplus-strong.json", "-o", dir / "d.json"});
-  if (diagonal.status == 0) EXPECT_TRUE(Contains(diagonal.err, "has no scatter matrices")) << diagonal.err;
+  EXPECT_EQ(diagonal.status, 0) << diagonal.err;
+  EXPECT_TRUE(Contains(diagonal.err, "ckplus-strong.json has no scatter matrices")) << diagonal.err;
 }
 
 TEST(NewUserRound3, IntensityNoneNeedsOnlyTheModelThatIsUsed) {
@@ -513,7 +514,9 @@ TEST(NewUserRound3, EveryPanelOfATimelinePlotIsWhollyInTheImage) {
       if (black > (img.cols - 150) * 9 / 10) borders.push_back(y);
     }
     EXPECT_EQ(borders.size(), 2 * n) << n << " panels";
-    if (!borders.empty()) EXPECT_GE(img.rows - borders.back(), 45) << n << " panels: the last panel's ticks and the axis title are cut";
+    if (!borders.empty()) {
+      EXPECT_GE(img.rows - borders.back(), 45) << n << " panels: the last panel's ticks and the axis title are cut";
+    }
   }
 }
 
