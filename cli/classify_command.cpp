@@ -225,7 +225,7 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   // --classes six, samples labelled neutral are left out of the accuracy.
   std::map<Reference, std::set<Emotion>> known;
   for (const auto& [r, model] : models.models) {
-    for (const auto& [key, cell] : model.cells()) known[r].insert(key.emotion);
+    for (Emotion e : model.Emotions()) known[r].insert(e);
   }
   std::map<Emotion, std::size_t> unknown_labels;
   std::size_t neutral_left_out = 0;

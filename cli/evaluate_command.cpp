@@ -156,7 +156,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   if (fixed_model) {  // a fixed model without some emotion of the data can never get those samples right: said
     std::set<Emotion> known;
     for (const auto& [r, model] : fixed_model->models) {
-      for (const auto& [key, cell] : model.cells()) known.insert(key.emotion);
+      for (Emotion e : model.Emotions()) known.insert(e);
     }
     std::map<Emotion, std::size_t> unknown;
     for (const FapRow& row : data.rows) {
