@@ -7,26 +7,18 @@
 #include "classify/naive_bayes.hpp"
 #include "classify/shared_covariance.hpp"
 #include "core/error.hpp"
-#include "core/text.hpp"
+#include "core/parallel.hpp"
 #include "mpeg4/faps.hpp"
 
 namespace fapbayes {
 
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-constexpr double kMinVarianceFloor = 1e-12;  // FAPU^2
-
-bool Usable(const std::optional<FapStats>& s) { return s && (s->n >= 2 || s->n == 0); }
+// Rows a task of a batch takes (below two of them, the batch runs on one thread).
+constexpr Eigen::Index kTaskRows = 16384;
+// Rows scored together: the block's share of X (rows x FAPs doubles) stays near 128 KiB, in cache for both intensities.
+Eigen::Index BlockRows(Eigen::Index faps) { return std::max<Eigen::Index>(8, 16384 / std::max<Eigen::Index>(faps, 1) / 8 * 8); }
 }  // namespace
-
-std::string_view Name(Covariance c) { return c == Covariance::kShared ? "shared" : "diagonal"; }
-
-std::optional<Covariance> ParseCovariance(std::string_view text) {
-  const std::string t = ToLower(text);
-  if (t == "shared") return Covariance::kShared;
-  if (t == "diagonal") return Covariance::kDiagonal;
-  return std::nullopt;
-}
 
 double LogSumExp(const Eigen::VectorXd& v) {
   if (v.size() == 0) return kNegInf;
@@ -40,8 +32,9 @@ double LogAddExp(double a, double b) {
   return std::isfinite(m) ? m + std::log(std::exp(a - m) + std::exp(b - m)) : m;
 }
 
-Classifier::Classifier(const Model& model, ClassifierOptions options, std::string where)
-    : model_(model), options_(options), where_(std::move(where)), classes_(model.Emotions()) {
+Classifier::Classifier(const Model& model, std::shared_ptr<const ClassConditional> observation, ClassifierOptions options, std::string where)
+    : model_(model), observation_(std::move(observation)), options_(options), where_(std::move(where)), classes_(model.Emotions()) {
+  if (!observation_) throw std::invalid_argument("Classifier: no observation model");
   if (classes_.empty()) throw InputError(where_, "the model has no cells: nothing to classify with");
   log_prior_.fill(kNegInf);
   if (options_.variance == VarianceEstimate::kMaximumLikelihood && !model_.has_counts()) {
@@ -70,7 +63,7 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
     std::array<double, 2> w{};
     for (Intensity i : kCellIntensities) {
       bool has = false;
-      for (CellGender g : kCellGenders) has = has || ClassCell(classes_[c], g, i) != nullptr;
+      for (CellGender g : kCellGenders) has = has || ClassCell(model_, classes_[c], g, i) != nullptr;
       // only the intensities the model can score (a neutral cell serves a mild that no other class has)
       w[IntensityIndex(i)] = has && UsableIntensity(i) ? 1.0 : 0.0;
     }
@@ -97,86 +90,17 @@ Classifier::Classifier(const Model& model, ClassifierOptions options, std::strin
   }
 }
 
-const Model::Cell* Classifier::ClassCell(Emotion e, CellGender g, Intensity i) const {
-  if (const Model::Cell* cell = model_.FindCell({e, g, i})) return cell;
-  return model_.FindCell({e, g, Intensity::kNone});
+double Classifier::LogIntensityWeight(Emotion e, Intensity i) const {
+  if (i != Intensity::kMild && i != Intensity::kStrong) throw std::invalid_argument("Classifier::LogIntensityWeight: expected mild or strong, got " + std::string(Name(i)));
+  for (std::size_t c = 0; c < classes_.size(); ++c) {
+    if (classes_[c] == e) return log_intensity_weight_[c][IntensityIndex(i)];
+  }
+  throw std::invalid_argument("Classifier::LogIntensityWeight: the model has no class " + std::string(Name(e)));
 }
 
-std::string Classifier::Description() const {
-  return covariance() == Covariance::kShared ? "Gaussian Bayes, one covariance per intensity shared by the classes (OAS-shrunk)"
-                                             : "Gaussian naive Bayes (diagonal covariance)";
-}
-
-Classifier::Moments Classifier::ClassMoments(CellGender g, Intensity i) const {
-  const int C = static_cast<int>(classes_.size()), F = model_.num_faps();
-  Moments m;
-  m.mean = Eigen::MatrixXd::Zero(C, F);
-  m.variance = Eigen::MatrixXd::Ones(C, F);
-  Eigen::MatrixXi present = Eigen::MatrixXi::Zero(C, F);
-  m.has_class.assign(static_cast<std::size_t>(C), false);
-  std::vector<FapStats> pooled(static_cast<std::size_t>(F));
-  for (int c = 0; c < C; ++c) {
-    const Emotion e = classes_[static_cast<std::size_t>(c)];
-    const Model::Cell* own = g == CellGender::kMixt ? nullptr : ClassCell(e, g, i);
-    const Model::Cell* mixt = ClassCell(e, CellGender::kMixt, i);
-    m.has_class[static_cast<std::size_t>(c)] = own || mixt;
-    for (int f = 0; f < F; ++f) {
-      const std::optional<FapStats>* s = nullptr;
-      if (own && Usable((*own)[static_cast<std::size_t>(f)])) s = &(*own)[static_cast<std::size_t>(f)];
-      if (!s && mixt && Usable((*mixt)[static_cast<std::size_t>(f)])) s = &(*mixt)[static_cast<std::size_t>(f)];
-      if (!s) continue;
-      const FapStats& st = **s;
-      present(c, f) = 1;
-      m.mean(c, f) = st.mean;
-      m.variance(c, f) = options_.variance == VarianceEstimate::kMaximumLikelihood ? st.MlVariance() : st.SampleVariance();
-      // Pooled data of the cells in use, for the variance floor. Statistics
-      // without counts weigh as one sample with their own spread.
-      FapStats as_data = st.has_counts() ? st : FapStats{1.0, st.mean, 0.0, 0.0};
-      FapStats& p = pooled[static_cast<std::size_t>(f)];
-      p = Merge(p, as_data);
-      if (!st.has_counts()) p.m2 += st.sd * st.sd;
-    }
-  }
-  double max_var = 0.0;
-  for (const FapStats& p : pooled) {
-    if (p.n > 0) max_var = std::max(max_var, p.m2 / p.n);
-  }
-  m.epsilon = std::max(options_.var_smoothing * max_var, kMinVarianceFloor);
-  m.used = Eigen::MatrixXd::Zero(C, F);
-  for (int f = 0; f < F; ++f) {
-    int have = 0;
-    double mu = 0.0, second = 0.0;
-    for (int c = 0; c < C; ++c) {
-      if (!present(c, f)) continue;
-      ++have;
-      mu += m.mean(c, f);
-      second += m.variance(c, f) + m.mean(c, f) * m.mean(c, f);
-    }
-    if (have == 0) continue;  // no class has this FAP: ignored
-    mu /= have;
-    const double background_var = std::max(second / have - mu * mu, 0.0);
-    for (int c = 0; c < C; ++c) {
-      if (!m.has_class[static_cast<std::size_t>(c)]) continue;
-      m.used(c, f) = 1.0;
-      if (!present(c, f)) {
-        m.mean(c, f) = mu;
-        m.variance(c, f) = background_var;
-      }
-    }
-  }
-  m.variance.array() += m.epsilon;
-  return m;
-}
-
-bool Classifier::UsableIntensity(Intensity i) const {
-  // A cell of that intensity with statistics of 2 or more samples (or imported ones, without counts).
-  for (const auto& [key, cell] : model_.cells()) {
-    if (key.intensity != i) continue;
-    for (const auto& s : cell) {
-      if (Usable(s)) return true;
-    }
-  }
-  return false;
+Intensity Classifier::AsGiven(Intensity i) const {
+  if (i == Intensity::kNone) i = Intensity::kUnknown;
+  return i == Intensity::kUnknown && sole_intensity_ ? *sole_intensity_ : i;
 }
 
 std::vector<Intensity> Classifier::IntensitiesFor(Intensity intensity) const {
@@ -244,7 +168,8 @@ Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensi
   // Per class, the weighted log-likelihood at each intensity (for the predicted intensity).
   std::vector<std::array<double, 2>> by_intensity(C, {kNegInf, kNegInf});
   for (Intensity i : IntensitiesFor(intensity)) {
-    const Eigen::VectorXd ll = LogLikelihoods(g, i, x);
+    const Eigen::VectorXd ll = observation_->LogLikelihoods(g, i, x);
+    if (ll.size() != static_cast<Eigen::Index>(C)) throw std::logic_error("Classifier::Classify: the observation model gave " + std::to_string(ll.size()) + " classes");
     const std::size_t k = IntensityIndex(i);
     for (std::size_t c = 0; c < C; ++c) {
       const double term = (intensity == Intensity::kUnknown ? log_intensity_weight_[c][k] : 0.0) + ll[static_cast<Eigen::Index>(c)];
@@ -257,6 +182,135 @@ Prediction Classifier::Classify(const Eigen::VectorXd& x, Gender gender, Intensi
   const std::size_t best = Normalise(jll.data(), 1, p);
   p.intensity = PredictedIntensity(best, intensity, by_intensity[best][0], by_intensity[best][1]);
   return p;
+}
+
+// The scores of one block of rows: per intensity k (0 mild, 1 strong) the
+// weighted log-likelihoods ll[k], and the joint ones with the priors, each
+// class-major: [c * ld + n].
+struct Classifier::Block {
+  // Buffers for `rows` rows at most (left uninitialised: every use writes first).
+  Block(Eigen::Index C, Eigen::Index rows)
+      : ld(rows), ll{Buffer(C * ld), Buffer(C * ld)}, jll(Buffer(C * ld)), top(Buffer(ld)), check(Buffer(ld)), best(new int[static_cast<std::size_t>(ld)]) {}
+  static std::unique_ptr<double[]> Buffer(Eigen::Index n) { return std::unique_ptr<double[]>(new double[static_cast<std::size_t>(n)]); }
+  double& at(const std::unique_ptr<double[]>& v, Eigen::Index c, Eigen::Index n) const { return v[static_cast<std::size_t>(c * ld + n)]; }
+  Eigen::Index ld, rows = 0;
+  std::array<std::unique_ptr<double[]>, 2> ll;
+  std::array<bool, 2> scored{};
+  std::unique_ptr<double[]> jll;
+  std::unique_ptr<double[]> top, check;  // labels only: per row the best score, and NaN where a score is NaN
+  std::unique_ptr<int[]> best;
+};
+
+void Classifier::ScoreRows(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity, const std::vector<Intensity>& scored,
+                           Block& b) const {
+  const auto C = static_cast<Eigen::Index>(classes_.size());
+  b.rows = rows;
+  b.scored = {false, false};
+  // One intensity: a term common to the classes cancels in the posteriors,
+  // and the scores with the priors are all there is to keep.
+  const bool common_dropped = intensity != Intensity::kUnknown;
+  std::array<double, kNumEmotions> offset{};
+  if (common_dropped) {
+    for (Eigen::Index c = 0; c < C; ++c) offset[static_cast<std::size_t>(c)] = log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])];
+    observation_->ScoreBlock(X, r0, rows, g, scored.front(), true, offset.data(), b.jll.get(), b.ld);
+    return;
+  }
+  for (Intensity i : scored) {
+    const std::size_t k = IntensityIndex(i);
+    for (Eigen::Index c = 0; c < C; ++c) offset[static_cast<std::size_t>(c)] = log_intensity_weight_[static_cast<std::size_t>(c)][k];
+    observation_->ScoreBlock(X, r0, b.rows, g, i, false, offset.data(), b.ll[k].get(), b.ld);
+    b.scored[k] = true;
+  }
+  for (Eigen::Index c = 0; c < C; ++c) {
+    const double prior = log_prior_[static_cast<std::size_t>(classes_[static_cast<std::size_t>(c)])];
+    double* out = &b.at(b.jll, c, 0);
+    if (b.scored[0] && b.scored[1]) {
+      const double* mild = &b.at(b.ll[0], c, 0);
+      const double* strong = &b.at(b.ll[1], c, 0);
+      for (Eigen::Index n = 0; n < b.rows; ++n) out[n] = LogAddExp(mild[n], strong[n]) + prior;
+    } else {
+      const double* one = &b.at(b.ll[b.scored[0] ? 0 : 1], c, 0);
+      for (Eigen::Index n = 0; n < b.rows; ++n) out[n] = one[n] + prior;
+    }
+  }
+}
+
+template <typename Fn>
+void Classifier::ForBlocks(const SampleMatrix& X, Fn&& fn) const {
+  const auto C = static_cast<Eigen::Index>(classes_.size());
+  const auto tasks = static_cast<std::size_t>((X.rows() + kTaskRows - 1) / kTaskRows);
+  ParallelFor(tasks, X.rows() >= 2 * kTaskRows ? 0 : 1, [&](std::size_t t) {
+    const Eigen::Index t0 = static_cast<Eigen::Index>(t) * kTaskRows, t1 = std::min(X.rows(), t0 + kTaskRows);
+    Block b(C, std::min(BlockRows(X.cols()), (t1 - t0 + 7) / 8 * 8));
+    for (Eigen::Index r0 = t0; r0 < t1; r0 += b.ld) fn(r0, std::min(b.ld, t1 - r0), b);
+  });
+}
+
+void Classifier::ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity given, std::vector<Prediction>& out) const {
+  const Intensity intensity = AsGiven(given);
+  CheckColumns(X.cols(), "Classifier::ClassifyBatch");
+  const CellGender g = ToCellGender(gender);
+  const auto C = static_cast<Eigen::Index>(classes_.size());
+  out.resize(static_cast<std::size_t>(X.rows()));
+  if (X.rows() == 0) return;
+  const std::vector<Intensity> scored = IntensitiesFor(intensity);
+  ForBlocks(X, [&](Eigen::Index r0, Eigen::Index rows, Block& b) {
+    ScoreRows(X, r0, rows, g, intensity, scored, b);
+    for (Eigen::Index n = 0; n < b.rows; ++n) {
+      Prediction& p = out[static_cast<std::size_t>(r0 + n)];
+      const double* jll = &b.at(b.jll, 0, n);
+      double top = jll[0];
+      bool nan = std::isnan(top);
+      for (Eigen::Index c = 1; c < C; ++c) {
+        const double v = jll[c * b.ld];
+        nan = nan || std::isnan(v);
+        top = std::max(top, v);
+      }
+      if (nan || !std::isfinite(top)) {  // an unavailable value: the exact marginal (or the error of an infinite one)
+        p = Classify(X.row(r0 + n).transpose(), gender, intensity);
+        continue;
+      }
+      const auto best = static_cast<Eigen::Index>(Normalise(jll, b.ld, p));
+      p.intensity = PredictedIntensity(static_cast<std::size_t>(best), intensity, b.scored[0] ? b.at(b.ll[0], best, n) : kNegInf,
+                                       b.scored[1] ? b.at(b.ll[1], best, n) : kNegInf);
+    }
+  });
+}
+
+std::vector<Emotion> Classifier::PredictBatch(const SampleMatrix& X, Gender gender, Intensity given) const {
+  const Intensity intensity = AsGiven(given);
+  CheckColumns(X.cols(), "Classifier::PredictBatch");
+  const CellGender g = ToCellGender(gender);
+  const auto C = static_cast<Eigen::Index>(classes_.size());
+  std::vector<Emotion> out(static_cast<std::size_t>(X.rows()));
+  if (X.rows() == 0) return out;
+  const std::vector<Intensity> scored = IntensitiesFor(intensity);
+  ForBlocks(X, [&](Eigen::Index r0, Eigen::Index rows, Block& b) {
+    ScoreRows(X, r0, rows, g, intensity, scored, b);
+    // The best class of every row, a class at a time (vectorised over the rows);
+    // `check` turns non-finite where a score is NaN or the best one is not finite.
+    double* top = b.top.get();
+    double* check = b.check.get();
+    int* best = b.best.get();
+    std::copy(b.jll.get(), b.jll.get() + rows, top);
+    std::fill(check, check + rows, 0.0);
+    std::fill(best, best + rows, 0);
+    for (Eigen::Index c = 1; c < C; ++c) {
+      const double* v = &b.at(b.jll, c, 0);
+      const int ci = static_cast<int>(c);
+      for (Eigen::Index n = 0; n < rows; ++n) {
+        const bool better = v[n] > top[n];
+        best[n] = better ? ci : best[n];
+        top[n] = better ? v[n] : top[n];
+        check[n] += v[n] * 0.0;
+      }
+    }
+    for (Eigen::Index n = 0; n < rows; ++n) {
+      out[static_cast<std::size_t>(r0 + n)] = std::isfinite(check[n] + top[n]) ? classes_[static_cast<std::size_t>(best[n])]
+                                                                                : Classify(X.row(r0 + n).transpose(), gender, intensity).emotion;
+    }
+  });
+  return out;
 }
 
 const Prediction& RowPredictions::prediction(std::size_t k) const {
@@ -272,8 +326,13 @@ std::size_t RowPredictions::failed() const {
 
 std::unique_ptr<Classifier> MakeClassifier(const Model& model, const ClassifierOptions& options, const std::string& where) {
   const Covariance c = options.covariance ? *options.covariance : model.has_scatter() ? Covariance::kShared : Covariance::kDiagonal;
-  if (c == Covariance::kShared) return std::make_unique<SharedCovarianceBayes>(model, options, where);
-  return std::make_unique<GaussianNaiveBayes>(model, options, where);
+  std::shared_ptr<const ClassConditional> observation;
+  if (c == Covariance::kShared) {
+    observation = std::make_shared<SharedGaussians>(model, options, where);
+  } else {
+    observation = std::make_shared<DiagonalGaussians>(model, options);
+  }
+  return std::make_unique<Classifier>(model, std::move(observation), options, where);
 }
 
 namespace {

@@ -1,7 +1,8 @@
 // Gaussian Bayes classification of the six emotions (and the neutral class
-// where the model has it) over FAP values (FAPU),
-// with the model's cells as observation model (paper, section 5): one
-// interface, two observation models.
+// where the model has it) over FAP values (FAPU), with the model's cells as
+// observation model (paper, section 5): one classifier, observation models
+// plugged in (classify/class_conditional.hpp, which also holds the
+// statistics policy and the variance floor):
 //
 //  - diagonal (classify/naive_bayes.hpp): the paper's naive Bayes, a
 //    variance per class and FAP, FAPs independent;
@@ -9,34 +10,22 @@
 //    pooled over that intensity's cells, OAS-shrunk toward its diagonal,
 //    because FAPs move together (left and right, inner and outer points).
 //
-// The statistics policy is the same for both (this file):
-//  - class e at gender g and intensity i uses the (e, g, i) cell's mean of
-//    a FAP when the model has it, else the (e, mixt, i) cell's (unknown
-//    gender: mixt directly). Every command follows this rule;
-//  - statistics from fewer than 2 samples are left out (as if absent);
-//  - a class without intensity (neutral: cells of intensity none) uses its
-//    cells at every intensity, and its predicted intensity is none;
-//  - when no cell of class e has FAP f but another class's does (the "*"
-//    of the paper's Table 2), class e uses a background for f shared by
-//    every class that lacks it: the mean and variance of the equal-weight
-//    mixture of the classes that have f. A FAP no class has is ignored;
+// This classifier owns, once for every observation model:
 //  - intensity unknown: p(x | e) = sum_i w_ei p(x | e, i), a mixture over
-//    the intensities at which e has cells and the model has usable ones, weighted by the model's training
-//    counts when it records them, equally otherwise. The predicted
-//    intensity is the most probable one for the predicted emotion.
-//    Intensity given: classes without a cell at that intensity are left out
-//    (posterior 0);
+//    the intensities at which e has cells and the model has usable ones,
+//    weighted by the model's training counts when it records them, equally
+//    otherwise. The predicted intensity is the most probable one for the
+//    predicted emotion. Intensity given: classes without a cell at that
+//    intensity are left out (posterior 0). A class without intensity
+//    (neutral) is predicted with intensity none;
 //  - priors: uniform over the model's emotions by default; trained = the
-//    model's training counts per emotion.
-//
-// Scoring is in log space: log p(e | x) = log P(e) + log p(x | e) minus the
-// log-sum-exp over the classes, shifted by its maximum so nothing
-// underflows. An unavailable value (NaN) is marginalised out exactly.
-//
-// Variance floor (documented, as scikit-learn's GaussianNB): every variance
-// gets epsilon = var_smoothing * (the largest per-FAP variance of the
-// pooled data of the cells in use), and at least 1e-12 FAPU^2, so log(0)
-// and division by zero never happen.
+//    model's training counts per emotion;
+//  - normalisation in log space: log p(e | x) = log P(e) + log p(x | e)
+//    minus the log-sum-exp over the classes, shifted by its maximum so
+//    nothing underflows;
+//  - batches: blocks of rows scored by the observation model's kernels, on
+//    every core for large batches; a row with an unavailable value (NaN) is
+//    scored alone, with its exact marginal.
 //
 // Thread safety: a constructed Classifier is immutable; its const member
 // functions may be called from several threads at once.
@@ -51,25 +40,12 @@
 
 #include <Eigen/Core>
 
+#include "classify/class_conditional.hpp"
 #include "classify/sample_matrix.hpp"
 #include "core/labels.hpp"
-#include "model/covariance.hpp"
 #include "model/model.hpp"
 
 namespace fapbayes {
-
-enum class Covariance { kDiagonal, kShared };
-std::string_view Name(Covariance c);                        // diagonal, shared
-std::optional<Covariance> ParseCovariance(std::string_view text);  // diagonal, shared
-
-struct ClassifierOptions {
-  // kSample: the cells' sample variances (n - 1); kMaximumLikelihood: m2 / n as scikit-learn.
-  VarianceEstimate variance = VarianceEstimate::kSample;
-  double var_smoothing = 1e-9;
-  bool trained_priors = false;
-  // nullopt: shared when the model has scatter matrices, else diagonal.
-  std::optional<Covariance> covariance;
-};
 
 struct Prediction {
   Emotion emotion = Emotion::kAnger;
@@ -81,66 +57,62 @@ struct Prediction {
 
 class Classifier {
  public:
-  virtual ~Classifier() = default;
+  // `observation` must have been built on `model` (its classes are
+  // model.Emotions(), its columns the model's FAPs). Throws InputError
+  // (naming `where`) when the model has no usable cell, or when trained
+  // priors or the maximum-likelihood variance are asked of a model without
+  // counts; std::invalid_argument when `observation` is null.
+  Classifier(const Model& model, std::shared_ptr<const ClassConditional> observation, ClassifierOptions options, std::string where = "model");
 
   // x: one value per model FAP column (NaN = unavailable), in FAPU.
   // Throws std::invalid_argument when x has the wrong size, InputError
-  // when the model has no cells at the requested intensity. Intensity none
-  // (a sample labelled neutral) is scored as unknown: a label that only
-  // the neutral class has must not tell the classifier the answer.
+  // when the model has no cells at the requested intensity or x holds an
+  // infinite value. Intensity none (a sample labelled neutral) is scored
+  // as unknown: a label that only the neutral class has must not tell the
+  // classifier the answer.
   Prediction Classify(const Eigen::VectorXd& x, Gender gender, Intensity intensity) const;
 
   // Many samples at once (rows of X, one column per model FAP), all of one
   // gender and intensity: the same results as Classify row by row. `out`
   // is resized to X.rows().
-  virtual void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const = 0;
+  void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const;
   // Only the most probable emotion of each row (what scikit-learn's predict gives).
-  virtual std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const = 0;
+  std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const;
 
-  virtual Covariance covariance() const = 0;
-  // "naive Bayes (diagonal covariance)", for reports.
-  std::string Description() const;
+  Covariance covariance() const { return observation_->covariance(); }
+  std::string Description() const { return observation_->Description(); }
+  const ClassConditional& observation() const { return *observation_; }
   const std::vector<Emotion>& classes() const { return classes_; }
   // True when the model has a cell of intensity i with usable statistics (2 or more samples, or imported).
-  bool UsableIntensity(Intensity i) const;
+  bool UsableIntensity(Intensity i) const { return fapbayes::UsableIntensity(model_, i); }
 
   const Model& model() const { return model_; }
   const ClassifierOptions& options() const { return options_; }
   double log_prior(Emotion e) const { return log_prior_[static_cast<std::size_t>(e)]; }
+  // log weight of intensity i (mild or strong) in the mixture of class e; -inf where e has no cell there.
+  double LogIntensityWeight(Emotion e, Intensity i) const;
 
-  // Per class (rows in classes() order) and FAP (columns), for one gender
-  // and intensity: the means after fallbacks and background, the diagonal
-  // variances with the floor, and which classes have cells there.
-  struct Moments {
-    Eigen::MatrixXd mean, variance;
-    Eigen::MatrixXd used;        // 1 where the FAP counts for the class, 0 where ignored
-    std::vector<bool> has_class;
-    double epsilon = 0;          // the variance floor added
-  };
-  Moments ClassMoments(CellGender g, Intensity i) const;
+  // See ClassMoments (class_conditional.hpp), with this classifier's classes and options.
+  Moments ClassMoments(CellGender g, Intensity i) const { return fapbayes::ClassMoments(model_, classes_, options_, g, i); }
 
- protected:
-  // Throws InputError (naming `where`) when the model has no usable cell,
-  // or when trained priors are asked of a model without counts.
-  Classifier(const Model& model, ClassifierOptions options, std::string where);
-
-  // log p(x | class, g, i) per class (classes() order); -inf for classes
-  // without cells there. x may hold NaN (marginalised out).
-  virtual Eigen::VectorXd LogLikelihoods(CellGender g, Intensity i, const Eigen::VectorXd& x) const = 0;
-
-  // Turns the joint log-likelihoods (with the priors) of the classes,
-  // jll[c * stride] in classes() order, into p's posteriors, log posteriors
-  // and emotion; returns the best class. Throws InputError when no class
-  // can score the sample. The caller sets p.intensity (PredictedIntensity).
-  std::size_t Normalise(const double* jll, std::ptrdiff_t stride, Prediction& p) const;
+ private:
+  struct Block;
   // The intensity to score at: none counts as unknown (see Classify).
   // Unknown becomes the model's only usable intensity when it has one and
   // every class's mixture weight there is 1: the same numbers, scored by
-  // the batch kernels' faster path for a given intensity.
-  Intensity AsGiven(Intensity i) const {
-    if (i == Intensity::kNone) i = Intensity::kUnknown;
-    return i == Intensity::kUnknown && sole_intensity_ ? *sole_intensity_ : i;
-  }
+  // the observation model's faster path for a given intensity.
+  Intensity AsGiven(Intensity i) const;
+  // The intensities to score for a requested one (unknown: the model's
+  // usable ones); throws InputError when the model has none of them.
+  std::vector<Intensity> IntensitiesFor(Intensity intensity) const;
+  // Joint log-likelihoods (with priors) of a block's rows into jll[c * ld + n]; see Block.
+  void ScoreRows(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity, const std::vector<Intensity>& scored,
+                 Block& b) const;
+  // Turns the joint log-likelihoods (with the priors) of the classes,
+  // jll[c * stride] in classes() order, into p's posteriors, log posteriors
+  // and emotion; returns the best class. Throws InputError when no class
+  // can score the sample.
+  std::size_t Normalise(const double* jll, std::ptrdiff_t stride, Prediction& p) const;
   // The intensity predicted with class `best`: none for a class without
   // intensity (neutral), else the given intensity, or (unknown) the one
   // under which the class's weighted log-likelihood is higher.
@@ -148,19 +120,13 @@ class Classifier {
     if (intensityless_[best]) return Intensity::kNone;
     return given != Intensity::kUnknown ? given : mild > strong ? Intensity::kMild : Intensity::kStrong;
   }
-  // The cell of class e at gender g that serves intensity i: (e, g, i), or
-  // (e, g, none) for the neutral class; nullptr when the model has neither.
-  const Model::Cell* ClassCell(Emotion e, CellGender g, Intensity i) const;
-  // The intensities to score for a requested one (unknown: the model's
-  // usable ones); throws InputError when the model has none of them.
-  std::vector<Intensity> IntensitiesFor(Intensity intensity) const;
-  // log weight of intensity k (0 mild, 1 strong) in class c's mixture.
-  double log_intensity_weight(std::size_t c, std::size_t k) const { return log_intensity_weight_[c][k]; }
-  const std::string& where() const { return where_; }
   void CheckColumns(Eigen::Index columns, const char* function) const;
+  // Runs fn(r0, rows, block) over blocks of X's rows, on every core for large X.
+  template <typename Fn>
+  void ForBlocks(const SampleMatrix& X, Fn&& fn) const;
 
- private:
   Model model_;
+  std::shared_ptr<const ClassConditional> observation_;
   ClassifierOptions options_;
   std::string where_;
   std::vector<Emotion> classes_;

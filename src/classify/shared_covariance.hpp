@@ -2,8 +2,9 @@
 // covariance pooled over that intensity's cells and shared by every class
 // (a linear discriminant per intensity), because FAPs move together (left
 // and right lip corners correlate at 0.93 within an emotion in CK+; a
-// diagonal model counts such evidence twice). Statistics policy, priors,
-// intensity mixture and floor: classify/classifier.hpp.
+// diagonal model counts such evidence twice). Statistics policy and floor:
+// classify/class_conditional.hpp; priors, intensity mixture and batches:
+// classify/classifier.hpp.
 //
 // For intensity i (mild or strong), with the model's mixt cells of that
 // intensity, and of intensity none (the neutral class, which is compared
@@ -13,8 +14,10 @@
 //             (sample; VarianceEstimate::kMaximumLikelihood: / sum of n),
 //   + the variance floor epsilon of the policy on the diagonal,
 //   R       = D^-1 Sigma D^-1, D = diag(sqrt(diag Sigma)) (correlations),
-//   rho     = OAS shrinkage (Chen, Wiesel, Eldar and Hero, IEEE TSP 2010)
-//             of R toward the identity, with p FAPs and n = sum n - cells:
+//   rho     = OAS shrinkage of R toward the identity in scikit-learn's form
+//             (sklearn.covariance.oas: the estimator of Chen, Wiesel, Eldar
+//             and Hero, IEEE TSP 2010, without its 2/p terms in numerator
+//             and denominator), with p FAPs and n = sum n - cells:
 //             alpha = mean of the squared entries of R,
 //             rho = min(1, (alpha + 1) / ((n + 1) (alpha - 1/p))),
 //   Sigma_s = D ((1 - rho) R + rho I) D, Cholesky once, log-determinant from it.
@@ -25,41 +28,42 @@
 //
 // log p(x | e, i) = log N(x; m_e,i, Sigma_s,i); an unavailable value (NaN)
 // is marginalised exactly: the sub-vector and the sub-matrix of the
-// observed FAPs. Batches of one intensity need only the linear
-// discriminants w = Sigma_s^-1 m, b = -m^T Sigma_s^-1 m / 2 + log prior (the
-// quadratic term is common to the classes and cancels), scored by a kernel
-// of 8 rows at a time on every core; an unknown intensity (a mixture of two
-// Gaussians per class) whitens each block (y = L^-1 x) and scores every
-// class with one matrix product.
+// observed FAPs. Blocks whose common term may be dropped (one intensity)
+// need only the linear discriminants w = Sigma_s^-1 m, b = -m^T Sigma_s^-1
+// m / 2 (the quadratic term is common to the classes and cancels), scored by
+// a kernel of 8 rows at a time; full log-likelihoods (an unknown intensity:
+// a mixture of two Gaussians per class) whiten the block (y = L^-1 x) and
+// score every class with one matrix product.
 //
-// Thread safety: as Classifier (immutable once constructed).
+// Thread safety: immutable once constructed.
 #pragma once
 
 #include <map>
 
+#include "classify/class_conditional.hpp"
 #include "classify/classifier.hpp"
 #include "model/covariance.hpp"
 
 namespace fapbayes {
 
-class SharedCovarianceBayes : public Classifier {
+class SharedGaussians final : public ClassConditional {
  public:
   // Throws InputError (naming `where`) when the model has no scatter
   // matrices, or none at an intensity it has cells of.
-  SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where = "model");
+  SharedGaussians(const Model& model, const ClassifierOptions& options, const std::string& where = "model");
 
-  void ClassifyBatch(const SampleMatrix& X, Gender gender, Intensity intensity, std::vector<Prediction>& out) const override;
-  std::vector<Emotion> PredictBatch(const SampleMatrix& X, Gender gender, Intensity intensity) const override;
   Covariance covariance() const override { return Covariance::kShared; }
+  std::string Description() const override { return "Gaussian Bayes, one covariance per intensity shared by the classes (OAS-shrunk)"; }
+  Eigen::VectorXd LogLikelihoods(CellGender g, Intensity i, const Eigen::VectorXd& x) const override;
+  void ScoreBlock(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity i, bool common_dropped, const double* offset,
+                  double* out, Eigen::Index ld) const override;
 
-  // The shrunk covariance of an intensity (FAPU^2) and its OAS coefficient.
+  // The shrunk covariance of an intensity (FAPU^2) and its OAS coefficient;
+  // std::invalid_argument for an intensity without one.
   const Eigen::MatrixXd& SharedCovarianceOf(Intensity i) const { return GaussianFor(i).sigma; }
   double ShrinkageOf(Intensity i) const { return GaussianFor(i).shrinkage; }
-  // Class means (rows in classes() order) at a gender and intensity.
+  // Class means (rows in classes order) at a gender and intensity.
   const Eigen::MatrixXd& ClassMeans(Gender gender, Intensity i) const { return TableFor(ToCellGender(gender), i).mean; }
-
- protected:
-  Eigen::VectorXd LogLikelihoods(CellGender g, Intensity i, const Eigen::VectorXd& x) const override;
 
  private:
   struct Gaussian {  // per intensity
@@ -80,21 +84,22 @@ class SharedCovarianceBayes : public Classifier {
   };
   const Gaussian& GaussianFor(Intensity i) const;
   const Table& TableFor(CellGender g, Intensity i) const;
-  // Per class and intensity k, the weighted log-likelihoods of rows
-  // [r0, r0 + rows) into ll[k] (rows x C); which intensities were scored.
-  void ScoreBlock(const SampleMatrix& X, Eigen::Index r0, Eigen::Index rows, CellGender g, Intensity intensity,
-                  std::array<Eigen::MatrixXd, 2>& ll, std::array<bool, 2>& scored) const;
 
-  // Linear discriminants (with the priors) of every row of X, 8 rows at a
-  // time on every core: emit(n0, lanes, acc, bad) for rows n0 .. n0 + lanes
-  // with acc[c][n] the score of class c for row n0 + n; bad[n] is NaN for
-  // rows with a NaN or infinite value.
-  // (A template defined in the .cpp, its only user: emit is inlined in the row loop.)
-  template <typename Emit>
-  void LinearScores(const SampleMatrix& X, const Table& t, Emit&& emit) const;
-
+  Eigen::Index num_classes_ = 0;
   std::map<Intensity, Gaussian> gaussians_;
   std::map<std::pair<CellGender, Intensity>, Table> tables_;
+};
+
+// The classifier with the shared-covariance observation model.
+class SharedCovarianceBayes final : public Classifier {
+ public:
+  // Throws InputError (naming `where`) as SharedGaussians and Classifier.
+  SharedCovarianceBayes(const Model& model, ClassifierOptions options, const std::string& where = "model")
+      : Classifier(model, std::make_shared<SharedGaussians>(model, options, where), options, where) {}
+  const SharedGaussians& gaussians() const { return static_cast<const SharedGaussians&>(observation()); }
+  const Eigen::MatrixXd& SharedCovarianceOf(Intensity i) const { return gaussians().SharedCovarianceOf(i); }
+  double ShrinkageOf(Intensity i) const { return gaussians().ShrinkageOf(i); }
+  const Eigen::MatrixXd& ClassMeans(Gender gender, Intensity i) const { return gaussians().ClassMeans(gender, i); }
 };
 
 }  // namespace fapbayes

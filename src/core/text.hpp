@@ -1,7 +1,8 @@
 // Strict text parsing shared by every reader.
 //
-// Numbers are parsed with std::from_chars: the whole token must be a finite
-// number (NaN and Inf are rejected, so is "12abc"); a leading '+' is allowed.
+// Numbers are parsed to the double std::from_chars gives (by fast_float and
+// a fast path, ParseDouble below): the whole token must be a finite number
+// (NaN and Inf are rejected, so is "12abc"); a leading '+' is allowed.
 // Every failure is an InputError naming the file and the line.
 #pragma once
 

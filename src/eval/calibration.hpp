@@ -4,7 +4,9 @@
 //  - log-loss: the mean of -log p(true class), p clipped to [1e-15, 1]
 //    (as scikit-learn's log_loss), natural log;
 //  - Brier score: the mean over samples of sum_c (p_c - [c = true])^2 over
-//    the six emotions (0 best, 2 worst);
+//    the seven classes (the six emotions and neutral; a class the model
+//    lacks has p_c = 0 and adds 1 only where it is the true one), 0 best,
+//    2 worst;
 //  - expected calibration error (ECE): the top posterior of each sample in
 //    10 equal-width bins of [0, 1] (a top posterior of exactly 1 goes in the
 //    last), sum over bins of (n_bin / N) |accuracy_bin - mean top posterior_bin|.

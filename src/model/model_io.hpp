@@ -21,8 +21,10 @@
 // number > 0, found -2". A scatter matrix must have one row per FAP of the
 // right length, a cell with it counted statistics of one n for every FAP, a
 // diagonal equal to each FAP's m2 (relative 1e-9); the mixt cells' scatter
-// matrices of each intensity, pooled, must be positive semi-definite (an
-// LDLT factorisation; the error names the cells). The counts of a model
+// matrices of each intensity, pooled, must be positive semi-definite (its
+// least eigenvalue >= -1e-9 times its largest diagonal entry: an LDLT
+// fails on the singular matrices few samples give; the error names the
+// cells). The counts of a model
 // whose cells have scatter must equal its mixt cells' n.
 #pragma once
 
