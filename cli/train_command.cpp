@@ -17,6 +17,8 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   AddDatasetOptions(options, /*pairs=*/false);
   options.add_options()
       ("output,o", po::value<std::string>(), "the model file to write (JSON)")
+      ("covariance", po::value<std::string>()->default_value("shared"),
+       "shared: per-FAP statistics and scatter matrices, from the samples with every FAP (others are left out, counted); diagonal: per-FAP statistics only, from every available value")
       ("source", po::value<std::string>(), "provenance: what the data is (default: the input's name)")
       ("notes", po::value<std::string>()->default_value(""), "provenance notes");
   po::variables_map vm;
@@ -31,7 +33,10 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   if (!vm.count("output")) throw UsageError("train needs -o MODEL.json");
   const MeasureOptions measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   auto source = OpenFapSource(vm, measure);
-  Trainer trainer(source->faps());
+  const std::string covariance = vm["covariance"].as<std::string>();
+  const std::optional<Covariance> kind = ParseCovariance(covariance);
+  if (!kind) throw UsageError("--covariance: expected shared or diagonal, found '" + covariance + "'");
+  Trainer trainer(source->faps(), *kind == Covariance::kShared);
   std::size_t unusable = 0;
   std::optional<FapRow> first;  // the reference of the first sample is the model's; every other must agree
   Progress progress(err, "train");
@@ -45,10 +50,16 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   });
   progress.Clear();  // the closing lines on a line of their own
   if (unusable > 0) err << "fapbayes train: " << unusable << " samples without an emotion or an intensity were not used\n";
-  if (trainer.incomplete() > 0) {
-    err << "fapbayes train: " << trainer.incomplete() << " samples lack some FAPs: the cells they fall in have no scatter matrix, so the model is for the diagonal covariance only\n";
+  if (trainer.left_out() > 0) {
+    err << "fapbayes train: " << Counted(trainer.left_out(), "sample") << " of " << trainer.left_out() + trainer.added()
+        << (trainer.left_out() == 1 ? " lacks some FAPs and was" : " lack some FAPs and were")
+        << " left out: the shared covariance needs complete samples (--covariance diagonal uses every available value)\n";
   }
-  if (trainer.added() == 0) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to train on");
+  if (trainer.added() == 0) {
+    throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input",
+                     trainer.left_out() > 0 ? "every labelled sample lacks some FAPs: nothing to train the shared covariance on (--covariance diagonal uses every available value)"
+                                            : "no labelled sample to train on");
+  }
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : vm["expressive"].as<std::string>();
   Provenance p;
   p.source = vm.count("source") ? vm["source"].as<std::string>() : std::filesystem::path(input).filename().string();

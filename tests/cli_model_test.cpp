@@ -14,6 +14,7 @@ namespace {
 using test::RunCli;
 using test::TempDir;
 using test::WriteText;
+using test::Contains;
 
 const std::string kRepo = FAPBAYES_SOURCE_DIR;
 
@@ -74,6 +75,42 @@ TEST(CliModel, TrainThenMergeEqualsTrainingOnTheUnion) {
       EXPECT_NEAR((*merged.FindCell(key))[c]->sd, cell[c]->sd, 1e-9);
     }
   }
+}
+
+// The one policy for unavailable values (model/train.hpp): the default
+// (shared) leaves a sample with an empty FAP out, says so and keeps the
+// scatter matrices; --covariance diagonal uses every available value.
+TEST(CliModel, TrainLeavesOutSamplesLackingAFapAndSaysHowMany) {
+  TempDir dir;
+  WriteFapTable(dir / "t.csv", 60, 5);
+  std::string table = test::ReadAll(dir / "t.csv");
+  // Empty the second field after the labels of the 3rd data row: cut one FAP value out of it.
+  std::size_t at = 0;
+  for (int line = 0; line < 3; ++line) at = table.find('\n', at) + 1;
+  const std::size_t row_end = table.find('\n', at);
+  const std::size_t last_comma = table.rfind(',', row_end);
+  table.erase(last_comma + 1, row_end - last_comma - 1);
+  WriteText(dir / "t.csv", table);
+  const auto shared = RunCli({"train", dir / "t.csv", "-o", dir / "s.json"});
+  ASSERT_EQ(shared.status, 0) << shared.err;
+  EXPECT_TRUE(Contains(shared.err, "1 sample of 60 lacks some FAPs and was left out")) << shared.err;
+  const Model s = ReadModel(dir / "s.json");
+  EXPECT_TRUE(s.has_scatter());
+  double n = 0;
+  for (const auto& [key, count] : s.counts()) n += count;
+  EXPECT_EQ(n, 59);
+  const auto diagonal = RunCli({"train", dir / "t.csv", "--covariance", "diagonal", "-o", dir / "d.json"});
+  ASSERT_EQ(diagonal.status, 0) << diagonal.err;
+  EXPECT_FALSE(Contains(diagonal.err, "left out")) << diagonal.err;
+  const Model d = ReadModel(dir / "d.json");
+  EXPECT_FALSE(d.has_scatter());
+  n = 0;
+  for (const auto& [key, count] : d.counts()) n += count;
+  EXPECT_EQ(n, 60);
+  const auto bad = RunCli({"train", dir / "t.csv", "--covariance", "full", "-o", dir / "x.json"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(Contains(bad.err, "expected shared or diagonal, found 'full'")) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
 }
 
 TEST(CliClassify, ClassifiesAFapTableAndReportsAccuracy) {

@@ -34,7 +34,8 @@ Model TrainRandom(unsigned seed, int samples) {
 }
 
 TEST(Model, TrainingPoolsGendersIntoMixtCells) {
-  Trainer t({3, 31});
+  // Per-FAP statistics only (the diagonal covariance's training), where an unavailable value leaves only its FAP.
+  Trainer t({3, 31}, /*with_scatter=*/false);
   t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 10));
   t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 14));
   t.Add(Emotion::kJoy, Gender::kUnknown, Intensity::kStrong, Eigen::Vector2d(5, NAN));

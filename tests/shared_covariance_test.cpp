@@ -398,12 +398,43 @@ TEST(SharedCovariance, ModelsWithoutScatterAreDiagonalOnly) {
   ClassifierOptions o;
   o.covariance = Covariance::kShared;
   ExpectInputError([&] { MakeClassifier(paper, o, "paper.json"); }, {"paper.json", "no scatter matrices", "diagonal"});
-  // Rows with an unavailable FAP leave the cell without a scatter matrix.
+}
+
+// One policy for unavailable values (train.hpp), the command line's and Python's:
+// with scatter matrices a row with NaN is left out whole, counted; without, every value counts.
+TEST(SharedCovariance, ARowWithAnUnavailableFapIsLeftOutOfAModelWithScatterAndCounted) {
   Trainer t({3, 31});
-  t.Add(Emotion::kJoy, Gender::kUnknown, Intensity::kStrong, Eigen::Vector2d(1, 2));
-  t.Add(Emotion::kJoy, Gender::kUnknown, Intensity::kStrong, Eigen::Vector2d(3, NAN));
+  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 2));
+  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 6));
+  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(100, NAN));
   EXPECT_EQ(t.incomplete(), 1u);
-  EXPECT_FALSE(t.Finish({}).has_scatter());
+  EXPECT_EQ(t.left_out(), 1u);
+  EXPECT_EQ(t.added(), 2u);
+  const Model m = t.Finish({});
+  ASSERT_TRUE(m.has_scatter());  // one NaN no longer turns the model diagonal-only
+  for (CellGender g : {CellGender::kFemale, CellGender::kMixt}) {
+    const CellKey key{Emotion::kJoy, g, Intensity::kStrong};
+    ASSERT_NE(m.FindCell(key), nullptr);
+    EXPECT_EQ((*m.FindCell(key))[0]->n, 2);
+    EXPECT_EQ((*m.FindCell(key))[0]->mean, 2.0);  // (1 + 3) / 2: the 100 of the incomplete row is not in it
+    EXPECT_EQ((*m.FindScatter(key))(0, 1), (1 - 2.0) * (2 - 4.0) + (3 - 2.0) * (6 - 4.0));
+  }
+  EXPECT_EQ(m.counts().at({Emotion::kJoy, Intensity::kStrong}), 2.0);
+
+  Trainer diagonal({3, 31}, /*with_scatter=*/false);
+  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 2));
+  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 6));
+  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(101, NAN));
+  EXPECT_EQ(diagonal.incomplete(), 1u);
+  EXPECT_EQ(diagonal.left_out(), 0u);
+  EXPECT_EQ(diagonal.added(), 3u);
+  const Model d = diagonal.Finish({});
+  const Model::Cell& cell = *d.FindCell({Emotion::kJoy, CellGender::kMixt, Intensity::kStrong});
+  EXPECT_EQ(cell[0]->n, 3);
+  EXPECT_EQ(cell[0]->mean, 35.0);  // (1 + 3 + 101) / 3
+  EXPECT_EQ(cell[1]->n, 2);
+  EXPECT_EQ(cell[1]->mean, 4.0);
+  EXPECT_FALSE(d.has_scatter());
 }
 
 TEST(SharedCovariance, ScatterIsWrittenReadAndCheckedOnLoad) {

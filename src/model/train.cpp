@@ -53,16 +53,15 @@ bool Trainer::Add(std::optional<Emotion> emotion, Gender gender, Intensity inten
     throw std::invalid_argument("Trainer::Add: expected " + std::to_string(faps_.size()) + " FAP values, got " + std::to_string(values.size()));
   }
   const bool complete = !values.hasNaN();
+  if (!complete && with_scatter_) {  // left out: a covariance needs complete rows (see the header)
+    ++incomplete_;
+    return true;
+  }
   const auto add = [&](const CellKey& key) {
     if (with_scatter_) {
       Scatter& sc = ScatterFor(key);
-      if (!complete) {
-        sc.complete = false;
-        sc.block.resize(0, 0);
-      } else if (sc.complete) {
-        sc.block.row(sc.filled++) = values.transpose();
-        if (sc.filled == kBlock) sc.Flush();
-      }
+      sc.block.row(sc.filled++) = values.transpose();
+      if (sc.filled == kBlock) sc.Flush();
     }
     Sums& s = SumsFor(key);
     if (complete && s.every_shift) {  // the same sums as below, a whole row at a time, with no temporary
@@ -106,7 +105,7 @@ Model Trainer::Finish(Provenance provenance) const {
       model.SetStats(key, static_cast<int>(c), st);
     }
     const auto sc = scatters_.find(key);
-    if (sc == scatters_.end() || !sc->second.complete) continue;
+    if (sc == scatters_.end()) continue;
     Scatter done = sc->second;
     done.Flush();
     for (Eigen::Index c = 0; c < s.n.size(); ++c) {

@@ -724,6 +724,10 @@ PYBIND11_MODULE(_fapbayes, m) {
             throw InputError("sample " + std::to_string(k), std::string(Name(e[k])) + " needs an intensity (mild or strong), found " + std::string(Name(i[k])));
           }
         }
+        if (trainer.added() == 0) {
+          py::gil_scoped_acquire acquire;
+          ValueError("X: every row has NaN: the shared covariance needs complete rows (scatter=False, covariance='diagonal', uses every available value)");
+        }
         return trainer.Finish(p);
       },
       py::arg("X"), py::arg("emotion"), py::arg("gender") = py::none(), py::arg("intensity") = "strong", py::arg("faps") = std::vector<int>{},

@@ -207,6 +207,24 @@ Classified ClassifyFrames(const Sequence& seq, const std::vector<LandmarkSet>& n
 
 }  // namespace
 
+std::vector<std::size_t> NeutralFrames(const std::vector<double>& p_neutral) {
+  std::vector<std::pair<double, std::size_t>> scored;
+  for (std::size_t k = 0; k < p_neutral.size(); ++k) {
+    if (!std::isnan(p_neutral[k])) scored.push_back({p_neutral[k], k});
+  }
+  std::vector<std::size_t> chosen;
+  for (const auto& [p, k] : scored) {
+    if (p >= 0.5) chosen.push_back(k);
+  }
+  if (chosen.empty() && !scored.empty()) {
+    std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+    const std::size_t n = std::max<std::size_t>(1, scored.size() / 10);
+    for (std::size_t j = 0; j < n; ++j) chosen.push_back(scored[j].second);
+    std::sort(chosen.begin(), chosen.end());
+  }
+  return chosen;
+}
+
 std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames) {
   std::vector<TimelineEvent> events;
   for (std::size_t k = 0; k < frames.size();) {
@@ -350,20 +368,7 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
         });
         break;
       }
-      std::vector<std::pair<double, std::size_t>> scored;
-      for (std::size_t k : faces) {
-        if (!std::isnan(p_neutral[k])) scored.push_back({p_neutral[k], k});
-      }
-      std::vector<std::size_t> chosen;
-      for (const auto& [p, k] : scored) {
-        if (p >= 0.5) chosen.push_back(k);
-      }
-      if (chosen.empty()) {
-        std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
-        const std::size_t n = std::max<std::size_t>(1, scored.size() / 10);
-        for (std::size_t j = 0; j < n; ++j) chosen.push_back(scored[j].second);
-        std::sort(chosen.begin(), chosen.end());
-      }
+      const std::vector<std::size_t> chosen = NeutralFrames(p_neutral);
       made_of[0] = chosen;
       neutrals[0] = median_of(chosen);
       break;

@@ -114,6 +114,12 @@ struct TimelineOptions {
 // InputError when the neutral cannot be made (no frame with a face, a bad file).
 Timeline RunTimeline(const Sequence& sequence, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options);
 
+// The offline auto neutral's frames (see the header): the indices k with
+// p_neutral[k] >= 0.5, or when there are none the tenth of the measured
+// frames (NaN: not measured) with the highest p_neutral (at least one; the
+// earlier of equals), in increasing order. Empty when none was measured.
+std::vector<std::size_t> NeutralFrames(const std::vector<double>& p_neutral);
+
 // The maximal runs of one emotion (neutral runs are not events) of the filtered labels.
 std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames);
 

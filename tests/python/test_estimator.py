@@ -51,6 +51,24 @@ def test_probabilities_are_the_library_classifier_in_classes_order(synthetic):
     np.testing.assert_allclose(est.predict_log_proba(X2), np.log(proba), rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.parametrize("covariance", ["shared", "diagonal"])
+def test_synonym_labels_out_of_alphabetical_order_keep_classes_order(covariance):
+    # classes_ sorts the labels (angry, disgusted, happy, scared), which are
+    # anger, disgust, joy, fear: neither the library's order nor that of the
+    # emotions' names. Each column must still be its class's.
+    rng = np.random.default_rng(4)
+    labels = np.array(["scared", "happy", "angry", "disgusted"], dtype=object)
+    centres = {"scared": 0.0, "happy": 10.0, "angry": 20.0, "disgusted": 30.0}
+    y = np.repeat(labels, 25)
+    X = np.array([[centres[c] + rng.normal(0, 1), rng.normal(0, 1)] for c in y])
+    est = fapbayes.FapBayesClassifier(covariance=covariance).fit(X, y)
+    assert list(est.classes_) == ["angry", "disgusted", "happy", "scared"]
+    proba = est.predict_proba(X)
+    np.testing.assert_array_equal(est.classes_[np.argmax(proba, axis=1)], est.predict(X))
+    # Well separated: every row's own class has the highest probability, in its column.
+    np.testing.assert_array_equal(est.classes_[np.argmax(proba, axis=1)], y)
+
+
 def test_diagonal_ml_is_gaussian_nb():
     rng = np.random.default_rng(5)
     X = np.vstack([rng.normal(m, s, size=(50, 4)) for m, s in ((0, 1), (1.5, 2), (-1, 0.5))])

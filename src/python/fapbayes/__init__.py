@@ -26,6 +26,7 @@ Main entry points: ``read_landmarks``, ``read_dataset``, ``extract``,
 from __future__ import annotations
 
 import pathlib as _pathlib
+import warnings as _warnings
 
 import numpy as _np
 
@@ -237,7 +238,18 @@ def train(X, emotion, gender=None, intensity="strong", faps=None, measurement="c
     (the default for every row) or per row ("none" for neutral rows).
     ``faps``: the FAP numbers of X's columns (``FAPS`` by default).
     ``scatter=False`` trains per-FAP statistics only (diagonal covariance).
+    Unavailable values, as the command line's ``train``: with scatter
+    matrices a row with NaN is left out (a UserWarning counts them: the
+    shared covariance needs complete rows); without, every available value
+    counts.
     """
+    if scatter:
+        values = _np.asarray(X, dtype=_np.float64)
+        if values.ndim == 2 and values.shape[0] > 0:
+            left_out = int(_np.isnan(values).any(axis=1).sum())
+            if 0 < left_out < values.shape[0]:
+                _warnings.warn(f"{left_out} training rows with NaN left out: the shared covariance needs complete rows "
+                              "(scatter=False, covariance='diagonal', uses every available value)", UserWarning, stacklevel=2)
     return _native.train(X, list(emotion) if not isinstance(emotion, str) else emotion, gender, intensity,
                          list(FAPS if faps is None else faps), measurement, reference, scatter)
 

@@ -108,18 +108,7 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
             intensity = "strong"
         if self.covariance not in ("shared", "diagonal"):
             raise ValueError(f"covariance: expected 'shared' or 'diagonal', found {self.covariance!r}")
-        if self.covariance == "shared":
-            # The shared covariance is estimated from complete rows (a scatter
-            # matrix of rows with different FAPs would not be one covariance).
-            complete = ~np.isnan(X).any(axis=1)
-            if not complete.all():
-                if not complete.any():
-                    raise ValueError("every training row has NaN: the shared covariance needs complete rows (covariance='diagonal' takes them)")
-                warnings.warn(f"{int((~complete).sum())} training rows with NaN left out: the shared covariance needs complete rows "
-                              "(covariance='diagonal' uses them)", UserWarning)
-                X, emotion_of_row = X[complete], emotion_of_row[complete]
-                gender = gender if gender is None or isinstance(gender, str) else np.asarray(gender, dtype=object)[complete]
-                intensity = intensity if isinstance(intensity, str) else np.asarray(intensity, dtype=object)[complete]
+        # Rows with NaN: the library's one policy (fapbayes.train; the command line's train).
         self.model_ = train(X, list(emotion_of_row), gender=gender, intensity=intensity, faps=self._columns(X.shape[1]),
                             scatter=self.covariance == "shared")
         self.classifier_ = Classifier(self.model_, covariance=self.covariance, priors=self.priors, var_smoothing=self.var_smoothing,
