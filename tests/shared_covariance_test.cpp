@@ -403,10 +403,14 @@ TEST(SharedCovariance, ModelsWithoutScatterAreDiagonalOnly) {
 // One policy for unavailable values (train.hpp), the command line's and Python's:
 // with scatter matrices a row with NaN is left out whole, counted; without, every value counts.
 TEST(SharedCovariance, ARowWithAnUnavailableFapIsLeftOutOfAModelWithScatterAndCounted) {
+  // Two complete rows and one that lacks FAP 31.
+  const auto add = [](Trainer& t, double third) {
+    t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 2));
+    t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 6));
+    t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(third, NAN));
+  };
   Trainer t({3, 31});
-  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 2));
-  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 6));
-  t.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(100, NAN));
+  add(t, 100);
   EXPECT_EQ(t.incomplete(), 1u);
   EXPECT_EQ(t.left_out(), 1u);
   EXPECT_EQ(t.added(), 2u);
@@ -422,9 +426,7 @@ TEST(SharedCovariance, ARowWithAnUnavailableFapIsLeftOutOfAModelWithScatterAndCo
   EXPECT_EQ(m.counts().at({Emotion::kJoy, Intensity::kStrong}), 2.0);
 
   Trainer diagonal({3, 31}, /*with_scatter=*/false);
-  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(1, 2));
-  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(3, 6));
-  diagonal.Add(Emotion::kJoy, Gender::kFemale, Intensity::kStrong, Eigen::Vector2d(101, NAN));
+  add(diagonal, 101);
   EXPECT_EQ(diagonal.incomplete(), 1u);
   EXPECT_EQ(diagonal.left_out(), 0u);
   EXPECT_EQ(diagonal.added(), 3u);
