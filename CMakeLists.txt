@@ -11,13 +11,14 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# Release is -O3 -DNDEBUG with CMake's defaults; dlib's shape predictor
-# gains most from -march=native, so that is the default build. Portable
-# binaries (for a cluster of mixed CPUs): -DFAPBAYES_NATIVE=OFF. AVX-512 is
+# Release is -O3 -DNDEBUG with CMake's defaults. The default build is
+# portable (any x86-64: what an install should be); -DFAPBAYES_NATIVE=ON
+# optimises for this machine's CPU (the README's commands, the benchmarks'
+# figures: dlib's shape predictor and the batch kernels gain most). AVX-512 is
 # left out: GCC 12's AVX-512 intrinsics make Eigen's code warn falsely
 # (-Wmaybe-uninitialized in avx512fintrin.h, GCC bug 105593), and neither
 # Eigen's small fixed-size work nor dlib's SIMD gains from it here.
-option(FAPBAYES_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(FAPBAYES_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
 option(FAPBAYES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FAPBAYES_BUILD_TESTS "Build the tests" ON)
 # libFuzzer targets for every parser (needs clang): only the library and the fuzzers are built.
@@ -107,8 +108,9 @@ target_include_directories(fapbayes_plot SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 fapbayes_stage(timeline PUBLIC fapbayes_classify fapbayes_measure fapbayes_landmarks fapbayes_model fapbayes_mpeg4 fapbayes_core Eigen3::Eigen)
 fapbayes_stage(eval PUBLIC fapbayes_classify fapbayes_measure fapbayes_model fapbayes_plot fapbayes_core Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
 # Where the shipped data (data/neutral-face.csv), models and the codec module are found by default.
-target_compile_definitions(fapbayes_measure PRIVATE FAPBAYES_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_compile_definitions(fapbayes_model PRIVATE FAPBAYES_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+# (An installed binary finds its own copies first: core/paths.hpp.)
+target_compile_definitions(fapbayes_measure PRIVATE FAPBAYES_SOURCE_TREE="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(fapbayes_model PRIVATE FAPBAYES_SOURCE_TREE="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_library(fapbayes_codecs MODULE src/codec/module/codec_module.cpp)
 target_include_directories(fapbayes_codecs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/stage-include/codec)
@@ -148,6 +150,12 @@ target_include_directories(fapbayes_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(fapbayes_cli PUBLIC fapbayes_lib fapbayes_detect fapbayes_track Boost::program_options PRIVATE fapbayes_warnings)
 add_executable(fapbayes cli/main.cpp)
 target_link_libraries(fapbayes PRIVATE fapbayes_cli fapbayes_warnings)
+# cmake --install: the CLI, its modules, the shipped models and the mean face
+# (the layout core/paths.hpp looks in; relocatable: nothing absolute).
+install(TARGETS fapbayes RUNTIME DESTINATION bin COMPONENT cli)
+install(TARGETS fapbayes_codecs fapbayes_video LIBRARY DESTINATION lib/fapbayes COMPONENT cli)
+install(FILES models/ckplus.json models/ckplus-mean-neutral.json models/ckplus-strong.json models/paper-table2.json DESTINATION share/fapbayes/models COMPONENT cli)
+install(FILES data/neutral-face.csv data/neutral-face-modes.csv DESTINATION share/fapbayes/data COMPONENT cli)
 
 # The Python module (src/python/): pybind11 for Debian's python3 (the
 # interpreter that has Debian's numpy and scikit-learn), unless

@@ -11,6 +11,7 @@
 
 #include "codec/module/codec_module.hpp"
 #include "core/error.hpp"
+#include "core/paths.hpp"
 
 namespace fapbayes {
 
@@ -23,11 +24,6 @@ struct Codecs {
   decltype(&fapbayes_codecs_decode_colour) decode_colour = nullptr;
 };
 
-std::string ExecutableDirectory() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.parent_path().string();
-}
 
 Codecs Load() {
 #ifdef FAPBAYES_CODECS_MODULE
@@ -52,7 +48,10 @@ void* OpenModule(const std::string& file_name, const char* env, const char* comp
     candidates.push_back(given);  // only that one
   } else {
     const std::string exe_dir = ExecutableDirectory();
-    if (!exe_dir.empty()) candidates.push_back(exe_dir + "/" + file_name);
+    if (!exe_dir.empty()) {
+      candidates.push_back(exe_dir + "/" + file_name);
+      candidates.push_back(exe_dir + "/../lib/fapbayes/" + file_name);  // installed (core/paths.hpp)
+    }
     if (compiled && (candidates.empty() || candidates.front() != compiled)) candidates.push_back(compiled);
   }
   std::string tried;

@@ -4,12 +4,13 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/paths.hpp"
 #include "core/text.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "mpeg4/ibug68.hpp"
 
-#ifndef FAPBAYES_DATA_DIR
-#define FAPBAYES_DATA_DIR "data"
+#ifndef FAPBAYES_SOURCE_TREE
+#define FAPBAYES_SOURCE_TREE "."
 #endif
 
 namespace fapbayes {
@@ -122,7 +123,7 @@ std::string FormatNeutralFace(const NeutralFace& face) {
   return out;
 }
 
-std::string DefaultNeutralFacePath() { return (std::filesystem::path(FAPBAYES_DATA_DIR) / "neutral-face.csv").string(); }
+std::string DefaultNeutralFacePath() { return ShippedFile("data/neutral-face.csv", FAPBAYES_SOURCE_TREE); }
 
 LandmarkSet MeanFaceLandmarks(const NeutralFace& face, const std::string& source) {
   LandmarkSet set;

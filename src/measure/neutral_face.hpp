@@ -53,8 +53,8 @@ void ParseNeutralFaceModes(std::string_view text, const std::string& where, Neut
 std::string FormatNeutralFaceModes(const NeutralFace& face);
 std::string ModesPathFor(const std::string& face_path);
 
-// The shipped face (data/neutral-face.csv), looked up next to the source
-// tree the library was built from, then beside the executable's ../share.
+// The shipped face (data/neutral-face.csv): an installed binary's
+// ../share/fapbayes/data, else the source tree's (core/paths.hpp).
 std::string DefaultNeutralFacePath();
 
 // The mean face as the neutral frame of a measurement: its 68 mean points,

@@ -9,20 +9,21 @@
 
 #include "core/error.hpp"
 #include "core/output.hpp"
+#include "core/paths.hpp"
 #include "core/text.hpp"
 #include "core/version.hpp"
 #include "mpeg4/faps.hpp"
 
-#ifndef FAPBAYES_MODELS_DIR
-#define FAPBAYES_MODELS_DIR "models"
+#ifndef FAPBAYES_SOURCE_TREE
+#define FAPBAYES_SOURCE_TREE "."
 #endif
 
 namespace fapbayes {
 
 using nlohmann::json;
 
-std::string DefaultModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus.json").string(); }
-std::string DefaultMeanNeutralModelPath() { return (std::filesystem::path(FAPBAYES_MODELS_DIR) / "ckplus-mean-neutral.json").string(); }
+std::string DefaultModelPath() { return ShippedFile("models/ckplus.json", FAPBAYES_SOURCE_TREE); }
+std::string DefaultMeanNeutralModelPath() { return ShippedFile("models/ckplus-mean-neutral.json", FAPBAYES_SOURCE_TREE); }
 std::string DefaultModelPath(Reference reference) { return reference == Reference::kMeanNeutral ? DefaultMeanNeutralModelPath() : DefaultModelPath(); }
 
 std::string FormatModel(const Model& model) {

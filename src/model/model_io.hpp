@@ -42,7 +42,8 @@ Model ParseModel(const std::string& text, const std::string& where);
 Model ReadModel(const std::string& path);
 void WriteModel(const Model& model, const std::string& path);  // atomically
 
-// models/ckplus.json in the source tree (the default model).
+// models/ckplus.json (the default model): an installed binary's
+// ../share/fapbayes/models, else the source tree's (core/paths.hpp).
 std::string DefaultModelPath();
 // models/ckplus-mean-neutral.json: the default model of samples without a
 // neutral frame (reference mean-neutral, with the neutral class).
