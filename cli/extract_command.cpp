@@ -11,7 +11,9 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   AddDatasetOptions(options);
   options.add_options()
       ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
-      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl");
+      ("format", po::value<std::string>()->default_value("csv"), "csv or jsonl")
+      ("precision", po::value<int>()->default_value(kFapTablePrecision),
+       "significant digits of the FAP values (1-17; 0 = enough to read back the same double)");
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes extract DATASET [-o FILE] [--format csv|jsonl]\n"
@@ -28,7 +30,9 @@ int RunExtract(const Args& args, std::ostream& out, std::ostream& err) {
   dataset->KeepUnlabelled(true);  // unlabelled sequences too (emotion empty), as classify reads them
   auto source = FapSource::FromDataset(std::move(dataset), measure);
   AtomicOutput output(vm["output"].as<std::string>(), &out);
-  FapTableWriter writer(output.stream(), measure.faps, format, measure.name);  // a table of another measurement than the default says so
+  const int precision = vm["precision"].as<int>();
+  if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
+  FapTableWriter writer(output.stream(), measure.faps, format, measure.name, precision);  // a table of another measurement than the default says so
   Progress progress(err, "extract");
   const BatchSummary summary = source->ForEach(ReportingBatchOptions("extract", vm, err, progress),
                                                [&](const FapRow& row) {

@@ -33,7 +33,7 @@ std::vector<FapRow> RandomRows(unsigned seed, int n) {
 
 void WriteTable(const std::string& path, const std::vector<FapRow>& rows) {
   std::ofstream out(path);
-  FapTableWriter w(out, Table1Faps(), TableFormat::kCsv);
+  FapTableWriter w(out, Table1Faps(), TableFormat::kCsv, kDefaultTableMeasurement, /*precision=*/0);  // scikit-learn reads the same doubles
   for (const auto& r : rows) w.Write(r);
 }
 

@@ -102,12 +102,11 @@ TEST(FromCharsDouble, EqualsStdFromCharsBitForBit) {
   EXPECT_GT(fast_or_not, 100000);
 }
 
-// FromCharsDoubleLong against std::from_chars on numbers inside a long
-// line (its 16-byte scan needs 33 bytes before the end): the random
-// numbers above, numbers as synth and extract write them (17 significant
-// digits, 1-3 before the point), and the edges of its short path (8 and 9
-// digits before the point, 19 and 20 in all, 2^53, exponents, a second
-// point, the end of the line right after the number).
+// FromCharsDouble against std::from_chars on numbers inside a long line
+// (what follows a number must not change it): long numbers (15-17
+// significant digits, 1-3 before the point), random digit strings, and
+// edges (8 and 9 digits before the point, 19 and 20 in all, 2^53,
+// exponents, a second point, the end of the line right after the number).
 TEST(FromCharsDouble, LongNumbersInLinesEqualStdFromChars) {
   std::vector<std::string> cases = {"-120.75240348082758", "47.899931645594634", "0.0", "-0.0", "12345678.5", "123456789.5", "1.234567890123456789",
                                     "1.2345678901234567890", "9007199254740992.0", "9007199254740993.0", "0.9007199254740993", "1.5e3", "1.5E-3",
@@ -132,7 +131,7 @@ TEST(FromCharsDouble, LongNumbersInLinesEqualStdFromChars) {
   }
   for (const std::string& t : cases) {
     for (const std::string& after : {std::string(",-1.5,2.25,3.125,4.0625,5.03125,6,7,8"), std::string(40, ' ') + "x", std::string()}) {
-      ASSERT_NO_FATAL_FAILURE(ExpectAsFromChars(FromCharsDoubleLong, t + after));
+      ASSERT_NO_FATAL_FAILURE(ExpectAsFromChars(FromCharsDouble, t + after));
     }
   }
 }

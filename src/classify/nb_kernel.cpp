@@ -181,32 +181,4 @@ void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eig
   }
 }
 
-void BestLanes(const double (&acc)[kMaxClasses][kLanes], Eigen::Index classes, int (&best)[kLanes], double (&top)[kLanes]) {
-  classes = std::clamp<Eigen::Index>(classes, 1, kMaxClasses);
-#if defined(__AVX2__) && defined(__FMA__)
-  static_assert(kLanes == 8, "two registers of 4 rows");
-  for (int h = 0; h < 2; ++h) {
-    __m256d t = _mm256_loadu_pd(acc[0] + 4 * h), b = _mm256_setzero_pd();
-    for (Eigen::Index c = 1; c < classes; ++c) {
-      const __m256d v = _mm256_loadu_pd(acc[c] + 4 * h);
-      const __m256d gt = _mm256_cmp_pd(v, t, _CMP_GT_OQ);  // false for NaN: the first of equal scores stays
-      t = _mm256_blendv_pd(t, v, gt);
-      b = _mm256_blendv_pd(b, _mm256_set1_pd(static_cast<double>(c)), gt);
-    }
-    double bd[4];
-    _mm256_storeu_pd(top + 4 * h, t);
-    _mm256_storeu_pd(bd, b);
-    for (int n = 0; n < 4; ++n) best[4 * h + n] = static_cast<int>(bd[n]);
-  }
-#else
-  for (Eigen::Index n = 0; n < kLanes; ++n) {
-    best[n] = 0;
-    top[n] = acc[0][n];
-    for (Eigen::Index c = 1; c < classes; ++c) {
-      if (acc[c][n] > top[n]) top[n] = acc[c][n], best[n] = static_cast<int>(c);
-    }
-  }
-#endif
-}
-
 }  // namespace fapbayes::nb_kernel

@@ -50,9 +50,4 @@ inline constexpr Eigen::Index kRowSlots = 8;
 void ScoreLinearRows(const double* x, Eigen::Index row_step, Eigen::Index F, Eigen::Index rows, Eigen::Index classes, const double* w8,
                      double (&acc)[kMaxClasses][kLanes], double (&bad)[kLanes]);
 
-// The best of the first `classes` slots of each of the kLanes rows, without
-// branches: best[n] = the first c with the largest acc[c][n], top[n] that
-// score (NaN scores never win; a row of NaN keeps slot 0 and its NaN).
-void BestLanes(const double (&acc)[kMaxClasses][kLanes], Eigen::Index classes, int (&best)[kLanes], double (&top)[kLanes]);
-
 }  // namespace fapbayes::nb_kernel

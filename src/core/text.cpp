@@ -18,9 +18,6 @@
 #include <system_error>
 
 #include <fast_float/fast_float.h>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "core/error.hpp"
 
@@ -43,92 +40,7 @@ std::string_view StripPlus(std::string_view token) {
 }  // namespace
 
 namespace {
-// The powers of ten that 64-bit integers hold.
-constexpr std::uint64_t kTen[] = {1,
-                                  10,
-                                  100,
-                                  1000,
-                                  10000,
-                                  100000,
-                                  1000000,
-                                  10000000,
-                                  100000000,
-                                  1000000000,
-                                  10000000000,
-                                  100000000000,
-                                  1000000000000,
-                                  10000000000000,
-                                  100000000000000,
-                                  1000000000000000,
-                                  10000000000000000,
-                                  100000000000000000,
-                                  1000000000000000000};
-
-// The powers of ten that doubles hold exactly.
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-// The short decimals of data files ("-12.5", "0.25", "1e3"), at most 15
-// digits and |10^q| <= 22: w * 10^q or w / 10^-q of two exact doubles, one
-// correctly rounded operation (Clinger's fast path), the same as
-// std::from_chars. False for anything else, as early as it can tell (then
-// fast_float reads the number from its start).
-bool ShortDecimal(const char* first, const char* last, double& value, const char*& end) {
-  const char* p = first;
-  const bool negative = p < last && *p == '-';
-  if (negative) ++p;
-  std::uint64_t w = 0;  // at most 15 digits: below 2^53, exact
-  int digits = 0, scale = 0;
-  for (; p < last && static_cast<unsigned>(*p - '0') < 10; ++p) {
-    if (++digits > 15) return false;
-    w = w * 10 + static_cast<unsigned>(*p - '0');
-  }
-  bool any = digits > 0;
-  if (p < last && *p == '.') {
-    for (++p; p < last && static_cast<unsigned>(*p - '0') < 10; ++p) {
-      if (++digits > 15) return false;
-      w = w * 10 + static_cast<unsigned>(*p - '0');
-      --scale;
-      any = true;
-    }
-  }
-  if (!any) return false;
-  if (p < last && (*p == 'e' || *p == 'E')) {
-    const char* q = p + 1;
-    const bool eneg = q < last && *q == '-';
-    if (q < last && (*q == '-' || *q == '+')) ++q;
-    int e = 0, n = 0;
-    for (; q < last && static_cast<unsigned>(*q - '0') < 10; ++q) {
-      if (++n > 3) return false;
-      e = e * 10 + (*q - '0');
-    }
-    if (n == 0) return false;  // "1e": the number ends before the e; fast_float says so
-    scale += eneg ? -e : e;
-    p = q;
-  }
-  // A letter or another point right after (inf, nan, hex, "1.2.3"): fast_float decides.
-  if (p < last && (*p == '.' || ((*p | 0x20) >= 'a' && (*p | 0x20) <= 'z'))) return false;
-  if (scale < -22 || scale > 22) return false;
-  const double v = scale < 0 ? static_cast<double>(w) / kPow10[-scale] : static_cast<double>(w) * kPow10[scale];
-  value = negative ? -v : v;
-  end = p;
-  return true;
-}
-
-// fast_float, with std::from_chars's range errors.
-const char* FastFloat(const char* first, const char* last, double& value, std::errc& ec);
-}  // namespace
-
-const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec) {
-  const char* end = first;
-  if (ShortDecimal(first, last, value, end)) {
-    ec = std::errc();
-    return end;
-  }
-  return FastFloat(first, last, value, ec);
-}
-
-namespace {
+// fast_float's public from_chars, with std::from_chars's range errors.
 const char* FastFloat(const char* first, const char* last, double& value, std::errc& ec) {
   double v = 0;
   const fast_float::from_chars_result r = fast_float::from_chars(first, last, v);
@@ -154,76 +66,14 @@ const char* FastFloat(const char* first, const char* last, double& value, std::e
 }
 }  // namespace
 
-namespace {
-#if defined(__SSE2__)
-// The first `n` (0-8) digit characters at p as a number (p has 8 bytes).
-inline std::uint64_t LeadingDigits(const char* p, int n) {
-  if (n == 0) return 0;
-  std::uint64_t u = 0;
-  std::memcpy(&u, p, 8);
-  u -= 0x3030303030303030ULL;  // digits to 0-9 (the bytes past n are shifted out below)
-  u <<= 8 * (8 - n);           // the n digits become the low-order ones, zeros before them
-  return fast_float::parse_eight_digits_unrolled(u + 0x3030303030303030ULL);  // eight digit characters again, the first in the low byte
-}
-
-// [-]d{1,8}.d{1,18}, 19 digits at most, not followed by an exponent:
-// false for anything else (then fast_float reads it from its start).
-inline bool PlainDecimal(const char* first, const char* last, double& value, const char*& end) {
-  if (last - first < 33) return false;
-  const bool negative = *first == '-';
-  const char* const q = first + (negative ? 1 : 0);
-  const __m128i zero = _mm_set1_epi8('0'), nine = _mm_set1_epi8(9), dot = _mm_set1_epi8('.');
-  const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q));
-  const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16));
-  const __m128i dlo = _mm_sub_epi8(lo, zero), dhi = _mm_sub_epi8(hi, zero);
-  const std::uint32_t digit = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(dlo, nine), dlo))) |
-                              static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_min_epu8(dhi, nine), dhi))) << 16;
-  const std::uint32_t point = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, dot)));
-  const int integer = __builtin_ctzll(~static_cast<std::uint64_t>(digit));  // digits before the point (32 when all are: the high half of ~ is never 0)
-  if (integer == 0 || integer > 8 || !((point >> integer) & 1)) return false;
-  const int fraction = __builtin_ctzll(~static_cast<std::uint64_t>(digit >> (integer + 1)));
-  if (fraction == 0 || integer + fraction > 19) return false;
-  const char* const after = q + integer + 1 + fraction;
-  if ((*after | 0x20) == 'e' || *after == '.') return false;
-  const char* const f = q + integer + 1;
-  std::uint64_t w = 0;
-  if (fraction <= 8) {
-    w = LeadingDigits(f, fraction);
-  } else if (fraction <= 16) {
-    w = LeadingDigits(f, 8) * kTen[fraction - 8] + LeadingDigits(f + 8, fraction - 8);
-  } else {
-    w = (LeadingDigits(f, 8) * 100000000 + LeadingDigits(f + 8, 8)) * kTen[fraction - 16] + LeadingDigits(f + 16, fraction - 16);
-  }
-  w += LeadingDigits(q, integer) * kTen[fraction];  // at most 19 digits: no overflow
-  // Eisel-Lemire for every such number (Clinger's division for the short
-  // ones would be as exact, but the branch between the two mispredicts).
-  const fast_float::adjusted_mantissa am = fast_float::compute_float<fast_float::binary_format<double>>(-fraction, w);
-  if (am.power2 < 0) return false;  // the rare case fast_float settles the long way
-  fast_float::to_float(negative, am, value);
-  end = after;
-  return true;
-}
-#endif
-}  // namespace
-
-const char* FromCharsDoubleLong(const char* first, const char* last, double& value, std::errc& ec) {
-#if defined(__SSE2__)
-  const char* end = first;
-  if (PlainDecimal(first, last, value, end)) {
-    ec = std::errc();
-    return end;
-  }
-#endif
-  return FastFloat(first, last, value, ec);
-}
+const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec) { return FastFloat(first, last, value, ec); }
 
 double ParseDouble(std::string_view token, const Location& at, std::string_view what) {
   const std::string_view t = StripPlus(token);
   double value = 0.0;
   const char* end = t.data() + t.size();
   std::errc ec{};
-  // A token of 17 characters or more has (nearly always) more digits than the short path takes: straight to fast_float.
-  const char* const ptr = t.empty() ? end : t.size() >= 17 ? FastFloat(t.data(), end, value, ec) : FromCharsDouble(t.data(), end, value, ec);
+  const char* const ptr = t.empty() ? end : FastFloat(t.data(), end, value, ec);
   if (t.empty() || ec == std::errc::invalid_argument || ptr != end) {
     Fail(at, "expected " + std::string(what) + ", found " + Quote(token));
   }
@@ -516,79 +366,9 @@ void AppendNumber(std::string& out, double value) {
   }
 }
 
-namespace {
-// AppendGeneral's short path: false when it cannot be sure.
-bool ShortGeneral(char* out, char*& end, double value, int precision) {
-  if (precision < 1 || precision > 15 || !std::isfinite(value) || value == 0) return false;
-  const double a = std::fabs(value);
-  if (a < 1e-280 || a > 1e280) return false;  // scaling would leave the normal range
-  std::uint64_t bits = 0;
-  std::memcpy(&bits, &a, sizeof bits);
-  const int exponent2 = static_cast<int>(bits >> 52) - 1023;  // a = 1.m 2^exponent2 (a is normal here)
-  int e10 = (exponent2 * 78913) >> 18;  // floor(exponent2 log10(2)): the leading digit's power of ten, or one less
-  int k = precision - 1 - e10;           // a * 10^k has `precision` digits before the point, or one more
-  double scaled = a;
-  for (; k > 22; k -= 22) scaled *= 1e22;  // 1e22 and every power below it are exact: one rounding per step
-  for (; k < -22; k += 22) scaled /= 1e22;
-  scaled = k >= 0 ? scaled * kPow10[k] : scaled / kPow10[-k];
-  if (scaled >= static_cast<double>(kTen[precision])) {  // one rounding more
-    scaled /= 10;
-    ++e10;
-  }
-  // At most 15 roundings of 2^-53 each: an error below scaled * 2e-15. Too near a midpoint: not sure.
-  const double whole = static_cast<double>(static_cast<std::uint64_t>(scaled));  // floor: scaled is below 10^15
-  if (std::fabs(scaled - whole - 0.5) <= scaled * 1e-14) return false;
-  std::uint64_t digits = static_cast<std::uint64_t>(whole) + (scaled - whole > 0.5 ? 1 : 0);
-  if (digits == kTen[precision]) {
-    digits = kTen[precision - 1];
-    ++e10;
-  }
-  static constexpr char kPairs[] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839404142434445464748495051525354555657585960616263646566676869"
-      "707172737475767778798081828384858687888990919293949596979899";
-  char d[32] = {};  // the digits, then room for the fixed-size copies below
-  int i = precision;
-  for (; i >= 2; i -= 2, digits /= 100) std::memcpy(d + i - 2, kPairs + 2 * (digits % 100), 2);  // two digits per step
-  if (i == 1) d[0] = static_cast<char>('0' + digits);
-  int n = precision;
-  char* p = out;
-  if (value < 0) *p++ = '-';
-  if (e10 < -4 || e10 >= precision) {  // d.ddde[+-]XX, trailing zeros dropped
-    while (n > 1 && d[n - 1] == '0') --n;
-    p[0] = d[0];
-    p[1] = '.';
-    std::memcpy(p + 2, d + 1, 16);
-    p += n > 1 ? n + 1 : 1;
-    *p++ = 'e';
-    *p++ = e10 < 0 ? '-' : '+';
-    const int x = std::abs(e10);
-    if (x >= 100) *p++ = static_cast<char>('0' + x / 100);
-    *p++ = static_cast<char>('0' + x / 10 % 10);
-    *p++ = static_cast<char>('0' + x % 10);
-  } else if (e10 >= 0) {  // ddd.ddd
-    const int integer = e10 + 1;
-    while (n > integer && d[n - 1] == '0') --n;
-    std::memcpy(p, d, 16);
-    p[integer] = '.';
-    std::memcpy(p + integer + 1, d + integer, 16);
-    p += n > integer ? n + 1 : integer;
-  } else {  // 0.000ddd
-    while (n > 1 && d[n - 1] == '0') --n;
-    std::memcpy(p, "0.000", 5);
-    p += 1 - e10;
-    std::memcpy(p, d, 16);
-    p += n;
-  }
-  end = p;
-  return true;
-}
-}  // namespace
-
 void AppendGeneral(std::string& out, double value, int precision) {
   char buf[48];
-  char* end = buf;
-  if (!ShortGeneral(buf, end, value, precision)) end = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, precision).ptr;
-  out.append(buf, end);
+  out.append(buf, std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, precision).ptr);
 }
 
 std::string FormatNumber(double value) {

@@ -1,7 +1,7 @@
 // Strict text parsing shared by every reader.
 //
-// Numbers are parsed to the double std::from_chars gives (by fast_float and
-// a fast path, ParseDouble below): the whole token must be a finite number
+// Numbers are parsed to the double std::from_chars gives (by fast_float's
+// from_chars, FromCharsDouble below): the whole token must be a finite number
 // (NaN and Inf are rejected, so is "12abc"); a leading '+' is allowed.
 // Every failure is an InputError naming the file and the line.
 #pragma once
@@ -27,20 +27,12 @@ struct Location {
 double ParseDouble(std::string_view token, const Location& at, std::string_view what = "a number");
 
 // std::from_chars for a double (general format) from [first, last): the
-// same value, the same end, the same error, faster on the numbers data
-// files hold: short decimals (at most 15 digits, |exponent| <= 22) by
-// Clinger's exact fast path, the others by fast_float (Debian's
-// libfast-float-dev: the Eisel-Lemire algorithm, header-only, inlined
-// here); what fast_float rounds to infinity or zero is reported out of
-// range, as std::from_chars does.
-// Returns the end of the number (first when there is none).
+// same value, the same end, the same error, by fast_float's public
+// from_chars (Debian's libfast-float-dev, header-only; GCC 12's
+// std::from_chars for doubles is several times slower); what fast_float
+// rounds to infinity or zero is reported out of range, as std::from_chars
+// does. Returns the end of the number (first when there is none).
 const char* FromCharsDouble(const char* first, const char* last, double& value, std::errc& ec);
-// The same for numbers that are mostly long (17 digits): a plain decimal
-// ([-]d.ddd, at most 8 digits before the point and 19 in all, no exponent)
-// with 33 bytes or more before `last` is scanned 16 bytes at a time (SSE2)
-// and converted by fast_float's Eisel-Lemire step; anything else goes
-// straight through fast_float.
-const char* FromCharsDoubleLong(const char* first, const char* last, double& value, std::errc& ec);
 long long ParseInteger(std::string_view token, const Location& at, std::string_view what = "an integer");
 
 std::string_view Trim(std::string_view s);
@@ -114,11 +106,7 @@ std::string Significant(double value, int digits);
 // The same appended to `out` (no string made per number: for writers of many rows).
 void AppendNumber(std::string& out, double value);
 // `value` to `precision` significant digits (1-17), the text of printf's
-// "%.{precision}g" and of std::to_chars(general, precision), appended to
-// `out`. Up to 15 digits a short path scales by powers of ten (at most 15
-// correctly rounded steps) and rounds; a value whose digits lie too close to
-// a rounding midpoint for that to be certain, and every other case, goes to
-// std::to_chars.
+// "%.{precision}g" (std::to_chars(general, precision)), appended to `out`.
 void AppendGeneral(std::string& out, double value, int precision);
 // "1 sample", "2 samples": a count and its noun, singular where it is one
 // (`plural` when the noun does not just take an s: "entries").

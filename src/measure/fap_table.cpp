@@ -22,13 +22,28 @@ TableFormat ParseTableFormat(const std::string& name) {
   throw UsageError("unknown FAP table format \"" + name + "\": expected csv or jsonl");
 }
 
-FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement)
-    : out_(out), faps_(std::move(faps)), format_(format), measurement_(measurement == kDefaultTableMeasurement ? std::string() : std::move(measurement)) {
+FapTableWriter::FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement, int precision)
+    : out_(out),
+      faps_(std::move(faps)),
+      format_(format),
+      measurement_(measurement == kDefaultTableMeasurement ? std::string() : std::move(measurement)),
+      precision_(precision) {
+  if (precision_ < 0 || precision_ > 17) throw std::invalid_argument("FapTableWriter: precision must be 0 to 17, found " + std::to_string(precision_));
   if (format_ != TableFormat::kCsv) return;
   for (const auto& c : kIdentityColumns) out_ << c << ',';
   out_ << "reference,";
   if (!measurement_.empty()) out_ << "measurement,";
   for (std::size_t k = 0; k < faps_.size(); ++k) out_ << FapColumnName(faps_[k]) << (k + 1 < faps_.size() ? "," : "\n");
+}
+
+std::string FapTableWriter::Number(double v) const {
+  std::string s;
+  if (precision_ == 0 || v == 0.0) {
+    AppendNumber(s, v);  // shortest round trip; 0 for -0
+  } else {
+    AppendGeneral(s, v, precision_);
+  }
+  return s;
 }
 
 void FapTableWriter::Write(const FapRow& row) {
@@ -39,7 +54,7 @@ void FapTableWriter::Write(const FapRow& row) {
     if (!measurement_.empty()) out_ << ',' << measurement_;
     for (Eigen::Index k = 0; k < row.values.size(); ++k) {
       out_ << ',';
-      if (!std::isnan(row.values[k])) out_ << FormatNumber(row.values[k]);
+      if (!std::isnan(row.values[k])) out_ << Number(row.values[k]);
     }
     out_ << '\n';
     return;
@@ -54,7 +69,7 @@ void FapTableWriter::Write(const FapRow& row) {
   if (!measurement_.empty()) out_ << ",\"measurement\":\"" << JsonEscape(measurement_) << '"';
   for (std::size_t k = 0; k < faps_.size(); ++k) {
     const double v = row.values[static_cast<Eigen::Index>(k)];
-    out_ << ",\"" << FapColumnName(faps_[k]) << "\":" << (std::isnan(v) ? std::string("null") : FormatNumber(v));
+    out_ << ",\"" << FapColumnName(faps_[k]) << "\":" << (std::isnan(v) ? std::string("null") : Number(v));
   }
   out_ << "}\n";
 }
@@ -146,7 +161,7 @@ bool FapTableReader::FastParseLine(std::string_view line, FapRow& row) const {
     if (p < end && *p != ',') {
       std::errc ec{};
       const bool plus = *p == '+' && p + 1 < end && p[1] != '+' && p[1] != '-';  // as ParseDouble: one leading + before a digit or point
-      const char* const q = FromCharsDoubleLong(plus ? p + 1 : p, end, v, ec);
+      const char* const q = FromCharsDouble(plus ? p + 1 : p, end, v, ec);
       if (ec != std::errc() || q == p || !(std::abs(v) <= kMaxFapMagnitude)) return false;  // NaN, inf and huge: the general way
       p = q;
       while (p < end && Blank(*p)) ++p;

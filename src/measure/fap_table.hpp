@@ -38,12 +38,20 @@ TableFormat ParseTableFormat(const std::string& name);  // "csv", "jsonl"; Usage
 // say (the default; a table of another measurement has a measurement column).
 inline constexpr const char* kDefaultTableMeasurement = "ckplus-reference";
 
+// Significant digits of the FAP values a table holds by default: 9, what a
+// FAP measured from pixel landmarks carries and more (about 5), and what
+// reads back the same single-precision float. 0 = the shortest text that
+// reads back the same double (up to 17 digits).
+inline constexpr int kFapTablePrecision = 9;
+
 class FapTableWriter {
  public:
   // `measurement`: the name of the FAP measurement the rows were made with;
   // any but the default is written in a measurement column (after
-  // reference), so that a reader knows it.
-  FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement = kDefaultTableMeasurement);
+  // reference), so that a reader knows it. `precision`: significant digits
+  // of the values (1-17, or 0: see kFapTablePrecision); std::invalid_argument otherwise.
+  FapTableWriter(std::ostream& out, std::vector<int> faps, TableFormat format, std::string measurement = kDefaultTableMeasurement,
+                 int precision = kFapTablePrecision);
   void Write(const FapRow& row);
 
  private:
@@ -51,6 +59,8 @@ class FapTableWriter {
   std::vector<int> faps_;
   TableFormat format_;
   std::string measurement_;  // "" for the default (no column)
+  int precision_;
+  std::string Number(double v) const;
 };
 
 // Streams a FAP CSV. The header must start with id, subject, emotion,

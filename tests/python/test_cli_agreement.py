@@ -18,16 +18,21 @@ def posteriors(rows, columns):
 
 
 def test_faps_equal_cli_extract(cli, manifest, tmp_path):
-    out = tmp_path / "faps.csv"
-    cli("extract", manifest, "-o", out)
-    rows = read_csv(out)
     names = fapbayes.fap_names()
-    expected = np.array([[float(r[n]) if r[n] else np.nan for n in names] for r in rows])
     d = fapbayes.read_dataset(manifest)
-    assert [r["id"] for r in rows] == d.id
     X = fapbayes.measure_faps(d.expressive, d.neutral)
-    assert X.shape == (len(rows), 33)
-    np.testing.assert_allclose(X, expected, rtol=1e-12, atol=0)
+    # --precision 0: every digit of the double; the default: 9 significant digits (half a unit of the 9th: 5e-9 relative).
+    for precision, rtol in (("0", 1e-15), ("9", 5e-9)):
+        out = tmp_path / f"faps{precision}.csv"
+        cli("extract", manifest, "-o", out, "--precision", precision)
+        rows = read_csv(out)
+        expected = np.array([[float(r[n]) if r[n] else np.nan for n in names] for r in rows])
+        assert [r["id"] for r in rows] == d.id
+        assert X.shape == (len(rows), 33)
+        np.testing.assert_allclose(X, expected, rtol=rtol, atol=0)
+        if precision == "9":
+            digits = [len(r[n].lstrip("-").replace(".", "").lstrip("0")) for r in rows for n in names if r[n] and "e" not in r[n]]
+            assert max(digits) == 9, max(digits)
     t = fapbayes.extract(manifest)
     np.testing.assert_array_equal(t.values, X)
     assert list(t.to_pandas().columns) == list(rows[0].keys())
