@@ -51,6 +51,9 @@ target_compile_definitions(fapbayes_alloc_tests PRIVATE FAPBAYES_SOURCE_DIR="${P
                                                         FAPBAYES_PYTHON="${FAPBAYES_TEST_PYTHON}")
 gtest_discover_tests(fapbayes_alloc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 
+# The README's three commands run as written and print the figures it gives.
+add_test(NAME Readme.TheThreeCommandsRunAndPrintTheirFigures COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.sh $<TARGET_FILE:fapbayes> ${PROJECT_SOURCE_DIR})
+
 # The installed CLI (cmake --install into a scratch root) reads the models,
 # data and modules installed beside it.
 add_test(NAME Install.TheCliReadsWhatIsInstalledBesideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_cli_check.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
