@@ -265,27 +265,26 @@ std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames) 
   return events;
 }
 
-Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options) {
-  Timeline t;
-  t.source = seq.source;
-  t.face_id = seq.face_id;
-  std::vector<std::size_t> faces;
-  for (std::size_t k = 0; k < seq.frames.size(); ++k) {
-    if (seq.frames[k].has_face()) faces.push_back(k);
-  }
-  if (faces.empty()) throw InputError(seq.source, "no frame of face " + std::to_string(seq.face_id) + " has a face: there is nothing to measure");
+// The neutral(s) of a sequence and the classifier to use against them
+// (see the header): one for an offline sequence; for a stream (lag >= 0)
+// with auto or first:K, one per re-estimate, each frame measured against
+// the one made of frames up to it.
+struct Neutrals {
+  std::vector<LandmarkSet> faces{1};
+  std::vector<std::size_t> of_frame;               // per frame, into faces (empty: all the first)
+  std::vector<std::vector<std::size_t>> made_of{1};  // per neutral, the frame indices it was made of
+  const Classifier* classifier = nullptr;
+  Reference reference = Reference::kOwnNeutral;
+};
+
+Neutrals EstimateNeutrals(const Sequence& seq, const std::vector<std::size_t>& faces, const Classifier* own, const Classifier* mean,
+                          const LandmarkSet& mean_face, const TimelineOptions& options) {
   const NeutralSpec& spec = options.neutral;
-  if (spec.kind != NeutralSpec::Kind::kMean && !own) throw std::invalid_argument("RunTimeline: an own-neutral classifier is needed");
-  if ((spec.kind == NeutralSpec::Kind::kMean || spec.kind == NeutralSpec::Kind::kAuto) && !mean) {
-    throw std::invalid_argument("RunTimeline: a mean-neutral classifier is needed");
-  }
-  // The neutral(s): one for an offline sequence; for a stream (lag >= 0)
-  // with auto or first:K, one per re-estimate, each frame measured against
-  // the one made of frames up to it (NeutralEstimates).
-  std::vector<LandmarkSet> neutrals(1);
-  std::vector<std::size_t> neutral_of;         // per frame, into neutrals (empty: all the first)
-  std::vector<std::vector<std::size_t>> made_of(1);  // per neutral, the frame indices it was made of
-  const Classifier* classifier = own;
+  Neutrals n;
+  n.classifier = own;
+  std::vector<LandmarkSet>& neutrals = n.faces;
+  std::vector<std::size_t>& neutral_of = n.of_frame;
+  std::vector<std::vector<std::size_t>>& made_of = n.made_of;
   const bool stream = options.lag >= 0;
   const auto median_of = [&](const std::vector<std::size_t>& chosen) {
     std::vector<const LandmarkSet*> sets;
@@ -323,8 +322,8 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
     case NeutralSpec::Kind::kMean:
       neutrals[0] = mean_face;
       made_of[0].clear();
-      classifier = mean;
-      t.reference = Reference::kMeanNeutral;
+      n.classifier = mean;
+      n.reference = Reference::kMeanNeutral;
       break;
     case NeutralSpec::Kind::kFile:
       neutrals[0] = ReadOneLandmarkSet(spec.file);
@@ -374,15 +373,14 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
       break;
     }
   }
-  // Which frames the neutrals were made of: every frame used by any of them, in order.
-  std::vector<bool> used(seq.frames.size(), false);
-  for (const auto& m : made_of) {
-    for (std::size_t k : m) used[k] = true;
-  }
-  for (std::size_t k = 0; k < used.size(); ++k) {
-    if (used[k]) t.neutral_frames.push_back(seq.frames[k].frame);
-  }
-  const Classified c = ClassifyFrames(seq, neutrals, neutral_of, *classifier, options.measure);
+  return n;
+}
+
+// Frame k of the timeline from the sequence's frame and its prediction,
+// then the filtered posteriors, label and intensity of every frame.
+void FilterFrames(const Sequence& seq, const Classified& c, const Neutrals& n, const std::vector<bool>& used, const TimelineOptions& options, Timeline& t) {
+  const std::vector<std::size_t>& neutral_of = n.of_frame;
+  const std::vector<std::vector<std::size_t>>& made_of = n.made_of;
   const std::vector<Emotion> columns = PosteriorColumns(true);
   const auto T = static_cast<Eigen::Index>(seq.frames.size()), K = static_cast<Eigen::Index>(columns.size());
   Eigen::MatrixXd log_emission = Eigen::MatrixXd::Constant(T, K, std::nan(""));
@@ -424,6 +422,35 @@ Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifie
                     : same                          ? c.predictions.prediction(static_cast<std::size_t>(k)).intensity
                                                     : Intensity::kUnknown;
   }
+}
+
+Timeline RunTimeline(const Sequence& seq, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options) {
+  Timeline t;
+  t.source = seq.source;
+  t.face_id = seq.face_id;
+  std::vector<std::size_t> faces;
+  for (std::size_t k = 0; k < seq.frames.size(); ++k) {
+    if (seq.frames[k].has_face()) faces.push_back(k);
+  }
+  if (faces.empty()) throw InputError(seq.source, "no frame of face " + std::to_string(seq.face_id) + " has a face: there is nothing to measure");
+  const NeutralSpec& spec = options.neutral;
+  if (spec.kind != NeutralSpec::Kind::kMean && !own) throw std::invalid_argument("RunTimeline: an own-neutral classifier is needed");
+  if ((spec.kind == NeutralSpec::Kind::kMean || spec.kind == NeutralSpec::Kind::kAuto) && !mean) {
+    throw std::invalid_argument("RunTimeline: a mean-neutral classifier is needed");
+  }
+  const Neutrals n = EstimateNeutrals(seq, faces, own, mean, mean_face, options);
+  t.reference = n.reference;
+  const std::vector<std::vector<std::size_t>>& made_of = n.made_of;
+  // Which frames the neutrals were made of: every frame used by any of them, in order.
+  std::vector<bool> used(seq.frames.size(), false);
+  for (const auto& m : made_of) {
+    for (std::size_t k : m) used[k] = true;
+  }
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    if (used[k]) t.neutral_frames.push_back(seq.frames[k].frame);
+  }
+  const Classified c = ClassifyFrames(seq, n.faces, n.of_frame, *n.classifier, options.measure);
+  FilterFrames(seq, c, n, used, options, t);
   t.events = FindEvents(t.frames);
   return t;
 }
