@@ -97,6 +97,20 @@ TEST(ClassifierPolicy, UnknownIntensityIsTheCountWeightedMixtureShared) {
   }
 }
 
+// The shared covariance gets the policy's floor on its diagonal: epsilon =
+// var_smoothing * the largest variance of the pooled data of the cells in
+// use (one FAP: R = 1, OAS changes nothing). Strong: anger (10, mean 4, sd 2)
+// and joy (20, mean 2, sd 1) pooled as data: m2 = 9 * 4 + 19 * 1 + (10 * 20 / 30) * 2^2,
+// over 30 samples; mild: anger's 30 samples of sd 1: 29 / 30.
+TEST(ClassifierPolicy, TheSharedCovarianceHasTheVarianceFloorOnItsDiagonal) {
+  ClassifierOptions o;
+  o.var_smoothing = 1e-3;
+  const SharedCovarianceBayes shared(MixtureModel(), o);
+  const double strong_floor = 1e-3 * (36.0 + 19.0 + 200.0 / 30.0 * 4.0) / 30.0, mild_floor = 1e-3 * 29.0 / 30.0;
+  EXPECT_NEAR(shared.SharedCovarianceOf(Intensity::kStrong)(0, 0), 55.0 / 28.0 + strong_floor, 1e-12);
+  EXPECT_NEAR(shared.SharedCovarianceOf(Intensity::kMild)(0, 0), 1.0 + mild_floor, 1e-12);
+}
+
 // Two FAPs with a NaN for the second: the exact marginal of the first, whose
 // variance differs between the intensities (so its log-determinant matters
 // in the mixture): the same hand formula as with one FAP.
