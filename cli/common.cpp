@@ -174,14 +174,13 @@ int FinishBatch(const std::string& command, const BatchSummary& summary, std::os
 
 ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
   ClassifierOptions o;
-  const std::string priors = vm["priors"].as<std::string>();
-  if (priors != "uniform" && priors != "trained") throw UsageError("unknown --priors \"" + priors + "\": expected uniform or trained");
-  o.trained_priors = priors == "trained";
-  const std::string variance = vm["variance"].as<std::string>();
-  if (variance != "sample" && variance != "ml") throw UsageError("unknown --variance \"" + variance + "\": expected sample or ml");
-  o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
-  o.var_smoothing = vm["var-smoothing"].as<double>();
-  if (!(o.var_smoothing >= 0)) throw UsageError("--var-smoothing must be >= 0");
+  try {
+    o = ParseClassifierOptions("", vm["priors"].as<std::string>(), vm["var-smoothing"].as<double>(), vm["variance"].as<std::string>());
+  } catch (const SettingError& e) {
+    std::string flag = e.setting;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    throw UsageError("--" + flag + ": " + e.what());
+  }
   const auto covariances = CovariancesFrom(vm);
   if (covariances.size() > 1) throw UsageError("--covariance takes one of shared or diagonal here, found a list");
   if (!covariances.empty()) o.covariance = covariances.front();

@@ -216,5 +216,30 @@ TEST(ClassConditionalSeam, LookupsOfIntensitiesAndClassesWithoutTablesThrowInval
   EXPECT_THROW(nb.Classify(Eigen::VectorXd::Zero(2), Gender::kUnknown, Intensity::kMild), InputError);
 }
 
+// One reading of the classifier's settings for the CLI and Python: each bad
+// value names its setting (the front end turns it into its own option).
+TEST(ClassifierSettings, OneParserNamesTheSettingOfABadValue) {
+  const ClassifierOptions o = ParseClassifierOptions("diagonal", "trained", 1e-6, "ml");
+  EXPECT_EQ(o.covariance, Covariance::kDiagonal);
+  EXPECT_TRUE(o.trained_priors);
+  EXPECT_EQ(o.var_smoothing, 1e-6);
+  EXPECT_EQ(o.variance, VarianceEstimate::kMaximumLikelihood);
+  EXPECT_FALSE(ParseClassifierOptions("", "uniform", 0, "sample").covariance.has_value());
+  const auto setting_of = [](std::string_view c, std::string_view p, double v, std::string_view var) {
+    try {
+      ParseClassifierOptions(c, p, v, var);
+    } catch (const SettingError& e) {
+      return e.setting + ": " + e.what();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(setting_of("full", "uniform", 0, "sample"), "covariance: expected shared or diagonal, found 'full'");
+  EXPECT_EQ(setting_of("", "flat", 0, "sample"), "priors: expected uniform or trained, found 'flat'");
+  EXPECT_EQ(setting_of("", "uniform", -1, "sample"), "var_smoothing: expected a finite number >= 0, found -1");
+  EXPECT_EQ(setting_of("", "uniform", std::numeric_limits<double>::infinity(), "sample"), "var_smoothing: expected a finite number >= 0, found inf");
+  EXPECT_EQ(setting_of("", "uniform", kNan, "sample"), "var_smoothing: expected a finite number >= 0, found nan");
+  EXPECT_EQ(setting_of("", "uniform", 0, "mle"), "variance: expected sample or ml, found 'mle'");
+}
+
 }  // namespace
 }  // namespace fapbayes

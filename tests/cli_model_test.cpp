@@ -181,6 +181,11 @@ TEST(CliClassify, ModelMismatchesAreClearErrors) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find(dir / "bad.json: version:"), std::string::npos) << bad.err;
   EXPECT_EQ(RunCli({"classify", dir / "t.csv", "--priors", "fancy"}).status, 2);
+  // The one reading of the settings (ParseClassifierOptions), with the CLI's flag names; an infinite smoothing is refused as in Python.
+  const auto inf = RunCli({"classify", dir / "t.csv", "--var-smoothing", "inf"});
+  EXPECT_EQ(inf.status, 2);
+  EXPECT_TRUE(Contains(inf.err, "--var-smoothing: expected a finite number >= 0, found inf")) << inf.err;
+  EXPECT_TRUE(Contains(RunCli({"classify", dir / "t.csv", "--variance", "mle"}).err, "--variance: expected sample or ml, found 'mle'"));
   const auto trained = RunCli({"classify", dir / "t.csv", "--model", kRepo + "/models/paper-table2.json", "--priors", "trained"});
   EXPECT_EQ(trained.status, 1);
   EXPECT_NE(trained.err.find("no training counts"), std::string::npos) << trained.err;

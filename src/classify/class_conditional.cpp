@@ -1,5 +1,7 @@
 #include "classify/class_conditional.hpp"
 
+#include <cmath>
+
 #include "core/text.hpp"
 
 namespace fapbayes {
@@ -11,6 +13,25 @@ std::optional<Covariance> ParseCovariance(std::string_view text) {
   if (t == "shared") return Covariance::kShared;
   if (t == "diagonal") return Covariance::kDiagonal;
   return std::nullopt;
+}
+
+ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance) {
+  const auto found = [](std::string_view text) { return ", found '" + std::string(text) + "'"; };
+  ClassifierOptions o;
+  if (!covariance.empty()) {
+    const std::optional<Covariance> c = ParseCovariance(covariance);
+    if (!c) throw SettingError("covariance", "expected shared or diagonal" + found(covariance));
+    o.covariance = *c;
+  }
+  if (priors != "uniform" && priors != "trained") throw SettingError("priors", "expected uniform or trained" + found(priors));
+  o.trained_priors = priors == "trained";
+  if (!(var_smoothing >= 0) || !std::isfinite(var_smoothing)) {
+    throw SettingError("var_smoothing", "expected a finite number >= 0, found " + FormatNumber(var_smoothing));
+  }
+  o.var_smoothing = var_smoothing;
+  if (variance != "sample" && variance != "ml") throw SettingError("variance", "expected sample or ml" + found(variance));
+  o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
+  return o;
 }
 
 bool UsableStats(const std::optional<FapStats>& s) { return s && (s->n >= 2 || s->n == 0); }

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -55,6 +56,18 @@ struct ClassifierOptions {
   // nullopt: shared when the model has scatter matrices, else diagonal.
   std::optional<Covariance> covariance;
 };
+
+// The classifier's settings as the command line and Python take them, read
+// once for both: covariance "shared", "diagonal" or "" (the model's
+// default), priors "uniform" or "trained", var_smoothing finite and >= 0,
+// variance "sample" or "ml". A bad value throws SettingError naming the
+// setting (`setting`: covariance, priors, var_smoothing, variance) and
+// saying what was expected and found; each front end names its own option.
+struct SettingError : std::invalid_argument {
+  SettingError(std::string setting, const std::string& message) : std::invalid_argument(message), setting(std::move(setting)) {}
+  std::string setting;
+};
+ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance);
 
 // The least variance floor, FAPU^2 (see the header).
 inline constexpr double kMinVarianceFloor = 1e-12;

@@ -277,17 +277,11 @@ struct PyClassifier {
 PyClassifier MakePyClassifier(const Model& model, const std::string& covariance, const std::string& priors, double var_smoothing,
                               const std::string& variance) {
   ClassifierOptions o;
-  if (!covariance.empty()) {
-    const std::optional<Covariance> c = ParseCovariance(covariance);
-    if (!c) ValueError("covariance: expected shared or diagonal, found '" + covariance + "'");
-    o.covariance = *c;
+  try {
+    o = ParseClassifierOptions(covariance, priors, var_smoothing, variance);
+  } catch (const SettingError& e) {
+    ValueError(e.setting + ": " + e.what());
   }
-  if (priors != "uniform" && priors != "trained") ValueError("priors: expected uniform or trained, found '" + priors + "'");
-  o.trained_priors = priors == "trained";
-  if (!(var_smoothing >= 0) || !std::isfinite(var_smoothing)) ValueError("var_smoothing: expected a finite number >= 0, found " + std::to_string(var_smoothing));
-  o.var_smoothing = var_smoothing;
-  if (variance != "sample" && variance != "ml") ValueError("variance: expected sample or ml, found '" + variance + "'");
-  o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
   return {std::shared_ptr<const Classifier>(MakeClassifier(model, o, "the model")), covariance, priors, var_smoothing, variance};
 }
 
