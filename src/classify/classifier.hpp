@@ -92,9 +92,6 @@ class Classifier {
   // log weight of intensity i (mild or strong) in the mixture of class e; -inf where e has no cell there.
   double LogIntensityWeight(Emotion e, Intensity i) const;
 
-  // See ClassMoments (class_conditional.hpp), with this classifier's classes and options.
-  Moments ClassMoments(CellGender g, Intensity i) const { return fapbayes::ClassMoments(model_, classes_, options_, g, i); }
-
  private:
   struct Block;
   // The intensity to score at: none counts as unknown (see Classify).
