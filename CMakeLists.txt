@@ -139,15 +139,17 @@ endif()
 # The detection stage: the only code that includes dlib.
 find_package(dlib REQUIRED)
 fapbayes_stage(detect PUBLIC fapbayes_landmarks fapbayes_codec fapbayes_mpeg4 fapbayes_core opencv_core PRIVATE opencv_imgproc dlib::dlib Threads::Threads)
-# Faces tracked through videos and image frames into the timeline's sequences; the drawn timeline video.
-fapbayes_stage(track PUBLIC fapbayes_timeline fapbayes_detect fapbayes_codec fapbayes_landmarks fapbayes_mpeg4 fapbayes_core opencv_core PRIVATE opencv_imgproc)
+# Faces tracked through videos and image frames into the timeline's sequences.
+fapbayes_stage(track PUBLIC fapbayes_timeline fapbayes_detect fapbayes_codec fapbayes_landmarks fapbayes_mpeg4 fapbayes_core opencv_core)
+# Timelines drawn over their frames (a video file).
+fapbayes_stage(render PUBLIC fapbayes_timeline fapbayes_detect fapbayes_landmarks fapbayes_core opencv_core PRIVATE fapbayes_codec fapbayes_mpeg4 opencv_imgproc)
 
 # The subcommands, compiled once: the executable and the tests (which run the CLI in process) link them.
 file(GLOB FAPBAYES_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 list(FILTER FAPBAYES_CLI_SOURCES EXCLUDE REGEX "/main\\.cpp$")
 add_library(fapbayes_cli STATIC ${FAPBAYES_CLI_SOURCES})
 target_include_directories(fapbayes_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(fapbayes_cli PUBLIC fapbayes_lib fapbayes_detect fapbayes_track Boost::program_options PRIVATE fapbayes_warnings)
+target_link_libraries(fapbayes_cli PUBLIC fapbayes_lib fapbayes_detect fapbayes_track fapbayes_render Boost::program_options PRIVATE fapbayes_warnings)
 add_executable(fapbayes cli/main.cpp)
 target_link_libraries(fapbayes PRIVATE fapbayes_cli fapbayes_warnings)
 # cmake --install: the CLI, its modules, the shipped models and the mean face

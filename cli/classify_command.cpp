@@ -16,6 +16,7 @@
 #include "core/output.hpp"
 #include "core/parallel.hpp"
 #include "detect/detect.hpp"
+#include "render/render.hpp"
 #include "detect/image_io.hpp"
 #include "eval/classify_rows.hpp"
 #include "eval/confusion.hpp"

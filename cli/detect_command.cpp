@@ -10,6 +10,7 @@
 #include "core/output.hpp"
 #include "core/parallel.hpp"
 #include "detect/detect.hpp"
+#include "render/render.hpp"
 #include "detect/image_io.hpp"
 #include "landmarks/landmark_io.hpp"
 

@@ -21,6 +21,8 @@
 #include "model/model_io.hpp"
 #include "plot/plot.hpp"
 #include "timeline/timeline.hpp"
+#include "timeline/timeline_io.hpp"
+#include "render/render.hpp"
 #include "track/track.hpp"
 
 namespace fapbayes::cli {

@@ -54,6 +54,10 @@ gtest_discover_tests(fapbayes_alloc_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR
 # The README's three commands run as written and print the figures it gives.
 add_test(NAME Readme.TheThreeCommandsRunAndPrintTheirFigures COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples.sh $<TARGET_FILE:fapbayes> ${PROJECT_SOURCE_DIR})
 
+# Every mutation of tests/mutation/ still applies (a refactoring that moved
+# or rewrote its line would otherwise leave the mistake untried).
+add_test(NAME Mutation.EveryMistakeStillAppliesExactlyOnce COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mutation/run --check)
+
 # The installed CLI (cmake --install into a scratch root) reads the models,
 # data and modules installed beside it.
 add_test(NAME Install.TheCliReadsWhatIsInstalledBesideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_cli_check.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

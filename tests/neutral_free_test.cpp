@@ -13,6 +13,7 @@
 
 #include "classify/classifier.hpp"
 #include "detect/detect.hpp"
+#include "render/render.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "measure/measure.hpp"
 #include "measure/neutral_face.hpp"

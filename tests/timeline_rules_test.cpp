@@ -13,6 +13,7 @@
 #include "model/covariance.hpp"
 #include "model/model.hpp"
 #include "timeline/hmm.hpp"
+#include "timeline/neutral.hpp"
 #include "timeline/timeline.hpp"
 
 namespace fapbayes {
@@ -173,6 +174,102 @@ TEST(TimelineRules, TheApexOfEveryEventIsTheReferenceRulesOnRandomRuns) {
     }
     EXPECT_EQ(events.size(), expected_events) << "trial " << trial;
   }
+}
+
+
+// The estimators' two forms (timeline/neutral.hpp), by hand.
+TEST(NeutralEstimators, FirstKOfflineTakesTheFirstKFacesAndIncrementallyThoseArrivedSoFar) {
+  EXPECT_EQ(FirstFrames({2, 5, 7, 9}, 3)->Offline(), (std::vector<std::size_t>{2, 5, 7}));
+  EXPECT_EQ(FirstFrames({2, 5}, 3)->Offline(), (std::vector<std::size_t>{2, 5}));
+  const auto first = FirstFrames({2, 5, 7, 9}, 2);
+  EXPECT_EQ(first->Add(2), (std::vector<std::size_t>{2}));
+  EXPECT_EQ(first->Add(5), (std::vector<std::size_t>{2, 5}));
+  EXPECT_EQ(first->Add(7), (std::vector<std::size_t>{2, 5}));
+}
+
+TEST(NeutralEstimators, AutoIncrementallyTakesTheLikelyNeutralSoFarElseTheMostNeutralElseTheFirstFace) {
+  const double nan = std::nan("");
+  const auto most = MostNeutralFrames({nan, 0.2, nan, 0.4, 0.7, 0.1, 0.9, 0.4});
+  EXPECT_EQ(most->Add(0), (std::vector<std::size_t>{0}));  // nothing measured yet: the first face
+  EXPECT_EQ(most->Add(1), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(most->Add(2), (std::vector<std::size_t>{1}));  // not measured: no change
+  EXPECT_EQ(most->Add(3), (std::vector<std::size_t>{3}));  // the most neutral so far
+  EXPECT_EQ(most->Add(4), (std::vector<std::size_t>{4}));  // at least 0.5
+  EXPECT_EQ(most->Add(5), (std::vector<std::size_t>{4}));
+  EXPECT_EQ(most->Add(6), (std::vector<std::size_t>{4, 6}));
+  EXPECT_EQ(most->Add(7), (std::vector<std::size_t>{4, 6}));
+  EXPECT_EQ(most->Offline(), (std::vector<std::size_t>{4, 6}));
+  const auto equal = MostNeutralFrames({0.3, 0.3});
+  EXPECT_EQ(equal->Add(0), (std::vector<std::size_t>{0}));
+  EXPECT_EQ(equal->Add(1), (std::vector<std::size_t>{0}));  // the earlier of equals
+}
+
+// An estimator whose choice grows by one frame at every face: the rule of
+// re-estimation, worked out by hand. Every set up to 16 frames is an
+// estimate; after one of L frames, the next is at the first size s with
+// 8 (s - L) >= s: 19, 22, 26, 30, 35, 40.
+class Growing final : public NeutralEstimator {
+ public:
+  std::vector<std::size_t> Offline() const override { return chosen_; }
+  std::vector<std::size_t> Add(std::size_t k) override {
+    chosen_.push_back(k);
+    return chosen_;
+  }
+
+ private:
+  std::vector<std::size_t> chosen_;
+};
+
+TEST(NeutralEstimators, AStreamReEstimatesWhenTheSetHasGrownByAnEighth) {
+  Sequence seq;
+  seq.source = "s";
+  seq.frames.resize(41);  // frame 0 without a face, then 40 with one
+  for (std::size_t k = 1; k < seq.frames.size(); ++k) {
+    seq.frames[k].landmarks.points = Eigen::Matrix2Xd::Random(2, 68) * 100;
+    seq.frames[k].landmarks.points.row(0).array() += static_cast<double>(k);
+  }
+  Growing growing;
+  const Neutrals n = EstimateNeutrals(seq, growing, true);
+  std::vector<std::size_t> sizes;
+  for (const auto& m : n.made_of) sizes.push_back(m.size());
+  std::vector<std::size_t> want;
+  for (std::size_t s = 1; s <= 16; ++s) want.push_back(s);
+  for (std::size_t s : {19, 22, 26, 30, 35, 40}) want.push_back(s);
+  EXPECT_EQ(sizes, want);
+  ASSERT_EQ(n.faces.size(), want.size());
+  ASSERT_EQ(n.of_frame.size(), seq.frames.size());
+  EXPECT_EQ(n.of_frame[0], 0u);   // before the first face: the first estimate
+  EXPECT_EQ(n.of_frame[16], 15u); // the 16th face, the 16th estimate
+  EXPECT_EQ(n.of_frame[18], 15u); // 18 faces: still the one of 16
+  EXPECT_EQ(n.of_frame[19], 16u);
+  EXPECT_EQ(n.of_frame[40], 21u);
+  // Each estimate is made of the frames so far (the last 256 of them), which sees none ahead.
+  EXPECT_EQ(n.made_of[16].front(), 1u);
+  EXPECT_EQ(n.made_of[16].back(), 19u);
+  // Offline: one neutral of every frame chosen.
+  Growing all;
+  for (std::size_t k = 1; k <= 40; ++k) all.Add(k);
+  const Neutrals offline = EstimateNeutrals(seq, all, false);
+  ASSERT_EQ(offline.faces.size(), 1u);
+  EXPECT_TRUE(offline.of_frame.empty());
+  EXPECT_EQ(offline.made_of[0].size(), 40u);
+}
+
+TEST(NeutralEstimators, AStreamsNeutralIsTheMedianOfItsLast256Frames) {
+  Sequence seq;
+  seq.source = "s";
+  seq.frames.resize(300);
+  const Eigen::Matrix2Xd face = Eigen::Matrix2Xd::Random(2, 68) * 100;
+  for (std::size_t k = 0; k < seq.frames.size(); ++k) seq.frames[k].landmarks.points = face;
+  Growing growing;
+  const Neutrals n = EstimateNeutrals(seq, growing, true);
+  EXPECT_EQ(n.made_of.back().size(), 256u);
+  EXPECT_EQ(n.made_of.back().back() - n.made_of.back().front(), 255u);  // the 256 latest, consecutive frames
+  // After 40 (above), 8 (s - L) >= min(s, 256) gives estimates at 46, 53, 61, 70, 80, 92, 106, 122, 140,
+  // 160, 183, 210, 240, then 240 + 256 / 8 = 272; the next would be at 304 > 300.
+  EXPECT_EQ(n.made_of.back().back(), 271u);
+  EXPECT_EQ(n.faces.size(), 16u + 6u + 14u);
+  EXPECT_NEAR((n.faces.back().points - face).cwiseAbs().maxCoeff(), 0.0, 1e-9);  // identical faces: the median is the face
 }
 
 }  // namespace

@@ -114,18 +114,4 @@ class FaceTracker {
   std::size_t detections_ = 0;
 };
 
-cv::Mat DrawFaces(const cv::Mat& bgr, const ImageFaces& faces);
-
-// Where to put a text label of size sizes[k] for each face box boxes[k]
-// (pixels) so that no two labels overlap, none covers another face and each
-// lies inside the image (when there is such a place; then without the
-// image, then over faces): the first free place among just above the box,
-// just below it, inside its top edge, left and right of it, then further
-// above and below in steps of a label's height. Faces are placed in the
-// order given (largest first).
-std::vector<cv::Rect> PlaceLabels(const std::vector<cv::Rect>& boxes, const std::vector<cv::Size>& sizes, cv::Size image);
-
-// The image with each face's box and its label (e.g. "joy 0.97"), placed by PlaceLabels.
-cv::Mat DrawLabelledFaces(const cv::Mat& bgr, const std::vector<cv::Rect>& boxes, const std::vector<std::string>& labels);
-
 }  // namespace fapbayes

@@ -28,10 +28,10 @@
 // neutral is re-estimated as frames arrive: frame t is measured against
 // the neutral made of frames up to t (auto: those so far at least 0.5
 // neutral, or while there are none the most neutral so far; first:K: the
-// first min(t, K) faces). A new estimate is made when that set changes and
-// has at most 16 frames, or has grown by an eighth of the last estimate's
-// frames; each is the median of the set's last 256 frames. Each frame
-// reports how many frames its neutral was made of, and whether it was one.
+// first min(t, K) faces), by the estimators' incremental form
+// (timeline/neutral.hpp, which says when a new estimate is made). Each
+// frame reports how many frames its neutral was made of, and whether it
+// was one.
 // With an own neutral (every kind but mean) frames are classified with
 // the own-neutral model, which has no neutral class: the timeline adds one
 // (WithNeutralAtRest): a frame at rest measured against its own neutral
@@ -42,7 +42,6 @@
 
 #include <array>
 #include <optional>
-#include <ostream>
 #include <string>
 #include <vector>
 
@@ -51,18 +50,10 @@
 #include "classify/classifier.hpp"
 #include "measure/measure.hpp"
 #include "timeline/hmm.hpp"
+#include "timeline/neutral.hpp"
 #include "timeline/sequence.hpp"
 
 namespace fapbayes {
-
-struct NeutralSpec {
-  enum class Kind { kFirst, kMean, kAuto, kFile } kind = Kind::kAuto;
-  int first = 1;     // kFirst: the number of first frames whose median is the neutral
-  std::string file;  // kFile
-};
-// "first", "first:K" (K >= 1), "mean", "auto", or a path; UsageError otherwise.
-NeutralSpec ParseNeutralSpec(const std::string& text);
-std::string ToString(const NeutralSpec& spec);
 
 // The own-neutral model with a neutral class at rest (see above). The model
 // must have scatter matrices at mild (else strong); InputError naming `where` otherwise.
@@ -114,26 +105,7 @@ struct TimelineOptions {
 // InputError when the neutral cannot be made (no frame with a face, a bad file).
 Timeline RunTimeline(const Sequence& sequence, const Classifier* own, const Classifier* mean, const LandmarkSet& mean_face, const TimelineOptions& options);
 
-// The offline auto neutral's frames (see the header): the indices k with
-// p_neutral[k] >= 0.5, or when there are none the tenth of the measured
-// frames (NaN: not measured) with the highest p_neutral (at least one; the
-// earlier of equals), in increasing order. Empty when none was measured.
-std::vector<std::size_t> NeutralFrames(const std::vector<double>& p_neutral);
-
 // The maximal runs of one emotion (neutral runs are not events) of the filtered labels.
 std::vector<TimelineEvent> FindEvents(const std::vector<TimelineFrame>& frames);
-
-// Writers: CSV (a header, then one row per frame) or JSON lines.
-// Columns: source, face_id, frame, time, status, fit, neutral_used (0/1),
-// neutral_n, emotion, intensity,
-// p_<class> (filtered, the six and neutral), raw_<class>, and with faps the
-// FAP columns (f3_open_jaw, ...; empty where not classified).
-enum class TimelineFormat { kCsv, kJsonl };
-void WriteTimelineHeader(std::ostream& out, TimelineFormat format, const std::vector<int>* faps);
-void WriteTimeline(std::ostream& out, const Timeline& t, TimelineFormat format, const std::vector<int>* faps);
-// Events as CSV: source, face_id, emotion, onset, apex, offset (seconds), onset_frame, apex_frame, offset_frame, peak.
-// The events as CSV (with its header) or as JSON lines (no header), as the timelines are.
-void WriteEventsHeader(std::ostream& out, TimelineFormat format = TimelineFormat::kCsv);
-void WriteEvents(std::ostream& out, const Timeline& t, TimelineFormat format = TimelineFormat::kCsv);
 
 }  // namespace fapbayes

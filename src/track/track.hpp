@@ -1,8 +1,8 @@
 // Face sequences from images: the frames of a video file, a camera or a
 // folder of image frames, with the faces tracked through them (FaceTracker:
 // detection, then the shape predictor placed from frame to frame), as the
-// landmark sequences the timeline stage reads; and the video of a timeline
-// (each frame with its faces' landmarks and filtered labels drawn).
+// landmark sequences the timeline stage reads (render/render.hpp draws
+// their timelines).
 //
 // Units: pixels, image x right, y down; times in seconds (a video's own
 // frame rate, else the `fps` given). Frames are numbered from 1. Each
@@ -24,7 +24,6 @@
 #include "codec/video.hpp"
 #include "detect/detect.hpp"
 #include "timeline/sequence.hpp"
-#include "timeline/timeline.hpp"
 
 namespace fapbayes {
 
@@ -57,15 +56,5 @@ std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vec
 // A video file or a camera, read to its end or `max_frames`; InputError when no frame could be read.
 std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps,
                                  std::size_t max_frames = std::numeric_limits<std::size_t>::max(), const std::function<void()>& on_frame = {});
-
-// The frames again (the video file `source`, or the image frames' paths
-// when `images` is not empty), each with the landmarks of every face at that
-// frame (sequences[k], as tracked) and a label by its box (face id, the
-// filtered emotion of timelines[k] and its posterior), written as an MJPG
-// AVI at the video's frame rate (`fps` for image frames, or when the video
-// does not say). Written to a temporary file beside `output` and renamed
-// into place: whole or not at all. InputError naming the file otherwise.
-void DrawTimelineVideo(const std::string& source, const std::vector<std::string>& images, const std::vector<Sequence>& sequences,
-                       const std::vector<Timeline>& timelines, double fps, const std::string& output);
 
 }  // namespace fapbayes
