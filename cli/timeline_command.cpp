@@ -190,26 +190,9 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   }
 
   // The models, checked before any work.
-  const ClassifierOptions co = ClassifierOptionsFrom(vm);
-  std::unique_ptr<Classifier> own, mean;
-  if (o.neutral.kind != NeutralSpec::Kind::kMean) {
-    const std::string path = vm["model"].as<std::string>();
-    const Model m = ReadModel(path);
-    if (m.provenance.reference != Reference::kOwnNeutral) {
-      throw UsageError("--model " + path + " holds " + std::string(Name(m.provenance.reference)) + " statistics; the own-neutral model is needed here");
-    }
-    own = MakeClassifier(WithNeutralAtRest(m, path), co, path);
-  }
-  LandmarkSet mean_face;
-  if (o.neutral.kind == NeutralSpec::Kind::kMean || o.neutral.kind == NeutralSpec::Kind::kAuto) {
-    const std::string path = vm["mean-model"].as<std::string>();
-    const Model m = ReadModel(path);
-    if (m.provenance.reference != Reference::kMeanNeutral) {
-      throw UsageError("--mean-model " + path + " holds " + std::string(Name(m.provenance.reference)) + " statistics; the mean-neutral model is needed here");
-    }
-    mean = MakeClassifier(m, co, path);
-    mean_face = MeanFaceReference().landmarks();
-  }
+  const std::string own_path = vm["model"].as<std::string>(), mean_path = vm["mean-model"].as<std::string>();
+  const TimelineClassifiers models = MakeTimelineClassifiers(o.neutral, {[&] { return ReadModel(own_path); }, own_path},
+                                                             {[&] { return ReadModel(mean_path); }, mean_path}, "", ClassifierOptionsFrom(vm));
 
   // Folders of image frames are tracked with one landmarker, loaded only when there are some.
   std::vector<std::vector<std::string>> image_frames(inputs.size());
@@ -287,7 +270,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
         add_frames(n);
       }
       for (const Sequence& s : sequences) {
-        results[i].timelines.push_back(RunTimeline(s, own.get(), mean.get(), mean_face, o));
+        results[i].timelines.push_back(RunTimeline(s, models.own.get(), models.mean.get(), models.mean_face, o));
         results[i].frames += s.frames.size();  // rows: frames of each face
         results[i].video_frames = std::max(results[i].video_frames, s.frames.size());
       }

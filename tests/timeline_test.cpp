@@ -193,6 +193,39 @@ Scored RunScript(const std::string& script, const NeutralSpec& neutral, std::uin
   return out;
 }
 
+// Each neutral kind loads the models it needs, and only those; a model of the other reference is refused, named.
+TEST(TimelineModels, EachNeutralLoadsTheModelsItNeedsOfTheRightReference) {
+  int own_loads = 0, mean_loads = 0;
+  const ModelSource own{[&] { ++own_loads; return ReadModel(DefaultModelPath()); }, "own.json"};
+  const ModelSource mean{[&] { ++mean_loads; return ReadModel(DefaultMeanNeutralModelPath()); }, "mean.json"};
+  const TimelineClassifiers first = MakeTimelineClassifiers(ParseNeutralSpec("first"), own, mean, "", {});
+  EXPECT_TRUE(first.own && !first.mean);
+  EXPECT_EQ(first.mean_face.size(), 0u);
+  EXPECT_EQ(mean_loads, 0);
+  const TimelineClassifiers m = MakeTimelineClassifiers(ParseNeutralSpec("mean"), own, mean, "", {});
+  EXPECT_TRUE(!m.own && m.mean);
+  EXPECT_EQ(m.mean_face.size(), 68u);
+  EXPECT_EQ(own_loads, 1);
+  const TimelineClassifiers a = MakeTimelineClassifiers(ParseNeutralSpec("auto"), own, mean, "", {});
+  EXPECT_TRUE(a.own && a.mean);
+  EXPECT_EQ(a.own->model().Emotions().size(), 7u);  // the neutral class at rest added
+  // Swapped: each refused, naming the file given.
+  const auto refused = [&](const char* spec, const ModelSource& o, const ModelSource& mm, const std::string& want) {
+    try {
+      MakeTimelineClassifiers(ParseNeutralSpec(spec), o, mm, "", {});
+      ADD_FAILURE() << spec << ": accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  };
+  refused("first", mean, own, "mean.json: holds mean-neutral statistics; the own-neutral model is needed here");
+  refused("mean", mean, own, "own.json: holds own-neutral statistics; the mean-neutral model is needed here");
+  // The CLI says the same, exit 1.
+  const auto r = RunCli({"timeline", "--neutral", "first", "--model", DefaultMeanNeutralModelPath(), "x.csv"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(DefaultMeanNeutralModelPath() + ": holds mean-neutral statistics"), std::string::npos) << r.err;
+}
+
 TEST(SyntheticSequences, TheFilteredTimelineFollowsTheScript) {
   const std::string script =
       "neutral@0 anger:strong@1 neutral@2 disgust:strong@3 neutral@4 fear:strong@5 neutral@6 joy:strong@7 neutral@8 "

@@ -1,10 +1,11 @@
 # The Python package `fapbayes`: the native module _fapbayes (module.cpp,
-# linking the stages) and the package's Python files, laid out in
+# convert.cpp and the bind_*.cpp of each area, linking the stages) and the package's Python files, laid out in
 # build/python/fapbayes/ so that PYTHONPATH=build/python imports it from
 # the build tree; `cmake --install` puts the same package, with the models
 # and data it reads by default, into the interpreter's site-packages.
 set(package_dir ${PROJECT_BINARY_DIR}/python/fapbayes)
-pybind11_add_module(fapbayes_python MODULE NO_EXTRAS module.cpp)
+file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)  # module.cpp, convert.cpp and one bind_<area>.cpp per area
+pybind11_add_module(fapbayes_python MODULE NO_EXTRAS ${module_sources})
 set_target_properties(fapbayes_python PROPERTIES OUTPUT_NAME _fapbayes LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(fapbayes_python PRIVATE fapbayes_lib fapbayes_detect opencv_core opencv_imgproc fapbayes_warnings)
 target_include_directories(fapbayes_python SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

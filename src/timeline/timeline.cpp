@@ -10,6 +10,7 @@
 #include "core/text.hpp"
 #include "landmarks/landmark_io.hpp"
 #include "measure/fap_source.hpp"
+#include "measure/neutral_face.hpp"
 #include "model/covariance.hpp"
 #include "mpeg4/faps.hpp"
 #include "mpeg4/ibug68.hpp"
@@ -36,6 +37,24 @@ Model WithNeutralAtRest(const Model& model, const std::string& where) {
     std::vector<Emotion> emotions = model.Emotions();
     for (const auto& [k, c] : model.counts()) total += c;
     out.SetCount(Emotion::kNeutral, Intensity::kNone, total / static_cast<double>(std::max<std::size_t>(1, emotions.size())));
+  }
+  return out;
+}
+
+TimelineClassifiers MakeTimelineClassifiers(const NeutralSpec& spec, const ModelSource& own, const ModelSource& mean, const std::string& mean_face_path,
+                                            const ClassifierOptions& options) {
+  const auto load = [](const ModelSource& source, Reference want) {
+    Model m = source.load();
+    if (m.provenance.reference != want) {
+      throw InputError(source.where, "holds " + std::string(Name(m.provenance.reference)) + " statistics; the " + std::string(Name(want)) + " model is needed here");
+    }
+    return m;
+  };
+  TimelineClassifiers out;
+  if (spec.kind != NeutralSpec::Kind::kMean) out.own = MakeClassifier(WithNeutralAtRest(load(own, Reference::kOwnNeutral), own.where), options, own.where);
+  if (spec.kind == NeutralSpec::Kind::kMean || spec.kind == NeutralSpec::Kind::kAuto) {
+    out.mean = MakeClassifier(load(mean, Reference::kMeanNeutral), options, mean.where);
+    out.mean_face = MeanFaceReference(mean_face_path.empty() ? DefaultNeutralFacePath() : mean_face_path).landmarks();
   }
   return out;
 }

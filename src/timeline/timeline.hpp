@@ -41,6 +41,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +98,22 @@ struct TimelineOptions {
   int lag = -1;  // -1: offline smoothing (forward-backward); >= 0: a stream's bounded delay in frames
   MeasureOptions measure;
 };
+
+// The classifiers and mean face RunTimeline needs for a neutral spec: `own`
+// (the own-neutral model with the neutral class at rest) unless the spec
+// is mean; `mean` (the mean-neutral model) and the mean neutral face for
+// mean and auto. A model is loaded only when it is needed; one of the
+// other reference is an InputError naming its `where`.
+struct ModelSource {
+  std::function<Model()> load;
+  std::string where;  // the model's name in messages (its path)
+};
+struct TimelineClassifiers {
+  std::unique_ptr<Classifier> own, mean;
+  LandmarkSet mean_face;
+};
+TimelineClassifiers MakeTimelineClassifiers(const NeutralSpec& spec, const ModelSource& own, const ModelSource& mean, const std::string& mean_face_path,
+                                            const ClassifierOptions& options);
 
 // The timeline of one sequence. `own`: a classifier of an own-neutral model
 // with the neutral class (WithNeutralAtRest), used unless the spec is mean;
