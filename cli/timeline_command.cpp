@@ -101,9 +101,22 @@ struct Result {
   std::vector<std::string> unreadable;  // image frames that could not be read (lost frames)
 };
 
-}  // namespace
+// What a run does, checked before any work.
+struct Plan {
+  TimelineOptions timeline;
+  TimelineFormat format = TimelineFormat::kCsv;
+  std::vector<std::string> inputs;  // with a camera, "camera N" last
+  bool per_input = false;           // --out-dir
+  std::string out_dir;
+  double fps = 25;
+  int frames_wanted = 0;                               // --camera
+  std::vector<std::vector<std::string>> image_frames;  // per input: its image frames (none: not a folder of them)
+  std::vector<std::string> drawn_videos;               // per input: where its drawn video goes ("" none)
+  TrackOptions track;
+  bool any_images = false;  // faces to track (videos, image frames, a camera)
+};
 
-int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("timeline options", 110, 50);
   options.add_options()("help,h", "show this help")
       ("inputs", po::value<std::vector<std::string>>()->multitoken(), "OpenFace CSVs, folders of landmark files (one sequence each) or folders of CSVs")
@@ -131,48 +144,40 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       ("shard", po::value<std::string>(), "k/N: only the k-th of N interleaved parts of the inputs (1 <= k <= N), for clusters")
       ("force", "with --out-dir or --draw DIR: write into a folder that is not empty, removing the previous run's files first (those its timelines.csv lists; drawn .avi)");
   AddClassifierOptions(options);
-  po::positional_options_description positional;
-  positional.add("inputs", -1);
-  po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
-                "usage: fapbayes timeline VIDEO.csv|FRAMES_DIR|CSV_DIR ... [-o FILE | --out-dir DIR] [--events FILE]\n"
-                "                         [--neutral auto|first|first:K|mean|FILE] [--stay P] [--lag N] [--faps] [--shard k/N]\n"
-                "                         [--faces one|all] [--draw OUT.avi|DIR] [--redetect N]\n\n"
-                "Per-frame emotion timelines of landmark sequences: each frame is measured against the neutral face,\n"
-                "classified (the six emotions and neutral), and the posteriors are smoothed over time by a hidden Markov\n"
-                "model with sticky transitions. One row per frame: source, face_id, frame, time, status, fit, the filtered\n"
-                "emotion and intensity, the filtered posteriors p_*, the classifier's raw_*, and with --faps the FAPs.\n"
-                "Exit status: 0 all good, 1 some inputs failed (each reported on stderr), 2 usage error.")) {
-    return 0;
-  }
+  return options;
+}
+
+// The options of the inputs, the filter and the outputs.
+Plan PlanRun(const po::variables_map& vm) {
+  Plan p;
+  TimelineOptions& o = p.timeline;
+  std::vector<std::string>& inputs = p.inputs;
   if (!vm.count("inputs") && !vm.count("camera")) throw UsageError("timeline needs at least one input (an OpenFace CSV, a video, a folder) or --camera N");
-  TimelineOptions o;
   o.neutral = ParseNeutralSpec(vm["neutral"].as<std::string>());
   if (o.neutral.kind == NeutralSpec::Kind::kFile) ReadLandmarkFile(o.neutral.file);  // a bad neutral file is its own error, before any input
   o.filter.stay = vm["stay"].as<double>();
   RequireFlag(o.filter.stay > 0 && o.filter.stay < 1, "--stay", "in (0, 1)");
   o.lag = vm["lag"].as<int>();
   RequireFlag(o.lag >= -1, "--lag", "-1 or a number of frames >= 0");
-  const double fps = vm["fps"].as<double>();
-  RequireFlag(fps > 0 && fps <= 10000, "--fps", "in (0, 10000]");
+  p.fps = vm["fps"].as<double>();
+  RequireFlag(p.fps > 0 && p.fps <= 10000, "--fps", "in (0, 10000]");
   o.measure = MeasureOptionsByName(vm["measurement"].as<std::string>());
   const std::string fmt = vm["format"].as<std::string>();
   if (fmt != "csv" && fmt != "jsonl") throw UsageError("--format must be csv or jsonl, found \"" + fmt + "\"");
-  const TimelineFormat format = fmt == "csv" ? TimelineFormat::kCsv : TimelineFormat::kJsonl;
-  std::vector<std::string> inputs = SequenceInputs(vm.count("inputs") ? vm["inputs"].as<std::vector<std::string>>() : std::vector<std::string>{});
-  const int frames_wanted = vm["frames"].as<int>();
-  RequireFlag(frames_wanted >= 1, "--frames", ">= 1");
+  p.format = fmt == "csv" ? TimelineFormat::kCsv : TimelineFormat::kJsonl;
+  inputs = SequenceInputs(vm.count("inputs") ? vm["inputs"].as<std::vector<std::string>>() : std::vector<std::string>{});
+  p.frames_wanted = vm["frames"].as<int>();
+  RequireFlag(p.frames_wanted >= 1, "--frames", ">= 1");
   if (vm.count("camera")) {
     RequireFlag(vm["camera"].as<int>() >= 0, "--camera", "a camera index >= 0");
     if (vm["lag"].defaulted()) o.lag = 0;  // a stream: forward filtering
   }
   if (vm.count("shard")) inputs = Shard(inputs, vm["shard"].as<std::string>());
   if (vm.count("plot") && inputs.size() > 16) throw UsageError("--plot draws at most 16 timelines, " + std::to_string(inputs.size()) + " inputs given");
-  const bool per_input = vm.count("out-dir") > 0;
-  if (per_input && !vm["output"].defaulted()) throw UsageError("give -o FILE or --out-dir DIR, not both");
-  std::string out_dir;
-  if (per_input) {
-    out_dir = vm["out-dir"].as<std::string>();
+  p.per_input = vm.count("out-dir") > 0;
+  if (p.per_input && !vm["output"].defaulted()) throw UsageError("give -o FILE or --out-dir DIR, not both");
+  if (p.per_input) {
+    const std::string& out_dir = p.out_dir = vm["out-dir"].as<std::string>();
     // The previous run's files: its index and the files it lists.
     std::set<std::string> previous = {"timelines.csv"};
     const fs::path index = fs::path(out_dir) / "timelines.csv";
@@ -188,15 +193,17 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     }
     PrepareOutputFolder("--out-dir", out_dir, vm.count("force") > 0, [&](const std::string& name) { return previous.count(name) > 0; });
   }
+  return p;
+}
 
-  // The models, checked before any work.
-  const std::string own_path = vm["model"].as<std::string>(), mean_path = vm["mean-model"].as<std::string>();
-  const TimelineClassifiers models = MakeTimelineClassifiers(o.neutral, {[&] { return ReadModel(own_path); }, own_path},
-                                                             {[&] { return ReadModel(mean_path); }, mean_path}, "", ClassifierOptionsFrom(vm));
-
+// The options of face tracking and drawing.
+void PlanTracking(const po::variables_map& vm, Plan& p) {
+  const std::vector<std::string>& inputs = p.inputs;
   // Folders of image frames are tracked with one landmarker, loaded only when there are some.
-  std::vector<std::vector<std::string>> image_frames(inputs.size());
-  bool any_images = vm.count("camera") > 0;
+  std::vector<std::vector<std::string>>& image_frames = p.image_frames;
+  image_frames.assign(inputs.size(), {});
+  bool& any_images = p.any_images;
+  any_images = vm.count("camera") > 0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     image_frames[i] = ImageFrames(inputs[i]);
     any_images = any_images || !image_frames[i].empty() || IsVideoPath(inputs[i]);
@@ -208,14 +215,15 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       if (!vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " is for videos and folders of image frames (faces tracked); these inputs are landmarks already");
     }
   }
-  TrackOptions track;
+  TrackOptions& track = p.track;
   track.redetect = vm["redetect"].as<int>();
   RequireFlag(track.redetect >= 0, "--redetect", "a number of frames >= 0");
   const std::string faces = vm["faces"].as<std::string>();
   RequireFlag(faces == "one" || faces == "all", "--faces", "one or all");
   track.all_faces = faces == "all";
   // --draw: one file for one input, else a folder; checked before any work.
-  std::vector<std::string> drawn_videos(inputs.size());
+  std::vector<std::string>& drawn_videos = p.drawn_videos;
+  drawn_videos.assign(inputs.size(), "");
   if (vm.count("draw")) {
     const std::string draw = vm["draw"].as<std::string>();
     if (vm.count("camera")) throw UsageError("--draw redraws the frames of video files and folders of image frames, not of a camera");
@@ -234,53 +242,50 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
       for (std::size_t i = 0; i < inputs.size(); ++i) drawn_videos[i] = (fs::path(draw) / (stems[i] + ".avi")).string();
     }
   }
-  std::unique_ptr<FaceLandmarker> landmarker;
-  if (any_images) landmarker = std::make_unique<FaceLandmarker>(DetectOptionsFrom(vm));
+}
 
-  const std::vector<int>* faps = vm.count("faps") ? &o.measure.faps : nullptr;
-  if (vm.count("camera")) inputs.push_back("camera " + std::to_string(vm["camera"].as<int>()));
-  image_frames.resize(inputs.size());
-  drawn_videos.resize(inputs.size());
-  std::vector<Result> results(inputs.size());
-  // Progress in frames (and frames per second), over every input.
-  Progress progress(err, "timeline", "frame");
-  std::mutex mutex;
-  std::size_t frames_done = 0;
-  const auto add_frames = [&](std::size_t n) {
-    std::lock_guard<std::mutex> lock(mutex);
-    progress.Update(frames_done += n);
-  };
-  const std::function<void()> on_frame = [&] { add_frames(1); };
-  ParallelFor(inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) {
-    try {
-      std::vector<Sequence> sequences;
-      if (vm.count("camera") && i + 1 == inputs.size()) {
-        const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
-        sequences = TrackVideo(*camera, *landmarker, track, fps, static_cast<std::size_t>(frames_wanted), on_frame);
-      } else if (!image_frames[i].empty()) {
-        sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, track, fps, on_frame,
-                                     [&](const InputError& e) { results[i].unreadable.push_back(std::string(e.what()) + " (the frame is counted as lost)"); });
-      } else if (IsVideoPath(inputs[i])) {
-        const auto video = VideoReader::OpenFile(inputs[i]);
-        sequences = TrackVideo(*video, *landmarker, track, fps, std::numeric_limits<std::size_t>::max(), on_frame);
-      } else {
-        sequences = ReadSequences(inputs[i], fps);
-        std::size_t n = 0;
-        for (const Sequence& s : sequences) n += s.frames.size();
-        add_frames(n);
-      }
-      for (const Sequence& s : sequences) {
-        results[i].timelines.push_back(RunTimeline(s, models.own.get(), models.mean.get(), models.mean_face, o));
-        results[i].frames += s.frames.size();  // rows: frames of each face
-        results[i].video_frames = std::max(results[i].video_frames, s.frames.size());
-      }
-      if (!drawn_videos[i].empty()) DrawTimelineVideo(inputs[i], image_frames[i], sequences, results[i].timelines, fps, drawn_videos[i]);
-    } catch (const InputError& e) {
-      results[i].error = e.what();
+// One input's sequences (read, or faces tracked through its frames), each filtered into a timeline, and its video drawn.
+Result RunInput(const Plan& p, std::size_t i, const po::variables_map& vm, const TimelineClassifiers& models, const FaceLandmarker* landmarker,
+                const std::function<void()>& on_frame, const std::function<void(std::size_t)>& add_frames) {
+  const std::vector<std::string>& inputs = p.inputs;
+  const std::vector<std::vector<std::string>>& image_frames = p.image_frames;
+  const double fps = p.fps;
+  Result result;
+  try {
+    std::vector<Sequence> sequences;
+    if (vm.count("camera") && i + 1 == inputs.size()) {
+      const auto camera = VideoReader::OpenCamera(vm["camera"].as<int>());
+      sequences = TrackVideo(*camera, *landmarker, p.track, fps, static_cast<std::size_t>(p.frames_wanted), on_frame);
+    } else if (!image_frames[i].empty()) {
+      sequences = TrackImageFrames(inputs[i], image_frames[i], *landmarker, p.track, fps, on_frame,
+                                   [&](const InputError& e) { result.unreadable.push_back(std::string(e.what()) + " (the frame is counted as lost)"); });
+    } else if (IsVideoPath(inputs[i])) {
+      const auto video = VideoReader::OpenFile(inputs[i]);
+      sequences = TrackVideo(*video, *landmarker, p.track, fps, std::numeric_limits<std::size_t>::max(), on_frame);
+    } else {
+      sequences = ReadSequences(inputs[i], fps);
+      std::size_t n = 0;
+      for (const Sequence& s : sequences) n += s.frames.size();
+      add_frames(n);
     }
-  });
-  progress.Clear();
+    for (const Sequence& s : sequences) {
+      result.timelines.push_back(RunTimeline(s, models.own.get(), models.mean.get(), models.mean_face, p.timeline));
+      result.frames += s.frames.size();  // rows: frames of each face
+      result.video_frames = std::max(result.video_frames, s.frames.size());
+    }
+    if (!p.drawn_videos[i].empty()) DrawTimelineVideo(inputs[i], image_frames[i], sequences, result.timelines, fps, p.drawn_videos[i]);
+  } catch (const InputError& e) {
+    result.error = e.what();
+  }
+  return result;
+}
 
+// The timelines, the events, the index and the plot, written together (all or none), and the summary.
+int WriteOutputs(const Plan& p, const std::vector<Result>& results, const po::variables_map& vm, std::ostream& out, std::ostream& err) {
+  const std::vector<std::string>& inputs = p.inputs;
+  const TimelineFormat format = p.format;
+  const bool per_input = p.per_input;
+  const std::vector<int>* faps = vm.count("faps") ? &p.timeline.measure.faps : nullptr;
   std::size_t failed = 0, frames = 0, events = 0, video_frames = 0, faces_tracked = 0;
   std::ostringstream all, all_events, mapping;
   WriteTimelineHeader(all, format, faps);
@@ -313,7 +318,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     faces_tracked += r.timelines.size();
     events += n_events;
     if (per_input) {
-      const std::string path = (fs::path(out_dir) / (stems[i] + (format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
+      const std::string path = (fs::path(p.out_dir) / (stems[i] + (format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
       files.emplace_back(path, one.str());
       mapping << inputs[i] << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
     }
@@ -326,7 +331,7 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
     return 1;
   }
   if (per_input) {
-    files.emplace_back((fs::path(out_dir) / "timelines.csv").string(), mapping.str());
+    files.emplace_back((fs::path(p.out_dir) / "timelines.csv").string(), mapping.str());
   } else {
     files.emplace_back(vm["output"].as<std::string>(), all.str());
   }
@@ -350,6 +355,50 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   if (unreadable) err << "; " << Counted(unreadable, "image frame") << " could not be read (see above)";
   err << "\n";
   return failed || unreadable ? 1 : 0;
+}
+
+}  // namespace
+
+int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
+  po::positional_options_description positional;
+  positional.add("inputs", -1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes timeline VIDEO.csv|FRAMES_DIR|CSV_DIR ... [-o FILE | --out-dir DIR] [--events FILE]\n"
+                "                         [--neutral auto|first|first:K|mean|FILE] [--stay P] [--lag N] [--faps] [--shard k/N]\n"
+                "                         [--faces one|all] [--draw OUT.avi|DIR] [--redetect N]\n\n"
+                "Per-frame emotion timelines of landmark sequences: each frame is measured against the neutral face,\n"
+                "classified (the six emotions and neutral), and the posteriors are smoothed over time by a hidden Markov\n"
+                "model with sticky transitions. One row per frame: source, face_id, frame, time, status, fit, the filtered\n"
+                "emotion and intensity, the filtered posteriors p_*, the classifier's raw_*, and with --faps the FAPs.\n"
+                "Exit status: 0 all good, 1 some inputs failed (each reported on stderr), 2 usage error.")) {
+    return 0;
+  }
+  Plan p = PlanRun(vm);
+  // The models, checked before any work.
+  const std::string own_path = vm["model"].as<std::string>(), mean_path = vm["mean-model"].as<std::string>();
+  const TimelineClassifiers models = MakeTimelineClassifiers(p.timeline.neutral, {[&] { return ReadModel(own_path); }, own_path},
+                                                             {[&] { return ReadModel(mean_path); }, mean_path}, "", ClassifierOptionsFrom(vm));
+  PlanTracking(vm, p);
+  std::unique_ptr<FaceLandmarker> landmarker;
+  if (p.any_images) landmarker = std::make_unique<FaceLandmarker>(DetectOptionsFrom(vm));
+  if (vm.count("camera")) p.inputs.push_back("camera " + std::to_string(vm["camera"].as<int>()));
+  p.image_frames.resize(p.inputs.size());
+  p.drawn_videos.resize(p.inputs.size());
+  std::vector<Result> results(p.inputs.size());
+  // Progress in frames (and frames per second), over every input.
+  Progress progress(err, "timeline", "frame");
+  std::mutex mutex;
+  std::size_t frames_done = 0;
+  const std::function<void(std::size_t)> add_frames = [&](std::size_t n) {
+    std::lock_guard<std::mutex> lock(mutex);
+    progress.Update(frames_done += n);
+  };
+  const std::function<void()> on_frame = [&] { add_frames(1); };
+  ParallelFor(p.inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) { results[i] = RunInput(p, i, vm, models, landmarker.get(), on_frame, add_frames); });
+  progress.Clear();
+  return WriteOutputs(p, results, vm, out, err);
 }
 
 }  // namespace fapbayes::cli
