@@ -45,9 +45,7 @@ Rows SyntheticRows(const po::variables_map& vm, const MeasureOptions& measure, s
   r.failed = source->ForEach(batch, [&](const FapRow& row) { r.rows.push_back(row); }).failed;
   return r;
 }
-}  // namespace
-
-int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("evaluate options", 110, 50);
   options.add_options()("help,h", "show this help");
   AddDatasetOptions(options, /*pairs=*/false);
@@ -71,32 +69,13 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
       ("plot-calibration", po::value<std::string>(), "draw reliability diagrams of the posteriors (PNG)")
       ("classes", po::value<std::string>()->default_value("all"), "all, or six: leave the neutral class out (its samples and, with --no-train, the model's class), for comparisons with six-class results");
   AddClassifierOptions(options);
-  po::variables_map vm;
-  if (ParseDatasetArgs(args, options, vm, out,
-                "usage: fapbayes evaluate DATASET|FAPS.csv [--folds K | --loso] [--repeats R --seed S] [--json F] [--csv F] [--plot F.png]\n"
-                "       fapbayes evaluate DATASET --model M --no-train\n"
-                "       fapbayes evaluate --synthetic MODEL [--per-class N --subjects S]\n\n"
-                "How well are emotions recognised on people never seen? Cross-validation in folds grouped by subject\n"
-                "(no subject in both the training and the test part) and stratified by emotion: per fold, train as\n"
-                "`train` does and classify as `classify` does. Prints accuracy with a 95% Wilson interval, mean +- sd\n"
-                "over folds and repeats, confusion matrices, per-class precision/recall/F1, macro-F1 and the calibration of\n"
-                "the posteriors (log-loss, Brier score, expected calibration error). --covariance diagonal,shared evaluates\n"
-                "each on the same folds and compares them with McNemar's exact test.")) {
-    return 0;
-  }
-  std::vector<std::optional<Covariance>> covariances;
-  for (Covariance c : CovariancesFrom(vm)) covariances.emplace_back(c);
-  if (covariances.empty()) covariances.emplace_back(std::nullopt);  // the model's default
-  po::variables_map single = vm;
-  single.erase("covariance");
-  const ClassifierOptions classifier = ClassifierOptionsFrom(single);
+  return options;
+}
+
+// Flags that go together, and those that would change nothing (errors, not silently ignored).
+void CheckFlags(const po::variables_map& vm) {
   const bool fixed = vm.count("no-train") > 0;
   if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
-  // A fixed model's measurement is the one to measure with (an explicit, different --measurement is an error).
-  std::optional<ModelsByReference> fixed_model;
-  if (fixed) fixed_model = LoadModels({vm["model"].as<std::string>()}, vm, {}, {}, false);
-  const MeasureOptions measure =
-      ForFlag("--measurement", [&] { return MeasureOptionsByName(fixed_model ? fixed_model->measurement : vm["measurement"].as<std::string>()); });
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
   RequireFlag(vm["folds"].as<int>() >= 2, "--folds", "at least 2");
   RequireFlag(vm["repeats"].as<int>() >= 1 && vm["repeats"].as<int>() <= 1000, "--repeats", "from 1 to 1000");
@@ -122,9 +101,12 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     if (fixed && !vm["seed"].defaulted()) throw UsageError("--seed draws fold plans or --synthetic data; --no-train on a dataset uses neither");
   }
   if (vm.count("loso") && vm["repeats"].as<int>() != 1) throw UsageError("--repeats draws other fold plans; --loso has only one, so every repeat would be the same");
+}
 
+// The labelled rows: synthetic or read (with --classes six, neutral left out, also from a fixed model), and a warning for
+// labels a fixed model cannot predict.
+Rows ReadRows(const po::variables_map& vm, const MeasureOptions& measure, std::optional<ModelsByReference>& fixed_model, Progress& progress, std::ostream& err) {
   Rows data;
-  Progress progress(err, "evaluate");
   if (vm.count("synthetic")) {
     data = SyntheticRows(vm, measure, err);
   } else {
@@ -164,63 +146,60 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     }
     err << UnpredictableLabelsWarning("evaluate", unknown);
   }
+  return data;
+}
 
-  std::vector<std::string> ids, subjects;
-  for (const auto& r : data.rows) {
-    ids.push_back(r.id);
-    subjects.push_back(r.subject);
-  }
-  std::vector<EvalResult> results;
-  std::vector<EvalReport> reports;
-  for (const auto& covariance : covariances) {
-    ClassifierOptions options = classifier;
-    options.covariance = covariance;
-    EvalResult result;
-    std::string method;
-    if (fixed) {
-      const std::string model_path = vm["model"].as<std::string>();
-      const Model& model = fixed_model->models.begin()->second;
-      CheckRequestedLabels("evaluate", vm, model, model_path, err);
-      result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), options);
-      method = "fixed model " + model_path + " on every labelled sample (no training)";
-    } else {
-      CvOptions cv;
-      cv.folds = vm["folds"].as<int>();
-      cv.leave_one_subject_out = vm.count("loso") > 0;
-      cv.repeats = vm["repeats"].as<int>();
-      cv.seed = vm["seed"].as<std::uint64_t>();
-      cv.classifier = options;
-      if (vm.count("folds-in")) {
-        const FoldPlan plan = ReadFoldFile(vm["folds-in"].as<std::string>(), ids, subjects);
-        cv.fixed_folds = plan.fold;
-        cv.fixed_fold_count = plan.folds;
-      }
-      result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
-      // Fewer subjects than folds: the folds made were one subject each (the protocol run is named, not the one asked for).
-      const std::size_t n_subjects = std::set<std::string>(subjects.begin(), subjects.end()).size();
-      const bool fell_back = !vm.count("folds-in") && !cv.leave_one_subject_out && n_subjects < static_cast<std::size_t>(cv.folds);
-      method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
-               : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
-               : fell_back ? "leave-one-subject-out cross-validation (" + Counted(n_subjects, "subject") + ", fewer than the " + std::to_string(cv.folds) + " folds asked for)"
-                                          : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
-      if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
-      method += ", a model trained per fold on the other folds";
+// One evaluation (cross-validation, or the fixed model on every row); `method` names the protocol it ran.
+EvalResult EvaluateOnce(const po::variables_map& vm, const Rows& data, const std::vector<std::string>& ids, const std::vector<std::string>& subjects,
+                        const ClassifierOptions& options, const std::optional<ModelsByReference>& fixed_model, Progress& progress, std::ostream& err,
+                        std::string& method) {
+  const bool fixed = fixed_model.has_value();
+  EvalResult result;
+  if (fixed) {
+    const std::string model_path = vm["model"].as<std::string>();
+    const Model& model = fixed_model->models.begin()->second;
+    CheckRequestedLabels("evaluate", vm, model, model_path, err);
+    result = EvaluateModel(model, model_path, data.rows, ColumnSelection(data.faps, model.faps(), "the data"), options);
+    method = "fixed model " + model_path + " on every labelled sample (no training)";
+  } else {
+    CvOptions cv;
+    cv.folds = vm["folds"].as<int>();
+    cv.leave_one_subject_out = vm.count("loso") > 0;
+    cv.repeats = vm["repeats"].as<int>();
+    cv.seed = vm["seed"].as<std::uint64_t>();
+    cv.classifier = options;
+    if (vm.count("folds-in")) {
+      const FoldPlan plan = ReadFoldFile(vm["folds-in"].as<std::string>(), ids, subjects);
+      cv.fixed_folds = plan.fold;
+      cv.fixed_fold_count = plan.folds;
     }
-    if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
-    // No metric computed from nothing: every sample left out (another reference, too few subjects) is an error.
-    if (result.confusion.total() == 0) {
-      throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input",
-                       "no sample could be tested" + (result.notes.empty() ? std::string() : ": " + result.notes.front()));
-    }
-    reports.push_back(Summarize(result, data.rows, method, options, data.skipped, data.failed, vm["seed"].as<std::uint64_t>()));
-    results.push_back(std::move(result));
+    result = CrossValidate(data.rows, data.faps, cv, [&](int done, int) { progress.Update(static_cast<std::size_t>(done)); });
+    // Fewer subjects than folds: the folds made were one subject each (the protocol run is named, not the one asked for).
+    const std::size_t n_subjects = std::set<std::string>(subjects.begin(), subjects.end()).size();
+    const bool fell_back = !vm.count("folds-in") && !cv.leave_one_subject_out && n_subjects < static_cast<std::size_t>(cv.folds);
+    method = vm.count("folds-in")   ? "cross-validation on the folds of " + vm["folds-in"].as<std::string>()
+             : cv.leave_one_subject_out ? "leave-one-subject-out cross-validation"
+             : fell_back ? "leave-one-subject-out cross-validation (" + Counted(n_subjects, "subject") + ", fewer than the " + std::to_string(cv.folds) + " folds asked for)"
+                                        : std::to_string(cv.folds) + "-fold cross-validation grouped by subject, stratified by emotion";
+    if (cv.repeats > 1) method += ", repeated " + std::to_string(cv.repeats) + " times";
+    method += ", a model trained per fold on the other folds";
   }
-  progress.Clear();  // the report and notes on lines of their own
+  if (vm.count("synthetic")) method += ", on synthetic data drawn from " + vm["synthetic"].as<std::string>();
+  // No metric computed from nothing: every sample left out (another reference, too few subjects) is an error.
+  if (result.confusion.total() == 0) {
+    throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input",
+                     "no sample could be tested" + (result.notes.empty() ? std::string() : ": " + result.notes.front()));
+  }
+  return result;
+}
+
+// Every output committed together, after everything succeeded, or none; then the report.
+void WriteOutputs(const po::variables_map& vm, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const Rows& data,
+                  const std::vector<std::string>& ids, const std::vector<std::string>& subjects, std::ostream& out) {
   std::vector<Comparison> comparisons;
   for (std::size_t a = 0; a < reports.size(); ++a) {
     for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));
   }
-  // Every output committed together, after everything succeeded, or none.
   std::vector<std::pair<std::string, std::string>> files;
   if (vm.count("folds-out")) files.emplace_back(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
   if (vm.count("json")) files.emplace_back(vm["json"].as<std::string>(), FormatJsonReport(reports, results, data.rows, comparisons));
@@ -236,6 +215,57 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   WriteFilesAtomically(files);
   for (std::size_t k = 0; k < reports.size(); ++k) out << (k ? "\n" : "") << FormatTextReport(reports[k]);
   out << FormatComparisons(comparisons);
+}
+
+}  // namespace
+
+int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
+  po::variables_map vm;
+  if (ParseDatasetArgs(args, options, vm, out,
+                "usage: fapbayes evaluate DATASET|FAPS.csv [--folds K | --loso] [--repeats R --seed S] [--json F] [--csv F] [--plot F.png]\n"
+                "       fapbayes evaluate DATASET --model M --no-train\n"
+                "       fapbayes evaluate --synthetic MODEL [--per-class N --subjects S]\n\n"
+                "How well are emotions recognised on people never seen? Cross-validation in folds grouped by subject\n"
+                "(no subject in both the training and the test part) and stratified by emotion: per fold, train as\n"
+                "`train` does and classify as `classify` does. Prints accuracy with a 95% Wilson interval, mean +- sd\n"
+                "over folds and repeats, confusion matrices, per-class precision/recall/F1, macro-F1 and the calibration of\n"
+                "the posteriors (log-loss, Brier score, expected calibration error). --covariance diagonal,shared evaluates\n"
+                "each on the same folds and compares them with McNemar's exact test.")) {
+    return 0;
+  }
+  CheckFlags(vm);
+  std::vector<std::optional<Covariance>> covariances;
+  for (Covariance c : CovariancesFrom(vm)) covariances.emplace_back(c);
+  if (covariances.empty()) covariances.emplace_back(std::nullopt);  // the model's default
+  po::variables_map single = vm;
+  single.erase("covariance");
+  const ClassifierOptions classifier = ClassifierOptionsFrom(single);
+  const bool fixed = vm.count("no-train") > 0;
+  // A fixed model's measurement is the one to measure with (an explicit, different --measurement is an error).
+  std::optional<ModelsByReference> fixed_model;
+  if (fixed) fixed_model = LoadModels({vm["model"].as<std::string>()}, vm, {}, {}, false);
+  const MeasureOptions measure =
+      ForFlag("--measurement", [&] { return MeasureOptionsByName(fixed_model ? fixed_model->measurement : vm["measurement"].as<std::string>()); });
+  Progress progress(err, "evaluate");
+  Rows data = ReadRows(vm, measure, fixed_model, progress, err);
+  std::vector<std::string> ids, subjects;
+  for (const auto& r : data.rows) {
+    ids.push_back(r.id);
+    subjects.push_back(r.subject);
+  }
+  std::vector<EvalResult> results;
+  std::vector<EvalReport> reports;
+  for (const auto& covariance : covariances) {
+    ClassifierOptions options = classifier;
+    options.covariance = covariance;
+    std::string method;
+    EvalResult result = EvaluateOnce(vm, data, ids, subjects, options, fixed_model, progress, err, method);
+    reports.push_back(Summarize(result, data.rows, method, options, data.skipped, data.failed, vm["seed"].as<std::uint64_t>()));
+    results.push_back(std::move(result));
+  }
+  progress.Clear();  // the report and notes on lines of their own
+  WriteOutputs(vm, reports, results, data, ids, subjects, out);
   return data.failed > 0 ? 1 : 0;
 }
 
