@@ -50,6 +50,26 @@ bool HasNeutralClass(const std::map<Reference, std::unique_ptr<Classifier>>& cla
   return false;
 }
 
+// The photograph with each face's box and label ("2 joy 0.97"; "2 ?" where it failed), written as a PNG (whole or not at all).
+void DrawEmotions(const cv::Mat& bgr, const std::vector<LandmarkSet>& faces, const RowPredictions& predictions, const std::string& path) {
+  std::vector<cv::Rect> boxes;
+  std::vector<std::string> labels;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const FaceBox& b = *faces[k].box;
+    boxes.emplace_back(static_cast<int>(b.left), static_cast<int>(b.top), static_cast<int>(b.width), static_cast<int>(b.height));
+    char label[64];
+    if (predictions.ok(k)) {
+      const Prediction& pk = predictions.prediction(k);
+      std::snprintf(label, sizeof label, "%zu %s %.2f", k + 1, std::string(Name(pk.emotion)).c_str(), pk.posterior[static_cast<std::size_t>(pk.emotion)]);
+    } else {
+      std::snprintf(label, sizeof label, "%zu ?", k + 1);
+    }
+    labels.emplace_back(label);
+  }
+  const std::vector<unsigned char> png = EncodePng(DrawLabelledFaces(bgr, boxes, labels), path);
+  WriteFileAtomically(path, std::string(png.begin(), png.end()));
+}
+
 // Every face of every photograph, against the mean neutral face.
 int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, const MeasureOptions& measure, PredictionWriter& writer,
                    AtomicOutput& output, std::ostream& err) {
@@ -79,25 +99,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
       const cv::Mat bgr = ReadImage(images[i]);
       r.faces = landmarker.DetectImage(bgr, images[i]).faces;
       r.predictions = ClassifyFaces(classifier, r.faces, mean_face, measure, columns, images[i]);
-      if (!draw.empty() && !r.faces.empty()) {
-        std::vector<cv::Rect> boxes;
-        std::vector<std::string> labels;
-        for (std::size_t k = 0; k < r.faces.size(); ++k) {
-          const FaceBox& b = *r.faces[k].box;
-          boxes.emplace_back(static_cast<int>(b.left), static_cast<int>(b.top), static_cast<int>(b.width), static_cast<int>(b.height));
-          char label[64];
-          if (r.predictions.ok(k)) {
-            const Prediction& pk = r.predictions.prediction(k);
-            std::snprintf(label, sizeof label, "%zu %s %.2f", k + 1, std::string(Name(pk.emotion)).c_str(), pk.posterior[static_cast<std::size_t>(pk.emotion)]);
-          } else {
-            std::snprintf(label, sizeof label, "%zu ?", k + 1);
-          }
-          labels.emplace_back(label);
-        }
-        const std::string path = (fs::path(draw) / (stems[i] + "_emotions.png")).string();
-        const std::vector<unsigned char> png = EncodePng(DrawLabelledFaces(bgr, boxes, labels), path);
-        WriteFileAtomically(path, std::string(png.begin(), png.end()));
-      }
+      if (!draw.empty() && !r.faces.empty()) DrawEmotions(bgr, r.faces, r.predictions, (fs::path(draw) / (stems[i] + "_emotions.png")).string());
     } catch (const InputError& e) {
       r.error = e.what();
     }
@@ -140,9 +142,7 @@ int ClassifyImages(const po::variables_map& vm, const Classifier& classifier, co
   // A photograph without a face is reported and counted, as detect does: the exit status says so too.
   return failed_images + failed_faces + without > 0 ? 1 : 0;
 }
-}  // namespace
-
-int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("classify options", 110, 50);
   options.add_options()("help,h", "show this help");
   AddDatasetOptions(options);
@@ -156,33 +156,13 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
       ("output,o", po::value<std::string>()->default_value("-"), "output file (written whole or not at all); - = stdout")
       ("precision", po::value<int>()->default_value(6), "significant digits of the posteriors in csv and jsonl (1-17; 0 = enough to read back the same double)");
   AddClassifierOptions(options);
-  po::variables_map vm;
-  if (ParseDatasetArgs(args, options, vm, out,
-                "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
-                "       fapbayes classify --neutral A --expressive B [--model M]\n"
-                "       fapbayes classify --expressive B | --image P          (no neutral frame: against the mean neutral face)\n"
-                "       fapbayes classify --images A.jpg B.jpg DIR ... [--draw DIR]   (every face of every photo)\n\n"
-                "Classifies each sample as one of the six emotions, or neutral with a mean-neutral model, with the Gaussian\n"
-                "Bayes classifier (--covariance) and writes id, true emotion (if known), predicted emotion and intensity, the\n"
-                "reference the FAPs were measured against (own-neutral: the person's neutral frame; mean-neutral: the mean\n"
-                "neutral face, for samples without one) and the posteriors. When labels are known, a last line gives the\n"
-                "accuracy (on stdout for the table, on stderr for csv/jsonl). Exit status: 0 all good, 1 some samples failed\n"
-                "(each reported on stderr), 2 usage error.")) {
-    return 0;
-  }
-  const std::string output_path = vm["output"].as<std::string>();
-  const bool terminal = output_path == "-" && &out == &std::cout && ::isatty(1) == 1;
-  const PredictionFormat format = ForFlag("--format", [&] { return ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv"); });
-  const std::string classes = vm["classes"].as<std::string>();
-  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
-  if (format == PredictionFormat::kTable && !vm["precision"].defaulted()) throw UsageError("--precision is for csv and jsonl; the table shows posteriors to 3 decimals");
-  const int precision = vm["precision"].as<int>();
-  if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
+  return options;
+}
+
+// The models the input needs (one per reference; which, when the input says before it is read) and a classifier of each.
+ModelsByReference LoadClassifiers(const po::variables_map& vm, bool six_classes, std::map<Reference, std::unique_ptr<Classifier>>& classifiers,
+                                  std::ostream& err) {
   const bool images = vm.count("images") > 0;
-  if (vm.count("draw") && !images) throw UsageError("--draw goes with --images");
-  if (images && (vm.count("dataset") || vm.count("expressive") || vm.count("image") || vm.count("neutral") || vm.count("neutral-image"))) {
-    throw UsageError("--images classifies photographs on its own: give no dataset or pair with it");
-  }
   // Which references the input has, when that is known before reading it.
   std::vector<Reference> defaults = {Reference::kOwnNeutral, Reference::kMeanNeutral}, needed;
   if (images || ((vm.count("expressive") || vm.count("image")) && !vm.count("neutral") && !vm.count("neutral-image"))) {
@@ -192,9 +172,8 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   } else if (vm.count("dataset") && IsDirectory(vm["dataset"].as<std::string>())) {
     defaults = {Reference::kOwnNeutral};  // a CK+ tree: every sample has its neutral frame
   }
-  const ModelsByReference models = LoadModels(vm, defaults, needed, classes == "six");
+  const ModelsByReference models = LoadModels(vm, defaults, needed, six_classes);
   const ClassifierOptions classifier_options = ClassifierOptionsFrom(vm);
-  std::map<Reference, std::unique_ptr<Classifier>> classifiers;
   // --intensity none is the neutral class, which only a model without neutral frames has: the default own-neutral
   // model, loaded in case the data has neutral frames, is not refused for it (a sample that needs it fails alone).
   const bool none = vm["intensity"].as<std::string>() == "none";
@@ -208,14 +187,13 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
     }
     classifiers.emplace(r, MakeClassifier(model, classifier_options, models.names.at(r)));
   }
-  const MeasureOptions measure = ForFlag("--measurement", [&] { return MeasureOptionsByName(models.measurement); });
+  return models;
+}
 
-  AtomicOutput output(output_path, &out);
-  PredictionWriter writer(output.stream(), format, HasNeutralClass(classifiers), precision);
-  if (images) {
-    writer.StartFaces();
-    return ClassifyImages(vm, *classifiers.at(Reference::kMeanNeutral), measure, writer, output, err);
-  }
+// The rows of a dataset, a FAP table or a pair, classified in blocks and written in order; the accuracy where labels are known.
+int ClassifyRows(const po::variables_map& vm, const ModelsByReference& models, const std::map<Reference, std::unique_ptr<Classifier>>& classifiers,
+                 const MeasureOptions& measure, const std::string& classes, bool table, PredictionWriter& writer, AtomicOutput& output, std::ostream& err) {
+  const std::string output_path = vm["output"].as<std::string>();
   auto source = OpenFapSource(vm, measure, /*keep_unlabelled=*/true);  // classifying needs no label
   const std::string input = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
   CheckTableMeasurement(*source, models.measurement, input);
@@ -275,10 +253,54 @@ int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
   progress.Clear();
   if (neutral_left_out > 0) err << "fapbayes classify: " << Counted(neutral_left_out, "sample") << " labelled neutral left out of the accuracy (--classes six)\n";
   err << UnpredictableLabelsWarning("classify", unknown_labels);
-  if (cm.total() > 0) (format == PredictionFormat::kTable ? output.stream() : err) << AccuracyLine(cm) << "\n";
+  if (cm.total() > 0) (table ? output.stream() : err) << AccuracyLine(cm) << "\n";
   // Nothing classified and something failed: no output at all rather than a header alone.
   if (summary.processed > 0 || summary.failed == 0) output.Commit();
   return FinishBatch("classify", summary, err);
+}
+
+}  // namespace
+
+int RunClassify(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
+  po::variables_map vm;
+  if (ParseDatasetArgs(args, options, vm, out,
+                "usage: fapbayes classify DATASET|FAPS.csv [--model M] [--gender g] [--intensity i] [--format f]\n"
+                "       fapbayes classify --neutral A --expressive B [--model M]\n"
+                "       fapbayes classify --expressive B | --image P          (no neutral frame: against the mean neutral face)\n"
+                "       fapbayes classify --images A.jpg B.jpg DIR ... [--draw DIR]   (every face of every photo)\n\n"
+                "Classifies each sample as one of the six emotions, or neutral with a mean-neutral model, with the Gaussian\n"
+                "Bayes classifier (--covariance) and writes id, true emotion (if known), predicted emotion and intensity, the\n"
+                "reference the FAPs were measured against (own-neutral: the person's neutral frame; mean-neutral: the mean\n"
+                "neutral face, for samples without one) and the posteriors. When labels are known, a last line gives the\n"
+                "accuracy (on stdout for the table, on stderr for csv/jsonl). Exit status: 0 all good, 1 some samples failed\n"
+                "(each reported on stderr), 2 usage error.")) {
+    return 0;
+  }
+  const std::string output_path = vm["output"].as<std::string>();
+  const bool terminal = output_path == "-" && &out == &std::cout && ::isatty(1) == 1;
+  const PredictionFormat format = ForFlag("--format", [&] { return ParsePredictionFormat(vm.count("format") ? vm["format"].as<std::string>() : terminal ? "table" : "csv"); });
+  const std::string classes = vm["classes"].as<std::string>();
+  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
+  if (format == PredictionFormat::kTable && !vm["precision"].defaulted()) throw UsageError("--precision is for csv and jsonl; the table shows posteriors to 3 decimals");
+  const int precision = vm["precision"].as<int>();
+  if (precision < 0 || precision > 17) throw UsageError("--precision must be 0 to 17, found " + std::to_string(precision));
+  const bool images = vm.count("images") > 0;
+  if (vm.count("draw") && !images) throw UsageError("--draw goes with --images");
+  if (images && (vm.count("dataset") || vm.count("expressive") || vm.count("image") || vm.count("neutral") || vm.count("neutral-image"))) {
+    throw UsageError("--images classifies photographs on its own: give no dataset or pair with it");
+  }
+  std::map<Reference, std::unique_ptr<Classifier>> classifiers;
+  const ModelsByReference models = LoadClassifiers(vm, classes == "six", classifiers, err);
+  const MeasureOptions measure = ForFlag("--measurement", [&] { return MeasureOptionsByName(models.measurement); });
+
+  AtomicOutput output(output_path, &out);
+  PredictionWriter writer(output.stream(), format, HasNeutralClass(classifiers), precision);
+  if (images) {
+    writer.StartFaces();
+    return ClassifyImages(vm, *classifiers.at(Reference::kMeanNeutral), measure, writer, output, err);
+  }
+  return ClassifyRows(vm, models, classifiers, measure, classes, format == PredictionFormat::kTable, writer, output, err);
 }
 
 }  // namespace fapbayes::cli
