@@ -39,9 +39,8 @@ void RemovePreviousDetections(const fs::path& dir) {
   }
   fs::remove(previous, ec);
 }
-}  // namespace
 
-int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("detect options", 110, 50);
   options.add_options()("help,h", "show this help")
       ("images", po::value<std::vector<std::string>>()->multitoken(), "images (JPEG, PNG, BMP) or folders of them; - reads a list of paths from stdin")
@@ -54,6 +53,62 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
       ("draw", "also write <image>_faces.png with the boxes, the 68 points and the MPEG-4 FPs")
       ("threads", po::value<int>()->default_value(0), "worker threads (0 = all cores)")
       ("force", "write into a folder that is not empty: the files of the previous run listed in its detections.csv are removed first");
+  return options;
+}
+
+struct Faces {
+  std::string rows;  // of detections.csv
+  std::size_t count = 0;
+};
+
+// One image's faces found, each written as a landmark file into `staged` (the files named in `written`), and drawn with --draw.
+Faces WriteImageFaces(const FaceLandmarker& landmarker, const std::string& image, const std::string& stem, const std::string& format, bool largest, bool draw,
+                      const fs::path& staged, const fs::path& dir, int upsample, std::vector<std::string>& written) {
+  const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
+  const cv::Mat bgr = ReadImage(image);
+  ImageFaces faces = landmarker.DetectImage(bgr, image);
+  if (faces.faces.empty()) throw InputError(image, std::string("no face found") + (upsample < 2 ? " (try --upsample 2 for small faces)" : ""));
+  if (largest) faces.faces.resize(1);
+  std::string rows;
+  const auto write = [&](const std::string& file, const std::string& text) {
+    written.push_back(file);
+    WriteFileAtomically((staged / file).string(), text);
+  };
+  for (std::size_t k = 0; k < faces.faces.size(); ++k) {
+    const LandmarkSet& f = faces.faces[k];
+    const std::string file = format == "openface-csv" ? stem + ext : stem + "_face" + std::to_string(k + 1) + ext;
+    if (format == "pts") write(file, FormatPts(f));
+    if (format == "ckplus") write(file, FormatCkplus(f));
+    rows += CsvField(image) + "," + std::to_string(k + 1) + "," + FormatNumber(f.box->left) + "," + FormatNumber(f.box->top) + "," +
+            FormatNumber(f.box->width) + "," + FormatNumber(f.box->height) + "," + FormatNumber(f.box->score.value_or(0.0)) + "," +
+            CsvField(format == "openface-csv" ? file + "#" + std::to_string(k + 1) : file) + "\n";
+  }
+  if (format == "openface-csv") write(stem + ext, FormatOpenFaceCsv(faces.faces));
+  if (draw) {
+    const std::string name = stem + "_faces.png";
+    const std::vector<unsigned char> png = EncodePng(DrawFaces(bgr, faces), (dir / name).string());
+    write(name, std::string(png.begin(), png.end()));
+  }
+  return {rows, faces.faces.size()};
+}
+
+// The staged files moved into the output folder: a new folder as a whole, or into a folder of a previous run (whose files go first).
+void MoveIntoPlace(const fs::path& staged, const fs::path& target, const fs::path& dir, bool merge) {
+  std::error_code ec;
+  if (merge) {
+    RemovePreviousDetections(target);
+    for (const auto& e : fs::directory_iterator(staged)) {
+      fs::rename(e.path(), target / e.path().filename(), ec);
+      if (ec) throw InputError(dir.string(), "cannot move " + e.path().filename().string() + " into place: " + ec.message());
+    }
+  } else {
+    MoveFolderIntoPlace(staged.string(), dir.string(), /*replace=*/false);
+  }
+}
+}  // namespace
+
+int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
   po::positional_options_description positional;
   positional.add("images", -1);
   po::variables_map vm;
@@ -91,7 +146,6 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   const fs::path staged(stage.path());
 
   const bool largest = vm.count("largest") > 0, draw = vm.count("draw") > 0;
-  const std::string ext = format == "pts" ? ".pts" : format == "ckplus" ? ".txt" : ".csv";
   std::vector<std::string> summary(images.size()), errors(images.size());
   std::vector<std::size_t> face_counts(images.size(), 0);
   std::vector<std::vector<std::string>> written(images.size());  // the files of each image
@@ -101,33 +155,9 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
   std::size_t done = 0;
   ParallelFor(images.size(), vm["threads"].as<int>(), [&](std::size_t i) {
     try {
-      const cv::Mat bgr = ReadImage(images[i]);
-      ImageFaces faces = landmarker.DetectImage(bgr, images[i]);
-      if (faces.faces.empty()) throw InputError(images[i], std::string("no face found") + (o.upsample < 2 ? " (try --upsample 2 for small faces)" : ""));
-      if (largest) faces.faces.resize(1);
-      const std::string& stem = stems[i];
-      std::string rows;
-      const auto write = [&](const std::string& file, const std::string& text) {
-        written[i].push_back(file);
-        WriteFileAtomically((staged / file).string(), text);
-      };
-      for (std::size_t k = 0; k < faces.faces.size(); ++k) {
-        const LandmarkSet& f = faces.faces[k];
-        const std::string file = format == "openface-csv" ? stem + ext : stem + "_face" + std::to_string(k + 1) + ext;
-        if (format == "pts") write(file, FormatPts(f));
-        if (format == "ckplus") write(file, FormatCkplus(f));
-        rows += CsvField(images[i]) + "," + std::to_string(k + 1) + "," + FormatNumber(f.box->left) + "," + FormatNumber(f.box->top) + "," +
-                FormatNumber(f.box->width) + "," + FormatNumber(f.box->height) + "," + FormatNumber(f.box->score.value_or(0.0)) + "," +
-                CsvField(format == "openface-csv" ? file + "#" + std::to_string(k + 1) : file) + "\n";
-      }
-      if (format == "openface-csv") write(stem + ext, FormatOpenFaceCsv(faces.faces));
-      if (draw) {
-        const std::string name = stem + "_faces.png";
-        const std::vector<unsigned char> png = EncodePng(DrawFaces(bgr, faces), (dir / name).string());
-        write(name, std::string(png.begin(), png.end()));
-      }
-      summary[i] = rows;
-      face_counts[i] = faces.faces.size();
+      const Faces f = WriteImageFaces(landmarker, images[i], stems[i], format, largest, draw, staged, dir, o.upsample, written[i]);
+      summary[i] = f.rows;
+      face_counts[i] = f.count;
     } catch (const InputError& e) {
       errors[i] = e.what();
       std::error_code ignored;
@@ -148,15 +178,7 @@ int RunDetect(const Args& args, std::ostream& out, std::ostream& err) {
     }
   }
   WriteFileAtomically((staged / "detections.csv").string(), table);
-  if (merge) {
-    RemovePreviousDetections(target);
-    for (const auto& e : fs::directory_iterator(staged)) {
-      fs::rename(e.path(), target / e.path().filename(), ec);
-      if (ec) throw InputError(dir.string(), "cannot move " + e.path().filename().string() + " into place: " + ec.message());
-    }
-  } else {
-    MoveFolderIntoPlace(staged.string(), dir.string(), /*replace=*/false);
-  }
+  MoveIntoPlace(staged, target, dir, merge);
   err << "fapbayes detect: " << Counted(faces, "face") << " in " << images.size() - failed << " of " << Counted(images.size(), "image") << "\n";
   return failed > 0 ? 1 : 0;
 }
