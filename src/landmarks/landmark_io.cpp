@@ -192,129 +192,144 @@ bool FastOpenFaceRow(std::string_view line, const std::vector<int>& role, double
 }
 }  // namespace
 
+namespace {
+
+// Roles of the columns in the one-pass parse: 0..67 x, 68..135 y, then frame, face_id, timestamp, confidence, success.
+constexpr int kMeta = 2 * kNumIbugPoints;
+enum Meta { kFrame, kFaceId, kTimestamp, kConfidence, kSuccess, kNumMeta };
+
+// Where each column of an OpenFace header is (-1: absent).
+struct OpenFaceColumns {
+  std::size_t count = 0;  // fields per row
+  std::vector<int> x, y;  // per point
+  int meta[kNumMeta] = {-1, -1, -1, -1, -1};
+  std::vector<int> role;       // per column (see kMeta), -1 for the others
+  std::vector<std::string> names;  // x_0..x_67, y_0..y_67, for messages
+};
+
+OpenFaceColumns ReadOpenFaceHeader(const std::vector<std::string>& header, const Location& at) {
+  OpenFaceColumns c;
+  c.count = header.size();
+  c.x.assign(kNumIbugPoints, -1);
+  c.y.assign(kNumIbugPoints, -1);
+  static const char* const meta_names[kNumMeta] = {"frame", "face_id", "timestamp", "confidence", "success"};
+  for (std::size_t k = 0; k < header.size(); ++k) {
+    const std::string& name = header[k];
+    for (int m = 0; m < kNumMeta; ++m) {
+      if (name == meta_names[m]) c.meta[m] = static_cast<int>(k);
+    }
+    if (name.size() > 2 && (name[0] == 'x' || name[0] == 'y') && name[1] == '_') {
+      int point = -1;
+      const auto [p, ec] = std::from_chars(name.data() + 2, name.data() + name.size(), point);
+      if (ec == std::errc() && p == name.data() + name.size() && point >= 0 && point < kNumIbugPoints) {
+        (name[0] == 'x' ? c.x : c.y)[static_cast<std::size_t>(point)] = static_cast<int>(k);
+      }
+    }
+  }
+  std::string missing;
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    if (c.x[k] < 0) missing += " x_" + std::to_string(k);
+    if (c.y[k] < 0) missing += " y_" + std::to_string(k);
+    if (missing.size() > 60) break;
+  }
+  if (!missing.empty()) Fail(at, "expected OpenFace columns x_0..x_67 and y_0..y_67, missing:" + missing);
+  for (int k = 0; k < kNumIbugPoints; ++k) c.names.push_back("x_" + std::to_string(k));
+  for (int k = 0; k < kNumIbugPoints; ++k) c.names.push_back("y_" + std::to_string(k));
+  c.role.assign(header.size(), -1);
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    c.role[static_cast<std::size_t>(c.x[k])] = k;
+    c.role[static_cast<std::size_t>(c.y[k])] = kNumIbugPoints + k;
+  }
+  for (int m = 0; m < kNumMeta; ++m) {
+    if (c.meta[m] >= 0) c.role[static_cast<std::size_t>(c.meta[m])] = kMeta + m;
+  }
+  return c;
+}
+
+// A row the one-pass parse refused, split the general way into `values`
+// (see kMeta; coordinates only for a row with a face), or the error naming the field.
+void ParseOpenFaceRow(std::string_view line, const Location& at, const OpenFaceColumns& c, double* values) {
+  std::vector<std::string> quoted;
+  std::vector<std::string_view> fields;
+  // The fields as views of the line (OpenFace writes no quotes; a line with one is split the general way).
+  if (line.find('"') != std::string_view::npos) {
+    quoted = SplitCsvLine(line, at);
+    for (const std::string& q : quoted) fields.emplace_back(q);
+  } else {
+    std::string_view rest = line;
+    while (true) {
+      const auto comma = rest.find(',');
+      fields.push_back(Trim(rest.substr(0, comma)));
+      if (comma == std::string_view::npos) break;
+      rest.remove_prefix(comma + 1);
+    }
+  }
+  if (fields.size() != c.count) Fail(at, "expected " + std::to_string(c.count) + " fields as in the header, found " + std::to_string(fields.size()));
+  const auto optional = [&](int col, const char* what) {
+    if (col < 0) return std::nan("");
+    const std::string_view f = fields[static_cast<std::size_t>(col)];
+    return f.empty() ? std::nan("") : ParseDouble(f, at, what);
+  };
+  values[kMeta + kFrame] = optional(c.meta[kFrame], "a frame number");
+  values[kMeta + kFaceId] = optional(c.meta[kFaceId], "a face id");
+  values[kMeta + kTimestamp] = optional(c.meta[kTimestamp], "a timestamp (seconds)");
+  values[kMeta + kConfidence] = optional(c.meta[kConfidence], "a confidence");
+  const int success = c.meta[kSuccess];
+  if (success >= 0) values[kMeta + kSuccess] = ParseDouble(fields[static_cast<std::size_t>(success)], at, "a success flag (0 or 1)");
+  if (success >= 0 && values[kMeta + kSuccess] == 0.0) return;
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    values[k] = ParseDouble(fields[static_cast<std::size_t>(c.x[k])], at, c.names[static_cast<std::size_t>(k)]);
+    values[kNumIbugPoints + k] = ParseDouble(fields[static_cast<std::size_t>(c.y[k])], at, c.names[static_cast<std::size_t>(kNumIbugPoints + k)]);
+  }
+}
+
+// One data row (line r, 0-based) from `values` (see kMeta) into the file: its OpenFaceRow, and its landmarks when it has a face.
+void AddOpenFaceRow(const double* values, const OpenFaceColumns& c, const std::string& where, std::size_t r, LandmarkFile& file) {
+  OpenFaceRow info;
+  const auto meta = [&](int m) { return c.meta[m] >= 0 ? values[kMeta + m] : std::nan(""); };
+  info.frame = meta(kFrame);
+  info.face_id = meta(kFaceId);
+  // Frame numbers and face ids are whole numbers that fit (a 1e30 would wrap to a negative one).
+  const auto whole = [&](double v, double max, const char* what) {
+    if (std::isnan(v) || (v >= 0 && v <= max && v == std::floor(v))) return;
+    throw InputError(where, r + 1, std::string("expected ") + what + " (a whole number from 0 to " + FormatNumber(max) + "), found " + FormatNumber(v));
+  };
+  whole(info.frame, 1e15, "a frame number");
+  whole(info.face_id, 2147483647.0, "a face_id");
+  info.timestamp = meta(kTimestamp);
+  info.confidence = meta(kConfidence);
+  info.success = !(c.meta[kSuccess] >= 0 && values[kMeta + kSuccess] == 0.0);
+  if (!info.success) {
+    ++file.skipped;
+    file.rows.push_back(info);
+    return;
+  }
+  info.set = static_cast<int>(file.sets.size());
+  file.rows.push_back(info);
+  LandmarkSet set;
+  set.source = where + ":" + std::to_string(r + 1);
+  set.points.resize(2, kNumIbugPoints);
+  for (int k = 0; k < kNumIbugPoints; ++k) {
+    set.points(0, k) = values[k];
+    set.points(1, k) = values[kNumIbugPoints + k];
+  }
+  file.sets.push_back(std::move(set));
+}
+
+}  // namespace
+
 LandmarkFile ParseOpenFaceCsv(std::string_view text, const std::string& where) {
   LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0, {}};
   const auto lines = SplitLines(text);
   std::size_t h = 0;
   while (h < lines.size() && Trim(lines[h]).empty()) ++h;
   if (h == lines.size()) throw InputError(where, "empty file: expected an OpenFace CSV header");
-  const auto header = SplitCsvLine(lines[h], {where, h + 1});
-  std::vector<int> x_col(kNumIbugPoints, -1), y_col(kNumIbugPoints, -1);
-  int success_col = -1, frame_col = -1, face_col = -1, time_col = -1, confidence_col = -1;
-  for (std::size_t c = 0; c < header.size(); ++c) {
-    const std::string& name = header[c];
-    if (name == "success") success_col = static_cast<int>(c);
-    if (name == "frame") frame_col = static_cast<int>(c);
-    if (name == "face_id") face_col = static_cast<int>(c);
-    if (name == "timestamp") time_col = static_cast<int>(c);
-    if (name == "confidence") confidence_col = static_cast<int>(c);
-    if (name.size() > 2 && (name[0] == 'x' || name[0] == 'y') && name[1] == '_') {
-      int k = -1;
-      const auto [p, ec] = std::from_chars(name.data() + 2, name.data() + name.size(), k);
-      if (ec == std::errc() && p == name.data() + name.size() && k >= 0 && k < kNumIbugPoints) {
-        (name[0] == 'x' ? x_col : y_col)[static_cast<std::size_t>(k)] = static_cast<int>(c);
-      }
-    }
-  }
-  std::string missing;
-  for (int k = 0; k < kNumIbugPoints; ++k) {
-    if (x_col[k] < 0) missing += " x_" + std::to_string(k);
-    if (y_col[k] < 0) missing += " y_" + std::to_string(k);
-    if (missing.size() > 60) break;
-  }
-  if (!missing.empty()) Fail({where, h + 1}, "expected OpenFace columns x_0..x_67 and y_0..y_67, missing:" + missing);
-  std::vector<std::string> names;  // for messages
-  for (int k = 0; k < kNumIbugPoints; ++k) names.push_back("x_" + std::to_string(k));
-  for (int k = 0; k < kNumIbugPoints; ++k) names.push_back("y_" + std::to_string(k));
-  std::vector<std::string> quoted;
-  std::vector<std::string_view> fields;
-  fields.reserve(header.size());
-  // Roles of the columns in the fast path: 0..67 x, 68..135 y, then frame, face_id, timestamp, confidence, success.
-  constexpr int kMeta = 2 * kNumIbugPoints;
-  std::vector<int> role(header.size(), -1);
-  for (int k = 0; k < kNumIbugPoints; ++k) {
-    role[static_cast<std::size_t>(x_col[k])] = k;
-    role[static_cast<std::size_t>(y_col[k])] = kNumIbugPoints + k;
-  }
-  const int meta_cols[5] = {frame_col, face_col, time_col, confidence_col, success_col};
-  for (int m = 0; m < 5; ++m) {
-    if (meta_cols[m] >= 0) role[static_cast<std::size_t>(meta_cols[m])] = kMeta + m;
-  }
-  double values[kMeta + 5];
-  // One data row from `values` (see role): its OpenFaceRow, and its landmarks when it has a face.
-  const auto add_row = [&](std::size_t r) {
-    OpenFaceRow info;
-    const auto meta = [&](int m) { return meta_cols[m] >= 0 ? values[kMeta + m] : std::nan(""); };
-    info.frame = meta(0);
-    info.face_id = meta(1);
-    // Frame numbers and face ids are whole numbers that fit (a 1e30 would wrap to a negative one).
-    const auto whole = [&](double v, double max, const char* what) {
-      if (std::isnan(v) || (v >= 0 && v <= max && v == std::floor(v))) return;
-      throw InputError(where, r + 1, std::string("expected ") + what + " (a whole number from 0 to " + FormatNumber(max) + "), found " + FormatNumber(v));
-    };
-    whole(info.frame, 1e15, "a frame number");
-    whole(info.face_id, 2147483647.0, "a face_id");
-    info.timestamp = meta(2);
-    info.confidence = meta(3);
-    info.success = !(success_col >= 0 && values[kMeta + 4] == 0.0);
-    if (!info.success) {
-      ++file.skipped;
-      file.rows.push_back(info);
-      return;
-    }
-    info.set = static_cast<int>(file.sets.size());
-    file.rows.push_back(info);
-    LandmarkSet set;
-    set.source = where + ":" + std::to_string(r + 1);
-    set.points.resize(2, kNumIbugPoints);
-    for (int k = 0; k < kNumIbugPoints; ++k) {
-      set.points(0, k) = values[k];
-      set.points(1, k) = values[kNumIbugPoints + k];
-    }
-    file.sets.push_back(std::move(set));
-  };
+  const OpenFaceColumns columns = ReadOpenFaceHeader(SplitCsvLine(lines[h], {where, h + 1}), {where, h + 1});
+  double values[kMeta + kNumMeta];
   for (std::size_t r = h + 1; r < lines.size(); ++r) {
     if (Trim(lines[r]).empty()) continue;
-    if (FastOpenFaceRow(lines[r], role, values)) {
-      add_row(r);
-      continue;
-    }
-    const Location at{where, r + 1};
-    // The fields as views of the line (OpenFace writes no quotes; a line with one is split the general way).
-    fields.clear();
-    if (lines[r].find('"') != std::string_view::npos) {
-      quoted = SplitCsvLine(lines[r], at);
-      for (const std::string& q : quoted) fields.emplace_back(q);
-    } else {
-      std::string_view rest = lines[r];
-      while (true) {
-        const auto comma = rest.find(',');
-        fields.push_back(Trim(rest.substr(0, comma)));
-        if (comma == std::string_view::npos) break;
-        rest.remove_prefix(comma + 1);
-      }
-    }
-    if (fields.size() != header.size()) {
-      Fail(at, "expected " + std::to_string(header.size()) + " fields as in the header, found " + std::to_string(fields.size()));
-    }
-    // The same values the one-pass parse gives (coordinates only for a row with a face), or the error naming the field.
-    const auto optional = [&](int col, const char* what) {
-      if (col < 0) return std::nan("");
-      const std::string_view f = fields[static_cast<std::size_t>(col)];
-      return f.empty() ? std::nan("") : ParseDouble(f, at, what);
-    };
-    values[kMeta + 0] = optional(frame_col, "a frame number");
-    values[kMeta + 1] = optional(face_col, "a face id");
-    values[kMeta + 2] = optional(time_col, "a timestamp (seconds)");
-    values[kMeta + 3] = optional(confidence_col, "a confidence");
-    if (success_col >= 0) values[kMeta + 4] = ParseDouble(fields[static_cast<std::size_t>(success_col)], at, "a success flag (0 or 1)");
-    if (!(success_col >= 0 && values[kMeta + 4] == 0.0)) {
-      for (int k = 0; k < kNumIbugPoints; ++k) {
-        values[k] = ParseDouble(fields[static_cast<std::size_t>(x_col[k])], at, names[static_cast<std::size_t>(k)]);
-        values[kNumIbugPoints + k] = ParseDouble(fields[static_cast<std::size_t>(y_col[k])], at, names[static_cast<std::size_t>(kNumIbugPoints + k)]);
-      }
-    }
-    add_row(r);
+    if (!FastOpenFaceRow(lines[r], columns.role, values)) ParseOpenFaceRow(lines[r], {where, r + 1}, columns, values);
+    AddOpenFaceRow(values, columns, where, r, file);
   }
   return file;
 }
