@@ -182,10 +182,12 @@ void CheckScatters(const Checker& check, const Model& model) {
 
 }  // namespace
 
-Model ParseModel(const std::string& text, const std::string& where) {
-  json doc;
+namespace {
+
+// The text as JSON; InputError naming the line of a syntax error.
+json ParseJson(const std::string& text, const std::string& where) {
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     const auto pos = what.find("parse error");
@@ -195,11 +197,54 @@ Model ParseModel(const std::string& text, const std::string& where) {
     const auto pos = what.find("] ");
     throw InputError(where, "expected a JSON model file with finite numbers: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
-  const Checker check(where);
+}
+
+Emotion EmotionOf(const Checker& check, const json& obj, const std::string& field) {
+    const std::string name = check.String(obj, field, "emotion");
+    const auto e = ParseEmotion(name);
+    if (!e || ToLower(name) != Name(*e)) check.Fail(field + ".emotion", "expected one of " + EmotionNameList() + ", found " + Quote(name));
+    return *e;
+  }
+
+// The neutral class has intensity none, and only it.
+Intensity IntensityOf(const Checker& check, const json& obj, const std::string& field, Emotion e) {
+    const std::string name = check.String(obj, field, "intensity");
+    const auto i = ParseIntensity(name);
+    if (e == Emotion::kNeutral) {
+      if (i != Intensity::kNone) check.Fail(field + ".intensity", "expected none (the neutral class has no intensity), found " + Quote(name));
+    } else if (!i || *i == Intensity::kUnknown || *i == Intensity::kNone || name.empty()) {
+      check.Fail(field + ".intensity", "expected mild or strong, found " + Quote(name));
+    }
+    return *i;
+  }
+
+// A cell's statistics of one FAP: n, mean and sd, and m2 (sd = sqrt(m2 / (n - 1))) when it has counts.
+FapStats ParseStats(const Checker& check, const json& stat, const std::string& sfield) {
+  FapStats s;
+  s.n = check.Number(stat, sfield, "n");
+  if (s.n < 0 || s.n != std::floor(s.n)) check.Fail(sfield + ".n", "expected a whole number >= 0, found " + stat["n"].dump());
+  s.mean = check.Number(stat, sfield, "mean");
+  s.sd = check.Number(stat, sfield, "sd");
+  if (s.has_counts()) {
+    s.m2 = check.Number(stat, sfield, "m2");
+    if (s.sd < 0) check.Fail(sfield + ".sd", "expected a number >= 0, found " + stat["sd"].dump());
+    if (s.m2 < 0) check.Fail(sfield + ".m2", "expected a number >= 0, found " + stat["m2"].dump());
+    const double expected = s.n >= 2 ? std::sqrt(s.m2 / (s.n - 1)) : 0.0;
+    if (std::abs(expected - s.sd) > 1e-6 * std::max(1.0, s.sd)) {
+      check.Fail(sfield + ".sd", "expected sqrt(m2 / (n - 1)) = " + FormatNumber(expected) + ", found " + stat["sd"].dump());
+    }
+  } else if (!(s.sd > 0)) {
+    check.Fail(sfield + ".sd", "expected a number > 0, found " + stat["sd"].dump());
+  }
+  return s;
+}
+
+// The format, version, FAPs and provenance: an empty model of those FAPs.
+Model ParseModelHeader(const Checker& check, const json& doc, long long& file_version) {
   if (!doc.is_object()) check.Fail("(top level)", "expected a JSON object");
   if (check.String(doc, "", "format") != "fapbayes-model") check.Fail("format", "expected \"fapbayes-model\", found " + Quote(doc["format"].get<std::string>()));
   const json& version = check.Member(doc, "", "version", json::value_t::number_unsigned, "a whole version number");
-  const long long file_version = version.get<long long>();
+  file_version = version.get<long long>();
   if (file_version < kOldestModelFormatVersion || file_version > kModelFormatVersion) {
     check.Fail("version", "expected version " + std::to_string(kOldestModelFormatVersion) + " to " + std::to_string(kModelFormatVersion) +
                               " (this fapbayes), found " + version.dump() +
@@ -227,42 +272,29 @@ Model ParseModel(const std::string& text, const std::string& where) {
     if (!reference) check.Fail("provenance.reference", "expected own-neutral or mean-neutral, found " + Quote(name));
     model.provenance.reference = *reference;
   }
+  return model;
+}
 
-  const auto emotion_of = [&](const json& obj, const std::string& field) {
-    const std::string name = check.String(obj, field, "emotion");
-    const auto e = ParseEmotion(name);
-    if (!e || ToLower(name) != Name(*e)) check.Fail(field + ".emotion", "expected one of " + EmotionNameList() + ", found " + Quote(name));
-    return *e;
-  };
-  // The neutral class has intensity none, and only it.
-  const auto intensity_of = [&](const json& obj, const std::string& field, Emotion e) {
-    const std::string name = check.String(obj, field, "intensity");
-    const auto i = ParseIntensity(name);
-    if (e == Emotion::kNeutral) {
-      if (i != Intensity::kNone) check.Fail(field + ".intensity", "expected none (the neutral class has no intensity), found " + Quote(name));
-    } else if (!i || *i == Intensity::kUnknown || *i == Intensity::kNone || name.empty()) {
-      check.Fail(field + ".intensity", "expected mild or strong, found " + Quote(name));
-    }
-    return *i;
-  };
-
+void ParseCounts(const Checker& check, const json& doc, Model& model) {
   const json& counts = check.Member(doc, "", "counts", json::value_t::array, "an array");
   for (std::size_t k = 0; k < counts.size(); ++k) {
     const std::string field = "counts[" + std::to_string(k) + "]";
     const double n = check.Number(counts[k], field, "n");
     if (n < 0 || n != std::floor(n)) check.Fail(field + ".n", "expected a whole number >= 0, found " + counts[k]["n"].dump());
-    const Emotion e = emotion_of(counts[k], field);
-    model.SetCount(e, intensity_of(counts[k], field, e), n);
+    const Emotion e = EmotionOf(check, counts[k], field);
+    model.SetCount(e, IntensityOf(check, counts[k], field, e), n);
   }
+}
 
+void ParseCells(const Checker& check, const json& doc, long long file_version, Model& model) {
   const json& cells = check.Member(doc, "", "cells", json::value_t::array, "an array of cells");
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const std::string field = "cells[" + std::to_string(k) + "]";
     const std::string gender_name = check.String(cells[k], field, "gender");
     const auto gender = ParseCellGender(gender_name);
     if (!gender) check.Fail(field + ".gender", "expected female, male or mixt, found " + Quote(gender_name));
-    const Emotion e = emotion_of(cells[k], field);
-    const CellKey key{e, *gender, intensity_of(cells[k], field, e)};
+    const Emotion e = EmotionOf(check, cells[k], field);
+    const CellKey key{e, *gender, IntensityOf(check, cells[k], field, e)};
     if (model.FindCell(key)) check.Fail(field, "cell " + ToString(key) + " given twice");
     model.MutableCell(key);
     const json& stats = check.Member(cells[k], field, "stats", json::value_t::object, "an object of FAP statistics");
@@ -272,29 +304,25 @@ Model ParseModel(const std::string& text, const std::string& where) {
       if (!fap) check.Fail(sfield, "expected a FAP name such as \"f31_raise_l_i_eyebrow\"");
       const int column = model.Column(*fap);
       if (column < 0) check.Fail(sfield, "FAP not in the model's \"faps\" list");
-      FapStats s;
-      s.n = check.Number(stat, sfield, "n");
-      if (s.n < 0 || s.n != std::floor(s.n)) check.Fail(sfield + ".n", "expected a whole number >= 0, found " + stat["n"].dump());
-      s.mean = check.Number(stat, sfield, "mean");
-      s.sd = check.Number(stat, sfield, "sd");
-      if (s.has_counts()) {
-        s.m2 = check.Number(stat, sfield, "m2");
-        if (s.sd < 0) check.Fail(sfield + ".sd", "expected a number >= 0, found " + stat["sd"].dump());
-        if (s.m2 < 0) check.Fail(sfield + ".m2", "expected a number >= 0, found " + stat["m2"].dump());
-        const double expected = s.n >= 2 ? std::sqrt(s.m2 / (s.n - 1)) : 0.0;
-        if (std::abs(expected - s.sd) > 1e-6 * std::max(1.0, s.sd)) {
-          check.Fail(sfield + ".sd", "expected sqrt(m2 / (n - 1)) = " + FormatNumber(expected) + ", found " + stat["sd"].dump());
-        }
-      } else if (!(s.sd > 0)) {
-        check.Fail(sfield + ".sd", "expected a number > 0, found " + stat["sd"].dump());
-      }
+      const FapStats s = ParseStats(check, stat, sfield);
       model.SetStats(key, column, s);
     }
     if (cells[k].is_object() && cells[k].contains("scatter")) {
-      if (file_version < 2) check.Fail(field + ".scatter", "scatter matrices need version 2, the file says version " + version.dump());
+      if (file_version < 2) check.Fail(field + ".scatter", "scatter matrices need version 2, the file says version " + std::to_string(file_version));
       model.SetScatter(key, ParseScatter(check, cells[k], field, model, key));
     }
   }
+}
+
+}  // namespace
+
+Model ParseModel(const std::string& text, const std::string& where) {
+  const json doc = ParseJson(text, where);
+  const Checker check(where);
+  long long file_version = 0;
+  Model model = ParseModelHeader(check, doc, file_version);
+  ParseCounts(check, doc, model);
+  ParseCells(check, doc, file_version, model);
   CheckScatters(check, model);
   return model;
 }
