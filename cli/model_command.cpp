@@ -82,9 +82,7 @@ void Show(const Model& model, double threshold, const std::string& where, std::o
     }
   }
 }
-}  // namespace
-
-int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("model options", 110, 50);
   options.add_options()("help,h", "show this help")
       ("action", po::value<std::string>(), "import, show or merge")
@@ -95,6 +93,58 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
       ("measurement", po::value<std::string>()->default_value("ckplus-reference"), "import: the FAP measurement the statistics were made with")
       ("reference", po::value<std::string>()->default_value("own-neutral"), "import of a ckplus-2 folder: own-neutral or mean-neutral")
       ("min-correlation", po::value<double>()->default_value(0.8, "0.8"), "show: list the pooled correlations at least this large in absolute value");
+  return options;
+}
+
+// model import: published statistics (a CSV file) or a ckplus-2 folder, with their provenance.
+Model Import(const po::variables_map& vm, const std::string& input) {
+  const bool folder = std::filesystem::is_directory(input);
+  const std::string reference = vm["reference"].as<std::string>();
+  if (!folder && !vm["reference"].defaulted()) throw UsageError("--reference is for ckplus-2 folders; " + input + " is a file");
+  const std::string name = std::filesystem::path(input).lexically_normal().filename().string();
+  Provenance p{vm.count("source") ? vm["source"].as<std::string>()
+                                  : folder ? name + "/cells.csv + " + name + "/scatter.csv, reference " + reference : name,
+               Today(), MeasureOptionsByName(vm["measurement"].as<std::string>()).name, vm["notes"].as<std::string>()};
+  return folder ? ImportCkplus2(input, reference, p) : ImportStatisticsCsv(input, p);
+}
+
+// model merge: two or more models of disjoint data, none of them given twice (the same statistics however stored).
+Model Merge(const std::vector<std::string>& inputs, std::ostream& err) {
+  // A file merged with itself would count its samples twice.
+  // The same model however stored (a copy, re-indented, another order of keys): the same statistics when written again.
+  std::vector<Model> models;
+  std::vector<std::string> statistics;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    models.push_back(ReadModel(inputs[k]));
+    Model bare = models.back();
+    bare.provenance = Provenance{};
+    bare.provenance.reference = models.back().provenance.reference;
+    statistics.push_back(FormatModel(bare));
+    for (std::size_t j = 0; j < k; ++j) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(inputs[j], inputs[k], ec) || statistics[j] == statistics[k]) {
+        throw UsageError(inputs[k] + " is the same model as " + inputs[j] + ": merging a model with itself would count its samples twice");
+      }
+    }
+  }
+  Model merged = models[0];
+  std::string names = inputs[0];
+  for (std::size_t k = 1; k < inputs.size(); ++k) {
+    if (merged.has_scatter() != models[k].has_scatter()) {
+      err << "fapbayes model merge: note: " << (merged.has_scatter() ? inputs[k] : names) << " has no scatter matrices: the merged model has none either,"
+          << " so it is for the diagonal covariance only\n";
+    }
+    merged = MergeModels(merged, models[k], names, inputs[k]);
+    names += (k + 1 == inputs.size() ? std::string(" and ") : std::string(", ")) + inputs[k];
+  }
+  if (inputs.size() > 2) merged.provenance.notes = "merged from " + names;
+  merged.provenance.created = Today();
+  return merged;
+}
+}  // namespace
+
+int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
   po::positional_options_description positional;
   positional.add("action", 1).add("inputs", -1);
   po::variables_map vm;
@@ -131,14 +181,7 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
   if (action == "import") {
     need(1);
     const std::string path = output();
-    const bool folder = std::filesystem::is_directory(inputs[0]);
-    const std::string reference = vm["reference"].as<std::string>();
-    if (!folder && !vm["reference"].defaulted()) throw UsageError("--reference is for ckplus-2 folders; " + inputs[0] + " is a file");
-    const std::string name = std::filesystem::path(inputs[0]).lexically_normal().filename().string();
-    Provenance p{vm.count("source") ? vm["source"].as<std::string>()
-                                    : folder ? name + "/cells.csv + " + name + "/scatter.csv, reference " + reference : name,
-                 Today(), MeasureOptionsByName(vm["measurement"].as<std::string>()).name, vm["notes"].as<std::string>()};
-    WriteModel(folder ? ImportCkplus2(inputs[0], reference, p) : ImportStatisticsCsv(inputs[0], p), path);
+    WriteModel(Import(vm, inputs[0]), path);
     return 0;
   }
   if (action == "show") {
@@ -151,36 +194,7 @@ int RunModel(const Args& args, std::ostream& out, std::ostream& err) {
   if (action == "merge") {
     if (inputs.size() < 2) throw UsageError("merge expects two or more models, got " + std::to_string(inputs.size()));
     const std::string path = output();
-    // A file merged with itself would count its samples twice.
-    // The same model however stored (a copy, re-indented, another order of keys): the same statistics when written again.
-    std::vector<Model> models;
-    std::vector<std::string> statistics;
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      models.push_back(ReadModel(inputs[k]));
-      Model bare = models.back();
-      bare.provenance = Provenance{};
-      bare.provenance.reference = models.back().provenance.reference;
-      statistics.push_back(FormatModel(bare));
-      for (std::size_t j = 0; j < k; ++j) {
-        std::error_code ec;
-        if (std::filesystem::equivalent(inputs[j], inputs[k], ec) || statistics[j] == statistics[k]) {
-          throw UsageError(inputs[k] + " is the same model as " + inputs[j] + ": merging a model with itself would count its samples twice");
-        }
-      }
-    }
-    Model merged = models[0];
-    std::string names = inputs[0];
-    for (std::size_t k = 1; k < inputs.size(); ++k) {
-      if (merged.has_scatter() != models[k].has_scatter()) {
-        err << "fapbayes model merge: note: " << (merged.has_scatter() ? inputs[k] : names) << " has no scatter matrices: the merged model has none either,"
-            << " so it is for the diagonal covariance only\n";
-      }
-      merged = MergeModels(merged, models[k], names, inputs[k]);
-      names += (k + 1 == inputs.size() ? std::string(" and ") : std::string(", ")) + inputs[k];
-    }
-    if (inputs.size() > 2) merged.provenance.notes = "merged from " + names;
-    merged.provenance.created = Today();
-    WriteModel(merged, path);
+    WriteModel(Merge(inputs, err), path);
     return 0;
   }
   throw UsageError("unknown action \"" + action + "\": expected import, show or merge");
