@@ -28,9 +28,7 @@ CurvePlot AnimationPlot(const Animation& a, const std::string& title) {
   for (std::size_t k = 0; k < a.key_times.size(); ++k) plot.markers.push_back({a.key_times[k], a.key_labels[k]});
   return plot;
 }
-}  // namespace
-
-int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
+po::options_description Options() {
   po::options_description options("animate options", 110, 50);
   options.add_options()("help,h", "show this help")
       ("keys", po::value<std::vector<std::string>>()->multitoken(), "key frames emotion[:intensity]@seconds (or neutral@seconds)")
@@ -48,19 +46,11 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
       ("landmarks", po::value<std::string>(), "also write the animation as a landmark sequence (an OpenFace-style CSV with the true label of each frame): a synthetic face, head motion and noise")
       ("noise", po::value<double>()->default_value(0.5), "--landmarks: landmark noise (pixels)")
       ("no-motion", "--landmarks: no head motion");
-  po::positional_options_description positional;
-  positional.add("keys", -1);
-  po::variables_map vm;
-  if (ParseArgs(args, options, positional, vm, out,
-                "usage: fapbayes animate neutral@0 joy:strong@1 surprise:mild@2.5 neutral@4 -o out.fap [--plot out.png]\n"
-                "       fapbayes animate --script keys.txt -o out.fap\n\n"
-                "Writes an ASCII MPEG-4 .fap animation (as Xface and Greta read) whose key frames are the model's FAP means\n"
-                "for each emotion, joined by sigmoid transitions (the paper's equation 3), rescaled to start and end\n"
-                "exactly at the key values. Neutral is all zeros.")) {
-    return 0;
-  }
-  if (!vm.count("output") && !vm.count("landmarks")) throw UsageError("animate needs -o OUT.fap or --landmarks SEQUENCE.csv");
-  if (vm.count("keys") == vm.count("script")) throw UsageError("give the key frames either on the command line or with --script FILE");
+  return options;
+}
+
+// The key frames of --script or of the command line (malformed ones there: a usage error, exit 2).
+std::vector<KeyFrame> KeysFrom(const po::variables_map& vm) {
   std::vector<KeyFrame> keys;
   if (vm.count("script")) {
     const std::string path = vm["script"].as<std::string>();
@@ -75,6 +65,11 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
       throw UsageError(e.message());
     }
   }
+  return keys;
+}
+
+// The frame rate, the sigmoid, gender and sampling, each checked; options that would change nothing are errors.
+AnimationOptions AnimationOptionsFrom(const po::variables_map& vm, const std::vector<KeyFrame>& keys) {
   AnimationOptions o;
   o.fps = vm["fps"].as<double>();
   o.sigmoid = {vm["slope"].as<double>(), vm["delay"].as<double>()};
@@ -102,6 +97,27 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   o.gender = *gender;
   o.sample = vm.count("sample") > 0;
   o.seed = vm["seed"].as<std::uint64_t>();
+  return o;
+}
+}  // namespace
+
+int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
+  po::positional_options_description positional;
+  positional.add("keys", -1);
+  po::variables_map vm;
+  if (ParseArgs(args, options, positional, vm, out,
+                "usage: fapbayes animate neutral@0 joy:strong@1 surprise:mild@2.5 neutral@4 -o out.fap [--plot out.png]\n"
+                "       fapbayes animate --script keys.txt -o out.fap\n\n"
+                "Writes an ASCII MPEG-4 .fap animation (as Xface and Greta read) whose key frames are the model's FAP means\n"
+                "for each emotion, joined by sigmoid transitions (the paper's equation 3), rescaled to start and end\n"
+                "exactly at the key values. Neutral is all zeros.")) {
+    return 0;
+  }
+  if (!vm.count("output") && !vm.count("landmarks")) throw UsageError("animate needs -o OUT.fap or --landmarks SEQUENCE.csv");
+  if (vm.count("keys") == vm.count("script")) throw UsageError("give the key frames either on the command line or with --script FILE");
+  const std::vector<KeyFrame> keys = KeysFrom(vm);
+  const AnimationOptions o = AnimationOptionsFrom(vm, keys);
   const std::string model_path = vm["model"].as<std::string>();
   const Model model = ReadModel(model_path);
   if (model.provenance.reference != Reference::kOwnNeutral) {
