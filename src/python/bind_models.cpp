@@ -16,7 +16,38 @@
 
 namespace fapbayes::python {
 
-void BindModels(py::module_& m) {
+namespace {
+
+// Every cell's statistics as (cells x FAPs) arrays n, mean, sd, m2 (NaN: no statistics; m2 only with counts), and the cells' keys.
+py::dict CellsDict(const Model& model) {
+  const auto C = static_cast<py::ssize_t>(model.cells().size()), F = static_cast<py::ssize_t>(model.num_faps());
+  py::array_t<double> n({C, F}), mean({C, F}), sd({C, F}), m2({C, F});
+  double *dn = n.mutable_data(), *dmean = mean.mutable_data(), *dsd = sd.mutable_data(), *dm2 = m2.mutable_data();
+  py::list keys;
+  py::ssize_t c = 0;
+  for (const auto& [key, cell] : model.cells()) {
+    keys.append(py::make_tuple(std::string(Name(key.emotion)), std::string(Name(key.gender)), std::string(Name(key.intensity))));
+    for (py::ssize_t f = 0; f < F; ++f) {
+      const std::optional<FapStats>& s = cell[static_cast<std::size_t>(f)];
+      const double nan = std::nan("");
+      dn[c * F + f] = s ? s->n : nan;
+      dmean[c * F + f] = s ? s->mean : nan;
+      dsd[c * F + f] = s ? s->sd : nan;
+      dm2[c * F + f] = s && s->has_counts() ? s->m2 : nan;
+    }
+    ++c;
+  }
+  py::dict out;
+  out["keys"] = keys;
+  out["n"] = n;
+  out["mean"] = mean;
+  out["sd"] = sd;
+  out["m2"] = m2;
+  return out;
+}
+
+// fapbayes.Model: loaded, imported, written, inspected, pickled.
+void BindModelClass(py::module_& m) {
   py::class_<Model>(m, "Model")
       .def_static("load", [](const std::string& path) {
         py::gil_scoped_release release;
@@ -57,33 +88,7 @@ void BindModels(py::module_& m) {
                                d["software"] = model.provenance.software;
                                return d;
                              })
-      .def("cells",
-           [](const Model& model) {
-             const auto C = static_cast<py::ssize_t>(model.cells().size()), F = static_cast<py::ssize_t>(model.num_faps());
-             py::array_t<double> n({C, F}), mean({C, F}), sd({C, F}), m2({C, F});
-             double *dn = n.mutable_data(), *dmean = mean.mutable_data(), *dsd = sd.mutable_data(), *dm2 = m2.mutable_data();
-             py::list keys;
-             py::ssize_t c = 0;
-             for (const auto& [key, cell] : model.cells()) {
-               keys.append(py::make_tuple(std::string(Name(key.emotion)), std::string(Name(key.gender)), std::string(Name(key.intensity))));
-               for (py::ssize_t f = 0; f < F; ++f) {
-                 const std::optional<FapStats>& s = cell[static_cast<std::size_t>(f)];
-                 const double nan = std::nan("");
-                 dn[c * F + f] = s ? s->n : nan;
-                 dmean[c * F + f] = s ? s->mean : nan;
-                 dsd[c * F + f] = s ? s->sd : nan;
-                 dm2[c * F + f] = s && s->has_counts() ? s->m2 : nan;
-               }
-               ++c;
-             }
-             py::dict out;
-             out["keys"] = keys;
-             out["n"] = n;
-             out["mean"] = mean;
-             out["sd"] = sd;
-             out["m2"] = m2;
-             return out;
-           })
+      .def("cells", &CellsDict)
       .def(
           "scatter",
           [](const Model& model, const std::string& emotion, const std::string& gender, const std::string& intensity) -> py::object {
@@ -101,6 +106,12 @@ void BindModels(py::module_& m) {
              return out;
            })
       .def(py::pickle([](const Model& model) { return FormatModel(model); }, [](const std::string& text) { return ParseModel(text, "pickled model"); }));
+}
+
+}  // namespace
+
+void BindModels(py::module_& m) {
+  BindModelClass(m);
 
   m.def(
       "train",
