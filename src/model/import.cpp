@@ -97,6 +97,77 @@ Model ImportStatisticsCsv(const std::string& path, const Provenance& provenance)
   return model;
 }
 
+namespace {
+
+// cells.csv of a ckplus-2 folder: the rows of `reference` as the model's statistics and counts.
+void ReadCkplus2Cells(const std::string& cells_path, const std::string& reference, Model& model) {
+  const std::string text = ReadTextFile(cells_path);
+  const auto lines = SplitLines(text);
+  const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap", "name", "unit", "n", "mean", "sd"};
+  if (lines.empty() || SplitCsvLine(lines.front(), {cells_path, 1}) != expected) {
+    Fail({cells_path, 1}, "expected the header reference,emotion,intensity,gender,fap,name,unit,n,mean,sd, found " + Quote(lines.empty() ? "" : lines.front(), 80));
+  }
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    if (Trim(lines[r]).empty()) continue;
+    const Location at{cells_path, r + 1};
+    const auto f = SplitCsvLine(lines[r], at);
+    if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
+    if (f[0] != reference) continue;
+    const Labels labels = ParseLabels(f[1], f[3], f[2], at);
+    const long long number = ParseInteger(f[4], at, "a FAP number");
+    const int column = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
+    if (column < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(f[4]));
+    const FapInfo& fap = Fap(static_cast<int>(number));
+    if (f[5] != fap.name) Fail(at, "FAP " + f[4] + " is " + std::string(fap.name) + ", found the name " + Quote(f[5]));
+    if (f[6] != Name(fap.unit)) Fail(at, "FAP " + f[4] + " is measured in " + std::string(Name(fap.unit)) + ", found the unit " + Quote(f[6]));
+    const double n = ParseDouble(f[7], at, "a sample count");
+    if (n < 2 || n != std::floor(n)) Fail(at, "expected a whole sample count >= 2, found " + Quote(f[7]));
+    const CellKey key{labels.emotion, labels.gender, labels.intensity};
+    const Model::Cell* cell = model.FindCell(key);
+    if (cell && (*cell)[static_cast<std::size_t>(column)]) Fail(at, "statistics for " + ToString(key) + " " + FapColumnName(fap.number) + " given twice");
+    model.SetStats(key, column, FapStats::FromMeanSd(n, ParseDouble(f[8], at, "a mean"), Sd(f[9], at)));
+    model.SetCount(labels.emotion, labels.intensity, n);
+  }
+}
+
+// scatter.csv of a ckplus-2 folder: the upper triangles of `reference`'s cells (of those the model has), made symmetric.
+std::map<CellKey, Eigen::MatrixXd> ReadCkplus2Scatters(const std::string& scatter_path, const std::string& reference, const Model& model) {
+  std::map<CellKey, Eigen::MatrixXd> scatters;
+  const std::string text = ReadTextFile(scatter_path);
+  const auto lines = SplitLines(text);
+  const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap_i", "fap_j", "scatter"};
+  if (lines.empty() || SplitCsvLine(lines.front(), {scatter_path, 1}) != expected) {
+    Fail({scatter_path, 1}, "expected the header reference,emotion,intensity,gender,fap_i,fap_j,scatter, found " + Quote(lines.empty() ? "" : lines.front(), 80));
+  }
+  const auto F = static_cast<Eigen::Index>(model.num_faps());
+  std::vector<std::string> f;
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    if (Trim(lines[r]).empty()) continue;
+    const Location at{scatter_path, r + 1};
+    SplitCsvLine(lines[r], at, f);
+    if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
+    if (f[0] != reference) continue;
+    const Labels labels = ParseLabels(f[1], f[3], f[2], at);
+    const CellKey key{labels.emotion, labels.gender, labels.intensity};
+    if (!model.FindCell(key)) Fail(at, "a scatter matrix for " + ToString(key) + ", which cells.csv does not have");
+    const auto column = [&](const std::string& token) {
+      const long long number = ParseInteger(token, at, "a FAP number");
+      const int c = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
+      if (c < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(token));
+      return static_cast<Eigen::Index>(c);
+    };
+    const Eigen::Index i = column(f[4]), j = column(f[5]);
+    if (i > j) Fail(at, "expected the upper triangle (fap_i before fap_j in FAP order), found " + f[4] + " after " + f[5]);
+    auto it = scatters.find(key);
+    if (it == scatters.end()) it = scatters.emplace(key, Eigen::MatrixXd::Constant(F, F, NAN)).first;
+    if (!std::isnan(it->second(i, j))) Fail(at, "the scatter of " + ToString(key) + " at " + f[4] + "," + f[5] + " given twice");
+    it->second(i, j) = it->second(j, i) = ParseDouble(f[6], at, "a scatter value");
+  }
+  return scatters;
+}
+
+}  // namespace
+
 Model ImportCkplus2(const std::string& folder, const std::string& reference, const Provenance& provenance) {
   if (reference != "own-neutral" && reference != "mean-neutral") {
     throw InputError(folder, "expected the reference own-neutral or mean-neutral, found " + Quote(reference));
@@ -105,69 +176,9 @@ Model ImportCkplus2(const std::string& folder, const std::string& reference, con
   Model model(Table1Faps());
   model.provenance = provenance;
   model.provenance.reference = *ParseReference(reference);
-  {
-    const std::string text = ReadTextFile(cells_path);
-    const auto lines = SplitLines(text);
-    const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap", "name", "unit", "n", "mean", "sd"};
-    if (lines.empty() || SplitCsvLine(lines.front(), {cells_path, 1}) != expected) {
-      Fail({cells_path, 1}, "expected the header reference,emotion,intensity,gender,fap,name,unit,n,mean,sd, found " + Quote(lines.empty() ? "" : lines.front(), 80));
-    }
-    for (std::size_t r = 1; r < lines.size(); ++r) {
-      if (Trim(lines[r]).empty()) continue;
-      const Location at{cells_path, r + 1};
-      const auto f = SplitCsvLine(lines[r], at);
-      if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
-      if (f[0] != reference) continue;
-      const Labels labels = ParseLabels(f[1], f[3], f[2], at);
-      const long long number = ParseInteger(f[4], at, "a FAP number");
-      const int column = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
-      if (column < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(f[4]));
-      const FapInfo& fap = Fap(static_cast<int>(number));
-      if (f[5] != fap.name) Fail(at, "FAP " + f[4] + " is " + std::string(fap.name) + ", found the name " + Quote(f[5]));
-      if (f[6] != Name(fap.unit)) Fail(at, "FAP " + f[4] + " is measured in " + std::string(Name(fap.unit)) + ", found the unit " + Quote(f[6]));
-      const double n = ParseDouble(f[7], at, "a sample count");
-      if (n < 2 || n != std::floor(n)) Fail(at, "expected a whole sample count >= 2, found " + Quote(f[7]));
-      const CellKey key{labels.emotion, labels.gender, labels.intensity};
-      const Model::Cell* cell = model.FindCell(key);
-      if (cell && (*cell)[static_cast<std::size_t>(column)]) Fail(at, "statistics for " + ToString(key) + " " + FapColumnName(fap.number) + " given twice");
-      model.SetStats(key, column, FapStats::FromMeanSd(n, ParseDouble(f[8], at, "a mean"), Sd(f[9], at)));
-      model.SetCount(labels.emotion, labels.intensity, n);
-    }
-  }
+  ReadCkplus2Cells(cells_path, reference, model);
   if (model.cells().empty()) throw InputError(cells_path, "no cells of the reference " + reference);
-  std::map<CellKey, Eigen::MatrixXd> scatters;
-  {
-    const std::string text = ReadTextFile(scatter_path);
-    const auto lines = SplitLines(text);
-    const std::vector<std::string> expected{"reference", "emotion", "intensity", "gender", "fap_i", "fap_j", "scatter"};
-    if (lines.empty() || SplitCsvLine(lines.front(), {scatter_path, 1}) != expected) {
-      Fail({scatter_path, 1}, "expected the header reference,emotion,intensity,gender,fap_i,fap_j,scatter, found " + Quote(lines.empty() ? "" : lines.front(), 80));
-    }
-    const auto F = static_cast<Eigen::Index>(model.num_faps());
-    std::vector<std::string> f;
-    for (std::size_t r = 1; r < lines.size(); ++r) {
-      if (Trim(lines[r]).empty()) continue;
-      const Location at{scatter_path, r + 1};
-      SplitCsvLine(lines[r], at, f);
-      if (f.size() != expected.size()) Fail(at, "expected " + std::to_string(expected.size()) + " fields, found " + std::to_string(f.size()));
-      if (f[0] != reference) continue;
-      const Labels labels = ParseLabels(f[1], f[3], f[2], at);
-      const CellKey key{labels.emotion, labels.gender, labels.intensity};
-      if (!model.FindCell(key)) Fail(at, "a scatter matrix for " + ToString(key) + ", which cells.csv does not have");
-      const auto column = [&](const std::string& token) {
-        const long long number = ParseInteger(token, at, "a FAP number");
-        const int c = number >= 1 && number <= kNumFaps ? model.Column(static_cast<int>(number)) : -1;
-        if (c < 0) Fail(at, "expected one of the 33 FAPs of Table 1, found " + Quote(token));
-        return static_cast<Eigen::Index>(c);
-      };
-      const Eigen::Index i = column(f[4]), j = column(f[5]);
-      if (i > j) Fail(at, "expected the upper triangle (fap_i before fap_j in FAP order), found " + f[4] + " after " + f[5]);
-      auto it = scatters.find(key);
-      if (it == scatters.end()) it = scatters.emplace(key, Eigen::MatrixXd::Constant(F, F, NAN)).first;
-      if (!std::isnan(it->second(i, j))) Fail(at, "the scatter of " + ToString(key) + " at " + f[4] + "," + f[5] + " given twice");
-      it->second(i, j) = it->second(j, i) = ParseDouble(f[6], at, "a scatter value");
-    }
-  }
+  const std::map<CellKey, Eigen::MatrixXd> scatters = ReadCkplus2Scatters(scatter_path, reference, model);
   for (const auto& [key, cell] : model.cells()) {
     const auto it = scatters.find(key);
     if (it == scatters.end()) throw InputError(scatter_path, "no scatter matrix for the cell " + ToString(key));
