@@ -11,7 +11,9 @@
 
 namespace fapbayes::cli {
 
-int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
+namespace {
+
+po::options_description Options() {
   po::options_description options("train options", 110, 50);
   options.add_options()("help,h", "show this help");
   AddDatasetOptions(options, /*pairs=*/false);
@@ -21,6 +23,40 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
        "shared: per-FAP statistics and scatter matrices, from the samples with every FAP (others are left out, counted); diagonal: per-FAP statistics only, from every available value")
       ("source", po::value<std::string>(), "provenance: what the data is (default: the input's name)")
       ("notes", po::value<std::string>()->default_value(""), "provenance notes");
+  return options;
+}
+
+// A trained model's cells: one of fewer than 2 samples (no spread) is warned of, a model of only such cells refused, one emotion warned of.
+void CheckCells(const Model& model, const std::string& input, std::ostream& err) {
+  // Cells of fewer than 2 samples have no spread (the classifier leaves them out): warned of; a model of only such cells is refused.
+  std::string degenerate;
+  std::size_t usable = 0;
+  for (const auto& [key, cell] : model.cells()) {
+    if (model.CellCount(key) >= 2) {
+      ++usable;
+      continue;
+    }
+    err << "fapbayes train: warning: the cell " << ToString(key) << " has only " << model.CellCount(key)
+        << " sample: too few for a spread; the classifier leaves it out\n";
+    degenerate += (degenerate.empty() ? "" : ", ") + ToString(key);
+  }
+  if (usable == 0) {
+    throw InputError(input, "no cell has 2 or more samples (" + degenerate + "): such a model could classify nothing; nothing was written");
+  }
+  std::set<Emotion> emotions;
+  for (const auto& [key, cell] : model.cells()) {
+    if (model.CellCount(key) >= 2) emotions.insert(key.emotion);
+  }
+  if (emotions.size() == 1) {
+    err << "fapbayes train: warning: the model knows one emotion only (" << Name(*emotions.begin()) << "): it labels every sample "
+        << Name(*emotions.begin()) << "\n";
+  }
+}
+
+}  // namespace
+
+int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
+  const po::options_description options = Options();
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes train DATASET|FAPS.csv -o MODEL.json\n\n"
@@ -70,29 +106,7 @@ int RunTrain(const Args& args, std::ostream& out, std::ostream& err) {
   if (!p.notes.empty()) p.notes += "; ";
   p.notes += "trained by fapbayes on " + std::to_string(trainer.added()) + " samples";
   const Model model = trainer.Finish(p);
-  // Cells of fewer than 2 samples have no spread (the classifier leaves them out): warned of; a model of only such cells is refused.
-  std::string degenerate;
-  std::size_t usable = 0;
-  for (const auto& [key, cell] : model.cells()) {
-    if (model.CellCount(key) >= 2) {
-      ++usable;
-      continue;
-    }
-    err << "fapbayes train: warning: the cell " << ToString(key) << " has only " << model.CellCount(key)
-        << " sample: too few for a spread; the classifier leaves it out\n";
-    degenerate += (degenerate.empty() ? "" : ", ") + ToString(key);
-  }
-  if (usable == 0) {
-    throw InputError(input, "no cell has 2 or more samples (" + degenerate + "): such a model could classify nothing; nothing was written");
-  }
-  std::set<Emotion> emotions;
-  for (const auto& [key, cell] : model.cells()) {
-    if (model.CellCount(key) >= 2) emotions.insert(key.emotion);
-  }
-  if (emotions.size() == 1) {
-    err << "fapbayes train: warning: the model knows one emotion only (" << Name(*emotions.begin()) << "): it labels every sample "
-        << Name(*emotions.begin()) << "\n";
-  }
+  CheckCells(model, input, err);
   WriteModel(model, vm["output"].as<std::string>());
   return FinishBatch("train", summary, err);
 }
