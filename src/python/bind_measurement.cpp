@@ -16,6 +16,8 @@
 
 namespace fapbayes::python {
 
+using namespace pybind11::literals;
+
 void BindMeasurement(py::module_& m) {
   m.def(
       "measure_faps",
@@ -84,19 +86,9 @@ void BindMeasurement(py::module_& m) {
           gender.append(std::string(Name(r.gender)));
           reference.append(std::string(Name(r.reference)));
         }
-        py::dict out;
-        out["values"] = values;
-        out["faps"] = faps;
-        out["id"] = id;
-        out["subject"] = subject;
-        out["emotion"] = emotion;
-        out["intensity"] = intensity;
-        out["gender"] = gender;
-        out["reference"] = reference;
-        out["measurement"] = measured_with;
-        out["errors"] = Errors(errors);
-        out["skipped"] = summary.skipped;
-        return out;
+        return py::dict("values"_a = values, "faps"_a = faps, "id"_a = id, "subject"_a = subject, "emotion"_a = emotion, "intensity"_a = intensity,
+                        "gender"_a = gender, "reference"_a = reference, "measurement"_a = measured_with, "errors"_a = Errors(errors),
+                        "skipped"_a = summary.skipped);
       },
       py::arg("path"), py::arg("measurement") = "ckplus-reference", py::arg("keep_unlabelled") = true, py::arg("threads") = 0, py::arg("mean_face") = "");
 }

@@ -15,6 +15,8 @@
 
 namespace fapbayes::python {
 
+using namespace pybind11::literals;
+
 namespace {
 
 // (frames, 68, 2) landmarks (a frame all NaN: no face) and their times
@@ -109,22 +111,9 @@ py::dict TimelineDict(const Timeline& tl, std::size_t F_faps) {
     ev["peak"] = e.peak;
     events.append(ev);
   }
-  py::dict out;
-  out["time"] = time;
-  out["emotion"] = emotion;
-  out["intensity"] = intensity;
-  out["posterior"] = filtered;
-  out["raw"] = raw;
-  out["faps"] = faps;
-  out["status"] = status;
-  out["errors"] = errors;
-  out["events"] = events;
-  out["columns"] = Names(columns);
-  out["neutral_frames"] = tl.neutral_frames;
-  out["neutral_used"] = neutral_used;
-  out["neutral_n"] = neutral_n;
-  out["reference"] = std::string(Name(tl.reference));
-  return out;
+  return py::dict("time"_a = time, "emotion"_a = emotion, "intensity"_a = intensity, "posterior"_a = filtered, "raw"_a = raw, "faps"_a = faps,
+                  "status"_a = status, "errors"_a = errors, "events"_a = events, "columns"_a = Names(columns), "neutral_frames"_a = tl.neutral_frames,
+                  "neutral_used"_a = neutral_used, "neutral_n"_a = neutral_n, "reference"_a = std::string(Name(tl.reference)));
 }
 
 }  // namespace
