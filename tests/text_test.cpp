@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -372,6 +373,40 @@ TEST(AtomicOutputLinks, DevStdoutIsStandardOutputAndOtherLinksAreKept) {
   std::getline(in, line);
   EXPECT_EQ(line, "new");
   std::filesystem::remove_all(dir);
+}
+
+
+// One escaping for every writer (issue 29): what CsvField writes, the reader
+// gives back, blanks at either end and a carriage return included (the
+// reader trims unquoted fields; a bare \r would end the line).
+TEST(CsvEscaping, EveryFieldReadsBackAsItWasWritten) {
+  const std::vector<std::string> fields = {"plain", " leading", "trailing ", "\ttab", "a\rb", "a,b", "say \"hi\"", "", " ", "x\"", "\"", "c:\\path"};
+  std::string line;
+  for (std::size_t k = 0; k < fields.size(); ++k) line += (k ? "," : "") + CsvField(fields[k]);
+  EXPECT_EQ(SplitCsvLine(line, {"t.csv", 1}), fields) << line;
+  // Fields that need nothing are written as they are.
+  EXPECT_EQ(CsvField("plain"), "plain");
+  EXPECT_EQ(CsvField("clip 01.avi"), "clip 01.avi");
+}
+
+// Temporary names are unique across threads (a copy of the helper without
+// its atomic counter raced under --threads).
+TEST(TemporaryNames, ManyThreadsNeverGetTheSameName) {
+  constexpr int kThreads = 8, kEach = 2000;
+  std::vector<std::vector<std::string>> names(kThreads);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&names, t] {
+      for (int k = 0; k < kEach; ++k) names[static_cast<std::size_t>(t)].push_back(TemporaryPathBeside("/tmp/out/clip.avi", t % 2 == 0));
+    });
+  }
+  for (auto& th : threads) th.join();
+  std::set<std::string> all;
+  for (const auto& v : names) all.insert(v.begin(), v.end());
+  EXPECT_EQ(all.size(), static_cast<std::size_t>(kThreads * kEach));
+  const std::string kept = TemporaryPathBeside("/tmp/out/clip.avi", true);
+  EXPECT_EQ(kept.substr(0, 14), "/tmp/out/.clip");
+  EXPECT_EQ(kept.substr(kept.size() - 4), ".avi");
 }
 
 }  // namespace
