@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "common.hpp"
 #include "core/output.hpp"
@@ -59,6 +60,8 @@ po::options_description Options() {
       ("model", po::value<std::string>(), "with --no-train: the fixed model to evaluate")
       ("no-train", "evaluate --model on every labelled sample instead of cross-validating")
       ("synthetic", po::value<std::string>(), "evaluate on synthetic data drawn from this model instead of a dataset")
+      ("train", po::value<std::string>(), "cross-database: train on this dataset or FAP table (or take this model file, .json) and test on each --test, instead of cross-validating")
+      ("test", po::value<std::vector<std::string>>()->composing(), "with --train: a dataset (or FAP table) to test on; several --test: one report each")
       ("per-class", po::value<int>()->default_value(50), "with --synthetic: samples per emotion")
       ("subjects", po::value<int>()->default_value(20), "with --synthetic: synthetic subjects")
       ("noise", po::value<double>()->default_value(0.0), "with --synthetic: landmark noise (pixels)")
@@ -74,6 +77,18 @@ po::options_description Options() {
 
 // Flags that go together, and those that would change nothing (errors, not silently ignored).
 void CheckFlags(const po::variables_map& vm) {
+  if (vm.count("test") && !vm.count("train")) throw UsageError("--test goes with --train (the data to train on)");
+  if (vm.count("train")) {
+    if (!vm.count("test")) throw UsageError("--train needs at least one --test (the data to test on)");
+    for (const char* flag : {"dataset", "synthetic", "no-train", "model", "loso", "folds-in", "folds-out"}) {
+      if (vm.count(flag)) throw UsageError(std::string(std::string(flag) == "dataset" ? "a dataset" : "--" + std::string(flag)) + " does not go with --train: it trains on one dataset and tests on the others");
+    }
+    for (const char* flag : {"folds", "repeats", "per-class", "subjects", "noise", "seed"}) {
+      if (!vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " does not go with --train: nothing is drawn and there are no folds");
+    }
+    if (vm.count("pose")) throw UsageError("--pose is for --synthetic data; --train reads datasets");
+    return;
+  }
   const bool fixed = vm.count("no-train") > 0;
   if (fixed && !vm.count("model")) throw UsageError("--no-train needs --model M");
   if (!fixed && vm.count("model")) throw UsageError("--model is for --no-train; cross-validation trains its own models");
@@ -105,36 +120,51 @@ void CheckFlags(const po::variables_map& vm) {
 
 // The labelled rows: synthetic or read (with --classes six, neutral left out, also from a fixed model), and a warning for
 // labels a fixed model cannot predict.
+// The labelled rows of a source (the unlabelled ones counted as skipped); `name` names it in the notes.
+Rows LabelledRows(FapSource& source, const std::string& name, const po::variables_map& vm, Progress& progress, std::ostream& err) {
+  Rows data;
+  data.faps = source.faps();
+  const BatchSummary summary = source.ForEach(ReportingBatchOptions("evaluate", vm, err, progress), [&](const FapRow& row) {
+    if (row.emotion) {
+      data.rows.push_back(row);
+    } else {
+      ++data.skipped;
+    }
+  });
+  data.skipped += summary.skipped;
+  data.failed = summary.failed;
+  if (data.skipped > 0) err << "fapbayes evaluate: " << name << ": " << data.skipped << " inputs skipped (unlabelled, or left out by the dataset reader)\n";
+  return data;
+}
+
+// With --classes six, the rows labelled neutral left out (said); true when they are.
+bool SixClasses(const po::variables_map& vm, Rows& data, const std::string& name, std::ostream& err) {
+  const std::string classes = vm["classes"].as<std::string>();
+  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
+  if (classes != "six") return false;
+  const std::size_t before = data.rows.size();
+  data.rows.erase(std::remove_if(data.rows.begin(), data.rows.end(), [](const FapRow& r) { return r.emotion == Emotion::kNeutral; }), data.rows.end());
+  if (data.rows.size() < before) {
+    err << "fapbayes evaluate: " << name << ": " << Counted(before - data.rows.size(), "sample") << " labelled neutral left out (--classes six)\n";
+  }
+  if (data.rows.empty()) throw InputError(name, "no labelled sample to evaluate");
+  return true;
+}
+
 Rows ReadRows(const po::variables_map& vm, const MeasureOptions& measure, std::optional<ModelsByReference>& fixed_model, Progress& progress, std::ostream& err) {
   Rows data;
+  const std::string name = vm.count("dataset") ? vm["dataset"].as<std::string>() : "input";
   if (vm.count("synthetic")) {
     data = SyntheticRows(vm, measure, err);
   } else {
     auto source = OpenFapSource(vm, measure);
-    if (fixed_model) CheckTableMeasurement(*source, fixed_model->measurement, vm.count("dataset") ? vm["dataset"].as<std::string>() : "input");
-    data.faps = source->faps();
-    const BatchSummary summary = source->ForEach(ReportingBatchOptions("evaluate", vm, err, progress), [&](const FapRow& row) {
-      if (row.emotion) {
-        data.rows.push_back(row);
-      } else {
-        ++data.skipped;
-      }
-    });
-    data.skipped += summary.skipped;
-    data.failed = summary.failed;
-    if (data.skipped > 0) err << "fapbayes evaluate: " << data.skipped << " inputs skipped (unlabelled, or left out by the dataset reader)\n";
+    if (fixed_model) CheckTableMeasurement(*source, fixed_model->measurement, name);
+    data = LabelledRows(*source, name, vm, progress, err);
   }
-  const std::string classes = vm["classes"].as<std::string>();
-  if (classes != "all" && classes != "six") throw UsageError("--classes must be all or six, found \"" + classes + "\"");
-  if (classes == "six") {
-    const std::size_t before = data.rows.size();
-    data.rows.erase(std::remove_if(data.rows.begin(), data.rows.end(), [](const FapRow& r) { return r.emotion == Emotion::kNeutral; }), data.rows.end());
-    if (data.rows.size() < before) err << "fapbayes evaluate: " << Counted(before - data.rows.size(), "sample") << " labelled neutral left out (--classes six)\n";
-    if (fixed_model) {
-      for (auto& [r, model] : fixed_model->models) model = WithoutEmotion(model, Emotion::kNeutral);
-    }
+  if (SixClasses(vm, data, name, err) && fixed_model) {
+    for (auto& [r, model] : fixed_model->models) model = WithoutEmotion(model, Emotion::kNeutral);
   }
-  if (data.rows.empty()) throw InputError(vm.count("dataset") ? vm["dataset"].as<std::string>() : "input", "no labelled sample to evaluate");
+  if (data.rows.empty()) throw InputError(name, "no labelled sample to evaluate");
   if (fixed_model) {  // a fixed model without some emotion of the data can never get those samples right: said
     std::set<Emotion> known;
     for (const auto& [r, model] : fixed_model->models) {
@@ -193,28 +223,96 @@ EvalResult EvaluateOnce(const po::variables_map& vm, const Rows& data, const std
   return result;
 }
 
-// Every output committed together, after everything succeeded, or none; then the report.
-void WriteOutputs(const po::variables_map& vm, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const Rows& data,
-                  const std::vector<std::string>& ids, const std::vector<std::string>& subjects, std::ostream& out) {
+// "dir/F.png" with `suffix` before the extension: "dir/F-suffix.png" ("" leaves it).
+std::string Suffixed(const std::string& file, const std::string& suffix) {
+  if (suffix.empty()) return file;
+  const std::filesystem::path p(file);
+  return (p.parent_path() / (p.stem().string() + "-" + suffix + p.extension().string())).string();
+}
+
+// The reports of one test set (one per covariance), their comparisons, and
+// the output files they make (named with `suffix` when there are several
+// test sets), added to `files`; the text report printed to `text`.
+void AddOutputs(const po::variables_map& vm, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const Rows& data,
+                const std::vector<std::string>& ids, const std::vector<std::string>& subjects, const std::string& suffix,
+                std::vector<std::pair<std::string, std::string>>& files, std::ostream& text) {
   std::vector<Comparison> comparisons;
   for (std::size_t a = 0; a < reports.size(); ++a) {
     for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));
   }
-  std::vector<std::pair<std::string, std::string>> files;
   if (vm.count("folds-out")) files.emplace_back(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
-  if (vm.count("json")) files.emplace_back(vm["json"].as<std::string>(), FormatJsonReport(reports, results, data.rows, comparisons));
-  if (vm.count("csv")) files.emplace_back(vm["csv"].as<std::string>(), FormatCsvReport(reports, results, data.rows, comparisons));
+  if (vm.count("json")) files.emplace_back(Suffixed(vm["json"].as<std::string>(), suffix), FormatJsonReport(reports, results, data.rows, comparisons));
+  if (vm.count("csv")) files.emplace_back(Suffixed(vm["csv"].as<std::string>(), suffix), FormatCsvReport(reports, results, data.rows, comparisons));
   if (vm.count("plot")) {
-    const std::filesystem::path plot = vm["plot"].as<std::string>();
     for (const EvalReport& report : reports) {
-      const std::filesystem::path path = reports.size() == 1 ? plot : plot.parent_path() / (plot.stem().string() + "-" + std::string(Name(report.covariance)) + plot.extension().string());
-      files.emplace_back(path.string(), RenderHeatMap(ConfusionHeatMap(report), path.string()));
+      const std::string path = Suffixed(Suffixed(vm["plot"].as<std::string>(), suffix), reports.size() == 1 ? "" : std::string(Name(report.covariance)));
+      files.emplace_back(path, RenderHeatMap(ConfusionHeatMap(report), path));
     }
   }
-  if (vm.count("plot-calibration")) files.emplace_back(vm["plot-calibration"].as<std::string>(), RenderReliability(CalibrationPlot(reports), vm["plot-calibration"].as<std::string>()));
+  if (vm.count("plot-calibration")) {
+    const std::string path = Suffixed(vm["plot-calibration"].as<std::string>(), suffix);
+    files.emplace_back(path, RenderReliability(CalibrationPlot(reports), path));
+  }
+  for (std::size_t k = 0; k < reports.size(); ++k) text << (k ? "\n" : "") << FormatTextReport(reports[k]);
+  text << FormatComparisons(comparisons);
+}
+
+// --train A --test B ...: a model trained on A (per covariance) tests each B; one report per B, every file written together.
+// With a model file for --train (`model`), that model tests each B.
+int RunCrossDatabase(const po::variables_map& vm, const std::vector<std::optional<Covariance>>& covariances, const ClassifierOptions& classifier,
+                     const MeasureOptions& measure, std::optional<ModelsByReference>& model, Progress& progress, std::ostream& out, std::ostream& err) {
+  const std::string train_path = vm["train"].as<std::string>();
+  const std::vector<std::string> tests = vm["test"].as<std::vector<std::string>>();
+  Rows train;
+  std::string trained_on;
+  if (model) {
+    Model& m = model->models.begin()->second;
+    if (vm["classes"].as<std::string>() == "six") m = WithoutEmotion(m, Emotion::kNeutral);
+    trained_on = "the model " + train_path + " (" + (m.provenance.source.empty() ? std::string("of unknown source") : "from " + m.provenance.source) + ")";
+  } else {
+    train = LabelledRows(*OpenFapSourceAt(train_path, vm, measure), train_path, vm, progress, err);
+    SixClasses(vm, train, train_path, err);
+    if (train.rows.empty()) throw InputError(train_path, "no labelled sample to train on");
+    trained_on = "trained on " + train_path + " (" + Counted(train.rows.size(), "labelled sample") + ")";
+  }
+  const std::vector<std::string> stems = UniqueStems(tests);
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream text;
+  std::size_t failed = train.failed;
+  for (std::size_t t = 0; t < tests.size(); ++t) {
+    const auto source = OpenFapSourceAt(tests[t], vm, measure);
+    if (model) CheckTableMeasurement(*source, model->measurement, tests[t]);
+    Rows test = LabelledRows(*source, tests[t], vm, progress, err);
+    SixClasses(vm, test, tests[t], err);
+    if (test.rows.empty()) throw InputError(tests[t], "no labelled sample to test on");
+    failed += test.failed;
+    std::vector<EvalResult> results;
+    std::vector<EvalReport> reports;
+    for (const auto& covariance : covariances) {
+      ClassifierOptions options = classifier;
+      options.covariance = covariance;
+      const Model* fixed = model ? &model->models.begin()->second : nullptr;
+      EvalResult result = fixed ? EvaluateModel(*fixed, train_path, test.rows, ColumnSelection(test.faps, fixed->faps(), tests[t]), options)
+                                : CrossDatabase(train.rows, train.faps, test.rows, test.faps, options, train_path);
+      if (result.confusion.total() == 0) {
+        throw InputError(tests[t], "no sample could be tested" + (result.notes.empty() ? std::string() : ": " + result.notes.front()));
+      }
+      const std::string method = "cross-database: " + trained_on + ", tested on " + tests[t] + " (" + Counted(test.rows.size(), "labelled sample") + ")";
+      reports.push_back(Summarize(result, test.rows, method, options, test.skipped, test.failed, vm["seed"].as<std::uint64_t>()));
+      results.push_back(std::move(result));
+    }
+    std::vector<std::string> ids, subjects;
+    for (const auto& r : test.rows) {
+      ids.push_back(r.id);
+      subjects.push_back(r.subject);
+    }
+    if (t) text << "\n";
+    AddOutputs(vm, reports, results, test, ids, subjects, tests.size() == 1 ? "" : stems[t], files, text);
+  }
+  progress.Clear();
   WriteFilesAtomically(files);
-  for (std::size_t k = 0; k < reports.size(); ++k) out << (k ? "\n" : "") << FormatTextReport(reports[k]);
-  out << FormatComparisons(comparisons);
+  out << text.str();
+  return failed > 0 ? 1 : 0;
 }
 
 }  // namespace
@@ -224,6 +322,7 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   po::variables_map vm;
   if (ParseDatasetArgs(args, options, vm, out,
                 "usage: fapbayes evaluate DATASET|FAPS.csv [--folds K | --loso] [--repeats R --seed S] [--json F] [--csv F] [--plot F.png]\n"
+                "       fapbayes evaluate --train A --test B [--test C ...]   (cross-database: train on A, test on each)\n"
                 "       fapbayes evaluate DATASET --model M --no-train\n"
                 "       fapbayes evaluate --synthetic MODEL [--per-class N --subjects S]\n\n"
                 "How well are emotions recognised on people never seen? Cross-validation in folds grouped by subject\n"
@@ -245,9 +344,11 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   // A fixed model's measurement is the one to measure with (an explicit, different --measurement is an error).
   std::optional<ModelsByReference> fixed_model;
   if (fixed) fixed_model = LoadModels({vm["model"].as<std::string>()}, vm, {}, {}, false);
+  if (vm.count("train") && EndsWith(vm["train"].as<std::string>(), ".json")) fixed_model = LoadModels({vm["train"].as<std::string>()}, vm, {}, {}, false);
   const MeasureOptions measure =
       ForFlag("--measurement", [&] { return MeasureOptionsByName(fixed_model ? fixed_model->measurement : vm["measurement"].as<std::string>()); });
   Progress progress(err, "evaluate");
+  if (vm.count("train")) return RunCrossDatabase(vm, covariances, classifier, measure, fixed_model, progress, out, err);
   Rows data = ReadRows(vm, measure, fixed_model, progress, err);
   std::vector<std::string> ids, subjects;
   for (const auto& r : data.rows) {
@@ -265,7 +366,11 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     results.push_back(std::move(result));
   }
   progress.Clear();  // the report and notes on lines of their own
-  WriteOutputs(vm, reports, results, data, ids, subjects, out);
+  std::vector<std::pair<std::string, std::string>> files;
+  std::ostringstream text;
+  AddOutputs(vm, reports, results, data, ids, subjects, "", files, text);
+  WriteFilesAtomically(files);
+  out << text.str();
   return data.failed > 0 ? 1 : 0;
 }
 

@@ -136,8 +136,12 @@ std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const Meas
     return FapSource::FromDataset(OpenDataset(vm), measurement);
   }
   if (!vm.count("dataset")) throw UsageError("expected a dataset (CK+ root, manifest or FAP table) or --neutral A --expressive B");
-  RefusePhotographAsDataset(vm["dataset"].as<std::string>());
-  auto source = FapSource::Open(vm["dataset"].as<std::string>(), measurement, ImagesFrom(vm), MeanFaceReference(), keep_unlabelled);
+  return OpenFapSourceAt(vm["dataset"].as<std::string>(), vm, measurement, keep_unlabelled);
+}
+
+std::unique_ptr<FapSource> OpenFapSourceAt(const std::string& path, const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled) {
+  RefusePhotographAsDataset(path);
+  auto source = FapSource::Open(path, measurement, ImagesFrom(vm), MeanFaceReference(), keep_unlabelled);
   std::optional<Gender> gender;
   std::optional<Intensity> intensity;
   if (!vm["gender"].as<std::string>().empty()) {

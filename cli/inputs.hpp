@@ -29,6 +29,8 @@ std::unique_ptr<DatasetReader> OpenDataset(const po::variables_map& vm);
 // with --gender and --intensity (when given) replacing every row's labels.
 // `keep_unlabelled`: CK+ sequences without an emotion file too (for classify).
 std::unique_ptr<FapSource> OpenFapSource(const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled = false);
+// The same for the dataset or FAP table at `path` (evaluate's --train and --test).
+std::unique_ptr<FapSource> OpenFapSourceAt(const std::string& path, const po::variables_map& vm, const MeasureOptions& measurement, bool keep_unlabelled = false);
 
 // A FAP table's rows against models of another measurement would be scored
 // wrongly: InputError naming `input` and both measurements when `source`

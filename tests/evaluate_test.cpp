@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -151,6 +153,73 @@ TEST(Evaluate, CrossValidationTrainsOnTheOtherFoldsOnly) {
   // The three odd rows are misclassified; the others are right.
   EXPECT_EQ(r.confusion.correct(), 20);
   for (const auto& p : r.predictions) EXPECT_EQ(p.fold, r.folds[0][p.row]);
+}
+
+// Cross-database by hand: trained on joy {0.8, 1, 1.2} and sadness {-0.8,
+// -1, -1.2} of one FAP (equal spreads, uniform priors: the boundary is 0),
+// tested on four rows of other people, two on the wrong side of 0.
+std::vector<FapRow> HandRows(const std::vector<std::tuple<const char*, Emotion, double>>& rows) {
+  std::vector<FapRow> out;
+  for (const auto& [subject, e, v] : rows) {
+    FapRow r;
+    r.id = std::string(subject) + "-" + std::to_string(out.size());
+    r.subject = subject;
+    r.emotion = e;
+    r.intensity = Intensity::kStrong;
+    r.values = Eigen::VectorXd::Constant(1, v);
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(CrossDatabase, TrainsOnOneSetAndTestsOnTheOtherByHand) {
+  const auto train = HandRows({{"a", Emotion::kJoy, 0.8}, {"b", Emotion::kJoy, 1.0}, {"c", Emotion::kJoy, 1.2},
+                               {"a", Emotion::kSadness, -0.8}, {"b", Emotion::kSadness, -1.0}, {"c", Emotion::kSadness, -1.2}});
+  const auto test = HandRows({{"x", Emotion::kJoy, 0.5}, {"y", Emotion::kSadness, -0.3}, {"x", Emotion::kJoy, -0.2}, {"y", Emotion::kSadness, 0.1}});
+  for (Covariance c : {Covariance::kDiagonal, Covariance::kShared}) {
+    ClassifierOptions o;
+    o.covariance = c;
+    const EvalResult r = CrossDatabase(train, {31}, test, {31}, o, "train.csv");
+    EXPECT_EQ(r.predictions.size(), 4u) << Name(c);
+    EXPECT_EQ(r.confusion.correct(), 2) << Name(c);
+    EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kJoy), static_cast<int>(Emotion::kSadness)), 1) << Name(c);
+    EXPECT_EQ(r.confusion.counts()(static_cast<int>(Emotion::kSadness), static_cast<int>(Emotion::kJoy)), 1) << Name(c);
+    EXPECT_TRUE(r.notes.empty()) << r.notes.front();
+  }
+  // A subject in both sets is said.
+  const auto overlap = HandRows({{"a", Emotion::kJoy, 0.9}});
+  const EvalResult r = CrossDatabase(train, {31}, overlap, {31}, {}, "train.csv");
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_NE(r.notes[0].find("1 subject(s) of the test data are in the training data too (e.g. a)"), std::string::npos) << r.notes[0];
+  // Another reference than the training data's is refused, naming the sample.
+  auto free = test;
+  free[1].reference = Reference::kMeanNeutral;
+  ExpectInputError([&] { CrossDatabase(train, {31}, free, {31}, {}, "train.csv"); }, {"sample y-1", "mean-neutral"});
+}
+
+TEST(CliEvaluate, TrainOnOneTableTestOnEachOtherWithTheProtocolNamed) {
+  TempDir dir;
+  const std::string header = "id,subject,emotion,intensity,gender,f31_raise_l_i_eyebrow\n";
+  test::WriteText(dir / "a.csv", header + "1,a,joy,strong,,0.8\n2,b,joy,strong,,1\n3,c,joy,strong,,1.2\n4,a,sadness,strong,,-0.8\n5,b,sadness,strong,,-1\n6,c,sadness,strong,,-1.2\n");
+  test::WriteText(dir / "b.csv", header + "1,x,joy,strong,,0.5\n2,y,sadness,strong,,-0.3\n3,x,joy,strong,,-0.2\n4,y,sadness,strong,,0.1\n");
+  test::WriteText(dir / "c.csv", header + "1,z,joy,strong,,2\n2,w,sadness,strong,,-2\n");
+  const auto r = RunCli({"evaluate", "--train", dir / "a.csv", "--test", dir / "b.csv", "--test", dir / "c.csv", "--json", dir / "r.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("cross-database: trained on " + (dir / "a.csv") + " (6 labelled samples), tested on " + (dir / "b.csv") + " (4 labelled samples)"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("accuracy 0.5000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tested on " + (dir / "c.csv") + " (2 labelled samples)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("accuracy 1.0000"), std::string::npos) << r.out;
+  // One JSON per test set, named after it.
+  const auto b = nlohmann::json::parse(test::ReadAll(dir / "r-b.json"));
+  const auto c = nlohmann::json::parse(test::ReadAll(dir / "r-c.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));
+  EXPECT_NE(b.dump().find("tested on"), std::string::npos);
+  EXPECT_NE(c.dump().find("c.csv"), std::string::npos);
+  // Flags of cross-validation do not go with it; --test needs --train.
+  EXPECT_EQ(RunCli({"evaluate", "--train", dir / "a.csv", "--test", dir / "b.csv", "--loso"}).status, 2);
+  EXPECT_EQ(RunCli({"evaluate", "--train", dir / "a.csv"}).status, 2);
+  EXPECT_EQ(RunCli({"evaluate", dir / "a.csv", "--test", dir / "b.csv"}).status, 2);
 }
 
 TEST(CliEvaluate, ReportsParseAgreeAndRepeatWithTheSameSeed) {

@@ -38,7 +38,53 @@ void ClassifyInto(const Classifier& classifier, const std::vector<FapRow>& rows,
     ++total;
   }
 }
+// The one reference of rows (the first's); InputError naming a sample of another.
+Reference OneReference(const std::vector<FapRow>& rows, const std::string& advice) {
+  const Reference reference = rows.empty() ? Reference::kOwnNeutral : rows.front().reference;
+  for (const FapRow& r : rows) {
+    if (r.reference != reference) {
+      throw InputError("sample " + r.id, "measured against the " + std::string(Name(r.reference)) + " reference, sample " + rows.front().id +
+                                             " against the " + std::string(Name(reference)) + ": " + advice);
+    }
+  }
+  return reference;
+}
 }  // namespace
+
+EvalResult CrossDatabase(const std::vector<FapRow>& train, const std::vector<int>& train_faps, const std::vector<FapRow>& test,
+                         const std::vector<int>& test_faps, const ClassifierOptions& options, const std::string& train_name) {
+  for (const auto* rows : {&train, &test}) {
+    for (const FapRow& r : *rows) {
+      if (!r.emotion) throw std::invalid_argument("CrossDatabase: every row needs an emotion");
+    }
+  }
+  Provenance provenance;
+  provenance.reference = OneReference(train, "train on samples with a neutral frame and samples without one separately");
+  if (!test.empty() && OneReference(test, "test samples with a neutral frame and samples without one separately") != provenance.reference) {
+    throw InputError("sample " + test.front().id, "measured against the " + std::string(Name(test.front().reference)) + " reference, the training samples against the " +
+                                                      std::string(Name(provenance.reference)) + ": a model holds statistics of one reference");
+  }
+  provenance.source = train_name;
+  Trainer trainer(train_faps, options.covariance != Covariance::kDiagonal);
+  for (const FapRow& r : train) trainer.Add(r.emotion, r.gender, r.intensity, r.values);
+  if (trainer.added() == 0) throw InputError(train_name, "no labelled sample to train on (every one lacks some FAPs?)");
+  const Model model = trainer.Finish(provenance);
+  EvalResult result = EvaluateModel(model, train_name, test, ColumnSelection(test_faps, model.faps(), "the test data"), options);
+  std::set<std::string> trained;
+  for (const FapRow& r : train) trained.insert(r.subject);
+  std::set<std::string> both;
+  for (const FapRow& r : test) {
+    if (trained.count(r.subject)) both.insert(r.subject);
+  }
+  if (!both.empty()) {
+    AddNote(result.notes, std::to_string(both.size()) + " subject(s) of the test data are in the training data too (e.g. " + *both.begin() +
+                              "): not a test on people never seen");
+  }
+  if (trainer.left_out() > 0) {
+    AddNote(result.notes, std::to_string(trainer.left_out()) + " training sample(s) lacking some FAPs left out (the shared covariance needs complete samples)");
+  }
+  return result;
+}
 
 EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>& faps, const CvOptions& options,
                          const std::function<void(int, int)>& progress) {
@@ -52,14 +98,7 @@ EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>
   }
   // One reference for all rows: the models trained per fold are of it.
   Provenance provenance;
-  if (!rows.empty()) provenance.reference = rows.front().reference;
-  for (const FapRow& r : rows) {
-    if (r.reference != provenance.reference) {
-      throw InputError("sample " + r.id, "measured against the " + std::string(Name(r.reference)) + " reference, sample " + rows.front().id +
-                                             " against the " + std::string(Name(provenance.reference)) +
-                                             ": cross-validate samples with a neutral frame and samples without one separately");
-    }
-  }
+  provenance.reference = OneReference(rows, "cross-validate samples with a neutral frame and samples without one separately");
   EvalResult result;
   result.repeats = options.repeats;
   result.predictions.reserve(rows.size() * static_cast<std::size_t>(options.repeats));

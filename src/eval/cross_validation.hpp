@@ -56,6 +56,14 @@ struct CvOptions {
 // progress(done, total) after each fold.
 EvalResult CrossValidate(const std::vector<FapRow>& rows, const std::vector<int>& faps, const CvOptions& options,
                          const std::function<void(int, int)>& progress = {});
+// Cross-database: a model trained on every row of `train` (exactly as
+// `train` does; with scatter matrices unless the classifier is diagonal)
+// classifies every row of `test` (fold -1). Both need emotions and one
+// reference (InputError otherwise, naming the sample). `train_name` names
+// the model in messages. A note says when subjects are in both (then
+// `test` is not of people never seen).
+EvalResult CrossDatabase(const std::vector<FapRow>& train, const std::vector<int>& train_faps, const std::vector<FapRow>& test,
+                         const std::vector<int>& test_faps, const ClassifierOptions& options, const std::string& train_name);
 // A fixed model on every row (fold -1).
 // `columns` picks the model's FAP columns out of the rows'.
 EvalResult EvaluateModel(const Model& model, const std::string& model_name, const std::vector<FapRow>& rows, const ColumnSelection& columns,
