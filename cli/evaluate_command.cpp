@@ -337,8 +337,11 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
   std::vector<std::optional<Covariance>> covariances;
   for (Covariance c : CovariancesFrom(vm)) covariances.emplace_back(c);
   if (covariances.empty()) covariances.emplace_back(std::nullopt);  // the model's default
-  po::variables_map single = vm;
+  po::variables_map single = vm;  // the options but the list of covariances (each run sets its own); rda's blend is checked against it
   single.erase("covariance");
+  if (std::find(covariances.begin(), covariances.end(), std::optional<Covariance>(Covariance::kRda)) != covariances.end()) {
+    single.insert({"covariance", po::variable_value(std::string("rda"), false)});
+  }
   const ClassifierOptions classifier = ClassifierOptionsFrom(single);
   const bool fixed = vm.count("no-train") > 0;
   // A fixed model's measurement is the one to measure with (an explicit, different --measurement is an error).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "args.hpp"
 #include "core/error.hpp"
 #include "core/labels.hpp"
 #include "core/text.hpp"
@@ -20,8 +21,13 @@ ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
     throw UsageError("--" + flag + ": " + e.what());
   }
   const auto covariances = CovariancesFrom(vm);
-  if (covariances.size() > 1) throw UsageError("--covariance takes one of shared or diagonal here, found a list");
+  if (covariances.size() > 1) throw UsageError("--covariance takes one of shared, diagonal or rda here, found a list");
   if (!covariances.empty()) o.covariance = covariances.front();
+  o.rda_alpha = vm["rda-alpha"].as<double>();
+  RequireFlag(o.rda_alpha > 0 && o.rda_alpha <= 1, "--rda-alpha", "in (0, 1] (1: the shared covariance)");
+  if (!vm["rda-alpha"].defaulted() && std::find(covariances.begin(), covariances.end(), Covariance::kRda) == covariances.end()) {
+    throw UsageError("--rda-alpha is the blend of --covariance rda; this run does not use it");
+  }
   return o;
 }
 
@@ -33,7 +39,7 @@ std::vector<Covariance> CovariancesFrom(const po::variables_map& vm) {
   while (start <= text.size()) {
     const std::size_t comma = std::min(text.find(',', start), text.size());
     const auto c = ParseCovariance(Trim(std::string_view(text).substr(start, comma - start)));
-    if (!c) throw UsageError("unknown --covariance \"" + text + "\": expected shared or diagonal (evaluate: a comma-separated list)");
+    if (!c) throw UsageError("unknown --covariance \"" + text + "\": expected shared, diagonal or rda (evaluate: a comma-separated list)");
     if (std::find(out.begin(), out.end(), *c) != out.end()) throw UsageError("--covariance names " + std::string(Name(*c)) + " twice");
     out.push_back(*c);
     start = comma + 1;
@@ -46,7 +52,8 @@ void AddClassifierOptions(po::options_description& options) {
       ("priors", po::value<std::string>()->default_value("uniform"), "class priors: uniform or trained (the model's training counts)")
       ("variance", po::value<std::string>()->default_value("sample"), "sample (the model's sd^2) or ml (m2/n, as scikit-learn)")
       ("var-smoothing", po::value<double>()->default_value(1e-9, "1e-9"), "variance floor: this times the largest pooled FAP variance")
-      ("covariance", po::value<std::string>(), "shared (one covariance per intensity; the default for models with scatter matrices) or diagonal (naive Bayes, the paper's)");
+      ("covariance", po::value<std::string>(), "shared (one covariance per intensity; the default for models with scatter matrices), diagonal (naive Bayes, the paper's) or rda (a covariance per emotion shrunk toward the shared one)")
+      ("rda-alpha", po::value<double>()->default_value(0.5, "0.5"), "--covariance rda: the weight of the shared covariance, in (0, 1] (1: the shared model)");
 }
 
 void NoteGenderFallback(const std::string& command, const po::variables_map& vm, const Model& model, const std::string& where, std::ostream& err) {

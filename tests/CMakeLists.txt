@@ -13,7 +13,7 @@ include(GoogleTest)
 # (classifier, model, measurement, specification, text): their own
 # executable, linking only those stages, so they build and run on their own.
 set(FAPBAYES_CORE_TESTS model_test.cpp naive_bayes_test.cpp shared_covariance_test.cpp measure_test.cpp spec_test.cpp labels_test.cpp
-    classifier_behaviour_test.cpp class_conditional_test.cpp text_test.cpp)
+    classifier_behaviour_test.cpp class_conditional_test.cpp regularized_test.cpp text_test.cpp)
 add_executable(fapbayes_core_tests ${FAPBAYES_CORE_TESTS} test_util.cpp)
 target_include_directories(fapbayes_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fapbayes_core_tests PRIVATE fapbayes_classify fapbayes_synth fapbayes_measure fapbayes_model fapbayes_warnings nlohmann_json::nlohmann_json GTest::gtest_main)

@@ -233,7 +233,7 @@ TEST(ClassifierSettings, OneParserNamesTheSettingOfABadValue) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(setting_of("full", "uniform", 0, "sample"), "covariance: expected shared or diagonal, found 'full'");
+  EXPECT_EQ(setting_of("full", "uniform", 0, "sample"), "covariance: expected shared, diagonal or rda, found 'full'");
   EXPECT_EQ(setting_of("", "flat", 0, "sample"), "priors: expected uniform or trained, found 'flat'");
   EXPECT_EQ(setting_of("", "uniform", -1, "sample"), "var_smoothing: expected a finite number >= 0, found -1");
   EXPECT_EQ(setting_of("", "uniform", std::numeric_limits<double>::infinity(), "sample"), "var_smoothing: expected a finite number >= 0, found inf");

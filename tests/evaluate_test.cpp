@@ -222,6 +222,20 @@ TEST(CliEvaluate, TrainOnOneTableTestOnEachOtherWithTheProtocolNamed) {
   EXPECT_EQ(RunCli({"evaluate", dir / "a.csv", "--test", dir / "b.csv"}).status, 2);
 }
 
+// --covariance rda beside shared on the same folds; its blend only with it, in (0, 1].
+TEST(CliEvaluate, RdaIsComparedWithSharedAndItsBlendNeedsIt) {
+  const std::string data = kRepo + "/data/synthetic-ckplus/synthetic-manifest.csv";
+  const auto r = RunCli({"evaluate", data, "--folds", "4", "--covariance", "shared,rda", "--rda-alpha", "0.75"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("a covariance per class shrunk toward the shared one (RDA, alpha 0.75)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("comparison: shared accuracy"), std::string::npos) << r.out;
+  const auto alone = RunCli({"evaluate", data, "--folds", "4", "--rda-alpha", "0.75"});
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("--rda-alpha is the blend of --covariance rda"), std::string::npos) << alone.err;
+  EXPECT_EQ(RunCli({"classify", data, "--covariance", "rda", "--rda-alpha", "0"}).status, 2);
+  EXPECT_EQ(RunCli({"classify", data, "--covariance", "rda", "--format", "csv"}).status, 0);
+}
+
 TEST(CliEvaluate, ReportsParseAgreeAndRepeatWithTheSameSeed) {
   TempDir dir;
   const std::vector<std::string> base = {"evaluate", "--synthetic", kRepo + "/models/ckplus-strong.json", "--per-class", "30", "--subjects", "15",

@@ -6,12 +6,13 @@
 
 namespace fapbayes {
 
-std::string_view Name(Covariance c) { return c == Covariance::kShared ? "shared" : "diagonal"; }
+std::string_view Name(Covariance c) { return c == Covariance::kShared ? "shared" : c == Covariance::kRda ? "rda" : "diagonal"; }
 
 std::optional<Covariance> ParseCovariance(std::string_view text) {
   const std::string t = ToLower(text);
   if (t == "shared") return Covariance::kShared;
   if (t == "diagonal") return Covariance::kDiagonal;
+  if (t == "rda") return Covariance::kRda;
   return std::nullopt;
 }
 
@@ -20,7 +21,7 @@ ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::strin
   ClassifierOptions o;
   if (!covariance.empty()) {
     const std::optional<Covariance> c = ParseCovariance(covariance);
-    if (!c) throw SettingError("covariance", "expected shared or diagonal" + found(covariance));
+    if (!c) throw SettingError("covariance", "expected shared, diagonal or rda" + found(covariance));
     o.covariance = *c;
   }
   if (priors != "uniform" && priors != "trained") throw SettingError("priors", "expected uniform or trained" + found(priors));

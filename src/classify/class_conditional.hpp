@@ -44,9 +44,9 @@
 
 namespace fapbayes {
 
-enum class Covariance { kDiagonal, kShared };
-std::string_view Name(Covariance c);                        // diagonal, shared
-std::optional<Covariance> ParseCovariance(std::string_view text);  // diagonal, shared
+enum class Covariance { kDiagonal, kShared, kRda };
+std::string_view Name(Covariance c);                        // diagonal, shared, rda
+std::optional<Covariance> ParseCovariance(std::string_view text);  // diagonal, shared, rda
 
 struct ClassifierOptions {
   // kSample: the cells' sample variances (n - 1); kMaximumLikelihood: m2 / n as scikit-learn.
@@ -55,6 +55,8 @@ struct ClassifierOptions {
   bool trained_priors = false;
   // nullopt: shared when the model has scatter matrices, else diagonal.
   std::optional<Covariance> covariance;
+  // kRda: the blend of each class's covariance with the shared one, in (0, 1] (classify/regularized.hpp).
+  double rda_alpha = 0.5;
 };
 
 // The classifier's settings as the command line and Python take them, read

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "classify/naive_bayes.hpp"
+#include "classify/regularized.hpp"
 #include "classify/shared_covariance.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -329,6 +330,8 @@ std::unique_ptr<Classifier> MakeClassifier(const Model& model, const ClassifierO
   std::shared_ptr<const ClassConditional> observation;
   if (c == Covariance::kShared) {
     observation = std::make_shared<SharedGaussians>(model, options, where);
+  } else if (c == Covariance::kRda) {
+    observation = std::make_shared<RegularizedGaussians>(model, options, where);
   } else {
     observation = std::make_shared<DiagonalGaussians>(model, options);
   }

@@ -79,7 +79,7 @@ def test_bad_labels_and_options():
         c.classify(X, gender=["female", "yes"])
     with pytest.raises(ValueError, match=r"expected one label per sample \(2\), found 3"):
         c.classify(X, intensity=["mild"] * 3)
-    with pytest.raises(ValueError, match="covariance: expected shared or diagonal"):
+    with pytest.raises(ValueError, match="covariance: expected shared, diagonal or rda"):
         fapbayes.Classifier(covariance="full")
     with pytest.raises(fapbayes.InputError, match="no scatter matrices"):
         fapbayes.Classifier(fapbayes.train(np.random.default_rng(0).normal(size=(20, 33)), ["joy"] * 10 + ["fear"] * 10, scatter=False),

@@ -28,7 +28,10 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
 
     Parameters
     ----------
-    covariance : {"shared", "diagonal"}, default="shared"
+    covariance : {"shared", "diagonal", "rda"}, default="shared"
+        "rda": a covariance per emotion blended half and half with the
+        shared one (regularised discriminant analysis, the library's
+        default blend 0.5; the command line's --rda-alpha sets another).
     priors : {"uniform", "trained"}, default="uniform"
         Class priors: equal, or the training counts.
     var_smoothing : float, default=1e-9
@@ -106,11 +109,11 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
         emotion_of_row = np.array(self.emotions_, dtype=object)[index]
         if intensity is None:
             intensity = "strong"
-        if self.covariance not in ("shared", "diagonal"):
-            raise ValueError(f"covariance: expected 'shared' or 'diagonal', found {self.covariance!r}")
+        if self.covariance not in ("shared", "diagonal", "rda"):
+            raise ValueError(f"covariance: expected 'shared', 'diagonal' or 'rda', found {self.covariance!r}")
         # Rows with NaN: the library's one policy (fapbayes.train; the command line's train).
         self.model_ = train(X, list(emotion_of_row), gender=gender, intensity=intensity, faps=self._columns(X.shape[1]),
-                            scatter=self.covariance == "shared")
+                            scatter=self.covariance != "diagonal")
         self.classifier_ = Classifier(self.model_, covariance=self.covariance, priors=self.priors, var_smoothing=self.var_smoothing,
                                       variance=self.variance)
         # Emotion code (library order) -> index into classes_.
