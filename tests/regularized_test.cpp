@@ -39,13 +39,21 @@ double LogNormal2(const Eigen::Vector2d& x, const Eigen::Vector2d& m, const Eige
   return -std::log(2 * M_PI) - 0.5 * std::log(det) - 0.5 * q;
 }
 
-TEST(Rda, EachClassHasItsOwnCovarianceBlendedWithTheSharedOne) {
-  const Model m = TwoClassModel();
+// The two observation models of TwoClassModel with blend alpha.
+struct Both {
+  RegularizedGaussians rda;
+  SharedGaussians shared;
+};
+Both Models(double alpha) {
   ClassifierOptions o;
-  o.rda_alpha = 0.25;
-  const RegularizedGaussians rda(m, o);
-  const SharedGaussians shared(m, o);
-  const Eigen::MatrixXd& pooled = shared.SharedCovarianceOf(Intensity::kStrong);
+  o.rda_alpha = alpha;
+  return {RegularizedGaussians(TwoClassModel(), o), SharedGaussians(TwoClassModel(), o)};
+}
+
+TEST(Rda, EachClassHasItsOwnCovarianceBlendedWithTheSharedOne) {
+  const Both both = Models(0.25);
+  const RegularizedGaussians& rda = both.rda;
+  const Eigen::MatrixXd& pooled = both.shared.SharedCovarianceOf(Intensity::kStrong);
   Eigen::Matrix2d joy_own, sad_own;
   joy_own << 1.0, 0.8, 0.8, 1.0;
   sad_own << 2.0, -0.4, -0.4, 1.0;
@@ -78,11 +86,11 @@ TEST(Rda, EachClassHasItsOwnCovarianceBlendedWithTheSharedOne) {
 }
 
 TEST(Rda, AlphaOneIsTheSharedModelAndAlphaOutsideItsRangeIsRefused) {
+  const Both both = Models(1.0);
+  const RegularizedGaussians& rda = both.rda;
+  const SharedGaussians& shared = both.shared;
   const Model m = TwoClassModel();
   ClassifierOptions o;
-  o.rda_alpha = 1.0;
-  const RegularizedGaussians rda(m, o);
-  const SharedGaussians shared(m, o);
   for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.3, 1.1), Eigen::Vector2d(-3, 4), Eigen::Vector2d(1, std::nan(""))}) {
     const Eigen::VectorXd a = rda.LogLikelihoods(CellGender::kMixt, Intensity::kStrong, x), b = shared.LogLikelihoods(CellGender::kMixt, Intensity::kStrong, x);
     EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-10) << x.transpose();
