@@ -121,6 +121,46 @@ TEST(LandmarkIo, OpenFaceCsvReadsRowsAndSkipsFailures) {
   EXPECT_EQ(file.sets[1].source, "of.csv:4");
 }
 
+// A file read line by line gives what its text parsed whole gives; one
+// over 64 MiB (ten minutes of OpenFace) is read, never held whole, and
+// anything else that large is refused with what it would have to be.
+TEST(LandmarkIo, OpenFaceCsvIsReadLineByLineAndLargeFilesAreRead) {
+  test::TempDir dir;
+  const LandmarkSet face = Face();
+  std::string text = OpenFaceCsv(face, {1, 0, 1, 1});
+  text.insert(text.find('\n') + 1, "\n");  // a blank line after the header: line numbers count it
+  test::WriteText(dir / "s.csv", text);
+  const LandmarkFile whole = ParseOpenFaceCsv(text, dir / "s.csv");
+  const LandmarkFile lines = ReadOpenFaceCsvFile(dir / "s.csv");
+  ASSERT_EQ(lines.sets.size(), whole.sets.size());
+  EXPECT_EQ(lines.skipped, whole.skipped);
+  ASSERT_EQ(lines.rows.size(), whole.rows.size());
+  for (std::size_t k = 0; k < whole.sets.size(); ++k) {
+    EXPECT_EQ(lines.sets[k].points, whole.sets[k].points) << k;
+    EXPECT_EQ(lines.sets[k].source, whole.sets[k].source) << k;
+  }
+  EXPECT_EQ(lines.sets.back().source, (dir / "s.csv") + ":6");
+  // Over kWholeFileBytes: ReadLandmarkFile streams it.
+  const std::string header = text.substr(0, text.find('\n') + 1);
+  const std::string row = OpenFaceCsv(face, {1}).substr(header.size());
+  std::string big = header;
+  big.reserve(kWholeFileBytes + 2 * row.size());
+  while (big.size() <= kWholeFileBytes) big += row;
+  test::WriteText(dir / "big.csv", big);
+  const std::size_t rows = (big.size() - header.size()) / row.size();
+  const LandmarkFile read = ReadLandmarkFile(dir / "big.csv");
+  EXPECT_EQ(read.sets.size(), rows);
+  EXPECT_EQ(read.sets.back().points, face.points);
+  big.clear();
+  big.shrink_to_fit();
+  // A large file of another kind: refused, saying why.
+  std::string other = "version: 1\n";
+  while (other.size() <= kWholeFileBytes) other += "1.5 2.5\n";
+  test::WriteText(dir / "big.pts", other);
+  other = std::string();
+  ExpectInputError([&] { ReadLandmarkFile(dir / "big.pts"); }, {"big.pts: file is larger than 64 MiB", "only an OpenFace CSV may be larger"});
+}
+
 TEST(LandmarkIo, OpenFaceCsvRejectsMissingColumnsAndShortRows) {
   ExpectInputError([] { ParseOpenFaceCsv("frame, x_0, y_0\n1, 2, 3\n", "of.csv"); }, {"of.csv:1:", "missing: x_1"});
   std::string text = OpenFaceCsv(Face(), {1});

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -401,7 +403,48 @@ LandmarkFile ParseAnyLandmarks(std::string_view text, const std::string& where) 
 
 LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) { return CheckedMagnitudes(ParseAnyLandmarks(text, where), where); }
 
-LandmarkFile ReadLandmarkFile(const std::string& path) { return ParseLandmarks(ReadTextFile(path), path); }
+LandmarkFile ReadLandmarkFile(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && std::filesystem::is_regular_file(path, ec) && size > kWholeFileBytes) {
+    // Only an OpenFace CSV may be this large: its header names x_0 on the first line.
+    std::ifstream in(path, std::ios::binary);
+    std::string start(4096, '\0');
+    in.read(start.data(), static_cast<std::streamsize>(start.size()));
+    start.resize(static_cast<std::size_t>(in.gcount()));
+    const std::string_view first = std::string_view(start).substr(0, start.find('\n'));
+    if (first.find("x_0") == std::string_view::npos) {
+      throw InputError(path, "file is larger than " + std::to_string(kWholeFileBytes >> 20) +
+                                 " MiB; expected a small text file (only an OpenFace CSV may be larger, and this one's first line is no OpenFace header)");
+    }
+    return ReadOpenFaceCsvFile(path);
+  }
+  return ParseLandmarks(ReadTextFile(path, kWholeFileBytes), path);
+}
+
+LandmarkFile ReadOpenFaceCsvFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+  LineReader lines(in, path);
+  std::string_view line;
+  while (lines.Next(line) && Trim(line).empty()) {
+  }
+  if (Trim(line).empty()) throw InputError(path, "empty file: expected an OpenFace CSV header");
+  const Location header_at{path, lines.line_number()};
+  if (line.find("x_0") == std::string_view::npos) {
+    Fail(header_at, "a file this large (over " + std::to_string(kWholeFileBytes >> 20) + " MiB) can only be an OpenFace CSV, and its first line is no OpenFace header");
+  }
+  const OpenFaceColumns columns = ReadOpenFaceHeader(SplitCsvLine(line, header_at), header_at);
+  LandmarkFile file{LandmarkFormat::kOpenFaceCsv, {}, 0, {}};
+  double values[kMeta + kNumMeta];
+  while (lines.Next(line)) {
+    if (Trim(line).empty()) continue;
+    if (!FastOpenFaceRow(line, columns.role, values)) ParseOpenFaceRow(line, {path, lines.line_number()}, columns, values);
+    AddOpenFaceRow(values, columns, path, lines.line_number() - 1, file);
+  }
+  if (in.bad()) throw InputError(path, std::string("read error: ") + std::strerror(errno));
+  return CheckedMagnitudes(std::move(file), path);
+}
 
 
 bool IsImagePath(const std::string& path) {
