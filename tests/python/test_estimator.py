@@ -12,7 +12,7 @@ from sklearn.utils.estimator_checks import check_estimator
 import fapbayes
 
 
-@pytest.mark.parametrize("covariance", ["shared", "diagonal"])
+@pytest.mark.parametrize("covariance", ["shared", "diagonal", "rda"])
 def test_check_estimator(covariance):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
