@@ -81,7 +81,8 @@ void CheckFlags(const po::variables_map& vm) {
   if (vm.count("train")) {
     if (!vm.count("test")) throw UsageError("--train needs at least one --test (the data to test on)");
     for (const char* flag : {"dataset", "synthetic", "no-train", "model", "loso", "folds-in", "folds-out"}) {
-      if (vm.count(flag)) throw UsageError(std::string(std::string(flag) == "dataset" ? "a dataset" : "--" + std::string(flag)) + " does not go with --train: it trains on one dataset and tests on the others");
+      const std::string what = std::string(flag) == "dataset" ? "a dataset" : "--" + std::string(flag);
+      if (vm.count(flag)) throw UsageError(what + " does not go with --train: it trains on one dataset and tests on the others");
     }
     for (const char* flag : {"folds", "repeats", "per-class", "subjects", "noise", "seed"}) {
       if (!vm[flag].defaulted()) throw UsageError(std::string("--") + flag + " does not go with --train: nothing is drawn and there are no folds");

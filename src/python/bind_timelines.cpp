@@ -73,10 +73,10 @@ Sequence SequenceFromArrays(py::handle landmarks, py::handle times, double fps, 
 
 // A timeline as arrays: per frame time, filtered emotion and intensity
 // codes, posteriors (filtered and raw, in PosteriorColumns order), FAPs
-// (F columns), status, neutral use; the events and errors as lists.
-py::dict TimelineDict(const Timeline& tl, std::size_t F_faps) {
+// (num_faps columns), status, neutral use; the events and errors as lists.
+py::dict TimelineDict(const Timeline& tl, std::size_t num_faps) {
   const std::vector<Emotion> columns = PosteriorColumns(true);
-  const auto K = static_cast<py::ssize_t>(columns.size()), n = static_cast<py::ssize_t>(tl.frames.size()), F = static_cast<py::ssize_t>(F_faps);
+  const auto K = static_cast<py::ssize_t>(columns.size()), n = static_cast<py::ssize_t>(tl.frames.size()), F = static_cast<py::ssize_t>(num_faps);
   py::array_t<double> filtered({n, K}), raw({n, K}), faps({n, F}), time(n);
   py::array_t<std::int8_t> emotion(n), intensity(n);
   py::array_t<bool> neutral_used(n);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <functional>
 #include <memory>
-#include <optional>
 
 #include "core/error.hpp"
 #include "core/text.hpp"
