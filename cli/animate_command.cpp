@@ -10,6 +10,7 @@
 #include "mpeg4/faps.hpp"
 #include "plot/plot.hpp"
 #include "synth/animation.hpp"
+#include "synth/fap_file.hpp"
 
 namespace fapbayes::cli {
 
@@ -127,20 +128,27 @@ int RunAnimate(const Args& args, std::ostream& out, std::ostream& err) {
   NoteGenderFallback("animate", vm, model, model_path, err);
   const Animation animation = Animate(model, keys, o, model_path);
   const std::string name = vm["name"].as<std::string>();
-  // The animation and its plot are written together, or neither.
-  std::vector<std::pair<std::string, std::string>> files;
-  if (vm.count("output")) files.emplace_back(vm["output"].as<std::string>(), FormatFapFile(ToFapAnimation(animation, name)));
+  // The animation, its landmarks and its plot are written together, or none; the first two streamed frame by frame.
+  OutputSet files;
+  std::string first;
+  if (vm.count("output")) {
+    first = vm["output"].as<std::string>();
+    WriteFapFile(files.Add(first).stream(), "2.1", name, animation.fps, static_cast<std::size_t>(animation.values.rows()),
+                 [&](std::size_t f) { return ToFapFrame(animation, f); });
+  }
   if (vm.count("landmarks")) {
     SequenceSynthOptions so;
     so.noise = vm["noise"].as<double>();
     RequireFlag(so.noise >= 0, "--noise", ">= 0");
     so.head_motion = vm.count("no-motion") == 0;
     so.seed = o.seed;
-    files.emplace_back(vm["landmarks"].as<std::string>(), FormatSequenceCsv(SynthesizeSequence(animation, ReadNeutralFace(DefaultNeutralFacePath()), so)));
+    if (first.empty()) first = vm["landmarks"].as<std::string>();
+    WriteSequenceCsv(files.Add(vm["landmarks"].as<std::string>()).stream(), animation, ReadNeutralFace(DefaultNeutralFacePath()), so);
   }
-  if (vm.count("plot")) files.emplace_back(vm["plot"].as<std::string>(), RenderCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>()));
-  WriteFilesAtomically(files);
-  err << "fapbayes animate: wrote " << Counted(static_cast<std::size_t>(animation.values.rows()), "frame") << " at " << o.fps << " fps to " << files.front().first << (files.size() > 1 ? " (and more)" : "") << "\n";
+  if (vm.count("plot")) files.Add(vm["plot"].as<std::string>()).stream() << RenderCurves(AnimationPlot(animation, "fapbayes animate: " + name), vm["plot"].as<std::string>());
+  files.Commit();
+  const bool more = vm.count("output") + vm.count("landmarks") + vm.count("plot") > 1;
+  err << "fapbayes animate: wrote " << Counted(static_cast<std::size_t>(animation.values.rows()), "frame") << " at " << o.fps << " fps to " << first << (more ? " (and more)" : "") << "\n";
   return 0;
 }
 

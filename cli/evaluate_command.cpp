@@ -1,6 +1,7 @@
 // fapbayes evaluate: cross-validation by subject, confusion matrices, reports.
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -236,23 +237,29 @@ std::string Suffixed(const std::string& file, const std::string& suffix) {
 // test sets), added to `files`; the text report printed to `text`.
 void AddOutputs(const po::variables_map& vm, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const Rows& data,
                 const std::vector<std::string>& ids, const std::vector<std::string>& subjects, const std::string& suffix,
-                std::vector<std::pair<std::string, std::string>>& files, std::ostream& text) {
+                OutputSet& files, std::ostream& text) {
   std::vector<Comparison> comparisons;
   for (std::size_t a = 0; a < reports.size(); ++a) {
     for (std::size_t b = a + 1; b < reports.size(); ++b) comparisons.push_back(Compare(reports[a], results[a], reports[b], results[b], data.rows));
   }
-  if (vm.count("folds-out")) files.emplace_back(vm["folds-out"].as<std::string>(), FormatFoldFile(ids, subjects, results.front().folds));
-  if (vm.count("json")) files.emplace_back(Suffixed(vm["json"].as<std::string>(), suffix), FormatJsonReport(reports, results, data.rows, comparisons));
-  if (vm.count("csv")) files.emplace_back(Suffixed(vm["csv"].as<std::string>(), suffix), FormatCsvReport(reports, results, data.rows, comparisons));
+  // Each written now (the predictions streamed), renamed into place with the others at the end.
+  const auto add = [&](const std::string& path, const std::function<void(std::ostream&)>& write) {
+    AtomicOutput& file = files.Add(path);
+    write(file.stream());
+    file.Finish();
+  };
+  if (vm.count("folds-out")) add(vm["folds-out"].as<std::string>(), [&](std::ostream& o) { o << FormatFoldFile(ids, subjects, results.front().folds); });
+  if (vm.count("json")) add(Suffixed(vm["json"].as<std::string>(), suffix), [&](std::ostream& o) { WriteJsonReport(o, reports, results, data.rows, comparisons); });
+  if (vm.count("csv")) add(Suffixed(vm["csv"].as<std::string>(), suffix), [&](std::ostream& o) { WriteCsvReport(o, reports, results, data.rows, comparisons); });
   if (vm.count("plot")) {
     for (const EvalReport& report : reports) {
       const std::string path = Suffixed(Suffixed(vm["plot"].as<std::string>(), suffix), reports.size() == 1 ? "" : std::string(Name(report.covariance)));
-      files.emplace_back(path, RenderHeatMap(ConfusionHeatMap(report), path));
+      add(path, [&](std::ostream& o) { o << RenderHeatMap(ConfusionHeatMap(report), path); });
     }
   }
   if (vm.count("plot-calibration")) {
     const std::string path = Suffixed(vm["plot-calibration"].as<std::string>(), suffix);
-    files.emplace_back(path, RenderReliability(CalibrationPlot(reports), path));
+    add(path, [&](std::ostream& o) { o << RenderReliability(CalibrationPlot(reports), path); });
   }
   for (std::size_t k = 0; k < reports.size(); ++k) text << (k ? "\n" : "") << FormatTextReport(reports[k]);
   text << FormatComparisons(comparisons);
@@ -277,7 +284,7 @@ int RunCrossDatabase(const po::variables_map& vm, const std::vector<std::optiona
     trained_on = "trained on " + train_path + " (" + Counted(train.rows.size(), "labelled sample") + ")";
   }
   const std::vector<std::string> stems = UniqueStems(tests);
-  std::vector<std::pair<std::string, std::string>> files;
+  OutputSet files;
   std::ostringstream text;
   std::size_t failed = train.failed;
   for (std::size_t t = 0; t < tests.size(); ++t) {
@@ -311,7 +318,7 @@ int RunCrossDatabase(const po::variables_map& vm, const std::vector<std::optiona
     AddOutputs(vm, reports, results, test, ids, subjects, tests.size() == 1 ? "" : stems[t], files, text);
   }
   progress.Clear();
-  WriteFilesAtomically(files);
+  files.Commit();
   out << text.str();
   return failed > 0 ? 1 : 0;
 }
@@ -370,10 +377,10 @@ int RunEvaluate(const Args& args, std::ostream& out, std::ostream& err) {
     results.push_back(std::move(result));
   }
   progress.Clear();  // the report and notes on lines of their own
-  std::vector<std::pair<std::string, std::string>> files;
+  OutputSet files;
   std::ostringstream text;
   AddOutputs(vm, reports, results, data, ids, subjects, "", files, text);
-  WriteFilesAtomically(files);
+  files.Commit();
   out << text.str();
   return data.failed > 0 ? 1 : 0;
 }

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -280,82 +281,125 @@ Result RunInput(const Plan& p, std::size_t i, const po::variables_map& vm, const
   return result;
 }
 
-// The timelines, the events, the index and the plot, written together (all or none), and the summary.
-int WriteOutputs(const Plan& p, const std::vector<Result>& results, const po::variables_map& vm, std::ostream& out, std::ostream& err) {
-  const std::vector<std::string>& inputs = p.inputs;
-  const TimelineFormat format = p.format;
-  const bool per_input = p.per_input;
-  const std::vector<int>* faps = vm.count("faps") ? &p.timeline.measure.faps : nullptr;
-  std::size_t failed = 0, frames = 0, events = 0, video_frames = 0, faces_tracked = 0;
-  std::ostringstream all, all_events, mapping;
-  WriteTimelineHeader(all, format, faps);
-  WriteEventsHeader(all_events, format);
-  mapping << "input,output,faces,frames,events,status\n";
-  std::vector<std::pair<std::string, std::string>> files;
-  // An input named timelines.csv must not have its timeline replaced by the index.
-  const std::vector<std::string> stems = UniqueStems(inputs, format == TimelineFormat::kCsv ? std::set<std::string>{"timelines"} : std::set<std::string>{});
-  std::size_t unreadable = 0;
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const Result& r = results[i];
-    for (const std::string& message : r.unreadable) err << "fapbayes timeline: " << message << "\n";
-    unreadable += r.unreadable.size();
-    if (!r.error.empty()) {
-      err << "fapbayes timeline: " << r.error << "\n";
-      ++failed;
-      mapping << inputs[i] << ",,0,0,0,failed\n";
-      continue;
+// The timelines, the events, the index and the plot, written together (all
+// or none), and the summary. Each input is written as soon as it and those
+// before it are done (in the inputs' order) and its timelines dropped (kept
+// only for --plot, at most 16 inputs), so memory does not grow with the
+// number of inputs.
+class OrderedOutputs {
+ public:
+  // `mutex` also guards `progress` (updated by the inputs' threads).
+  OrderedOutputs(const Plan& p, const po::variables_map& vm, std::ostream& out, std::ostream& err, Progress& progress, std::mutex& mutex)
+      : p_(p), vm_(vm), err_(err), progress_(progress), mutex_(mutex), files_(&out), pending_(p.inputs.size()),
+        // An input named timelines.csv must not have its timeline replaced by the index.
+        stems_(UniqueStems(p.inputs, p.format == TimelineFormat::kCsv ? std::set<std::string>{"timelines"} : std::set<std::string>{})) {
+    faps_ = vm.count("faps") ? &p.timeline.measure.faps : nullptr;
+    if (!p.per_input) {
+      all_ = &files_.Add(vm["output"].as<std::string>()).stream();
+      WriteTimelineHeader(*all_, p.format, faps_);
     }
-    std::ostringstream one;
-    WriteTimelineHeader(one, format, faps);
+    if (vm.count("events")) {
+      events_ = &files_.Add(vm["events"].as<std::string>()).stream();
+      WriteEventsHeader(*events_, p.format);
+    }
+    mapping_ << "input,output,faces,frames,events,status\n";
+  }
+
+  // Input i is done (any thread).
+  void Done(std::size_t i, Result result) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_[i] = std::move(result);
+    for (; next_ < pending_.size() && pending_[next_]; ++next_) {
+      Write(next_, *pending_[next_]);
+      if (vm_.count("plot")) {
+        for (Timeline& t : pending_[next_]->timelines) plotted_.push_back(std::move(t));
+      }
+      pending_[next_].reset();
+    }
+  }
+
+  int Finish() {
+    const std::size_t n = p_.inputs.size();
+    if (n == 0) {
+      // An empty shard of a cluster job: its outputs are empty (headers only), and that is no error.
+      err_ << "fapbayes timeline: " << (vm_.count("shard") ? "shard " + vm_["shard"].as<std::string>() + " has no inputs" : std::string("no inputs")) << "\n";
+    } else if (failed_ == n) {
+      err_ << "fapbayes timeline: no input could be read: nothing was written\n";
+      return 1;
+    }
+    if (p_.per_input) {
+      AtomicOutput& index = files_.Add((fs::path(p_.out_dir) / "timelines.csv").string());
+      index.stream() << mapping_.str();
+    }
+    if (vm_.count("plot")) {
+      if (plotted_.size() > 16) {
+        throw UsageError("--plot draws at most 16 timelines, these inputs have " + std::to_string(plotted_.size()) + ": plot fewer inputs at a time");
+      }
+      std::vector<const Timeline*> drawn;
+      for (const Timeline& t : plotted_) drawn.push_back(&t);
+      files_.Add(vm_["plot"].as<std::string>()).stream() << RenderBands(TimelinesPlot(drawn), vm_["plot"].as<std::string>());
+    }
+    files_.Commit();  // all of them or none
+    // Frames of the inputs; with several faces, also how many faces and rows (one per face and frame).
+    err_ << "fapbayes timeline: " << Counted(n - failed_, "input") << ", " << Counted(video_frames_, "frame");
+    if (faces_tracked_ > n - failed_) err_ << " (" << Counted(faces_tracked_, "face") << ", " << Counted(frames_, "row") << ")";
+    err_ << ", " << Counted(events_count_, "event");
+    if (failed_) err_ << "; " << failed_ << " of " << Counted(n, "input") << " failed (see above)";
+    if (unreadable_) err_ << "; " << Counted(unreadable_, "image frame") << " could not be read (see above)";
+    err_ << "\n";
+    return failed_ || unreadable_ ? 1 : 0;
+  }
+
+ private:
+  void Write(std::size_t i, const Result& r) {
+    const std::string& input = p_.inputs[i];
+    if (!r.unreadable.empty() || !r.error.empty()) progress_.Clear();
+    for (const std::string& message : r.unreadable) err_ << "fapbayes timeline: " << message << "\n";
+    unreadable_ += r.unreadable.size();
+    if (!r.error.empty()) {
+      err_ << "fapbayes timeline: " << r.error << "\n";
+      ++failed_;
+      mapping_ << input << ",,0,0,0,failed\n";
+      return;
+    }
+    std::ostream* timeline = all_;
+    AtomicOutput* one = nullptr;
+    std::string path;
+    if (p_.per_input) {
+      path = (fs::path(p_.out_dir) / (stems_[i] + (p_.format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
+      one = &files_.Add(path);
+      timeline = &one->stream();
+      WriteTimelineHeader(*timeline, p_.format, faps_);
+    }
     std::size_t n_events = 0;
     for (const Timeline& t : r.timelines) {
-      WriteTimeline(per_input ? one : all, t, format, faps);
-      WriteEvents(all_events, t, format);
+      WriteTimeline(*timeline, t, p_.format, faps_);
+      if (events_) WriteEvents(*events_, t, p_.format);
       n_events += t.events.size();
     }
-    frames += r.frames;
-    video_frames += r.video_frames;
-    faces_tracked += r.timelines.size();
-    events += n_events;
-    if (per_input) {
-      const std::string path = (fs::path(p.out_dir) / (stems[i] + (format == TimelineFormat::kCsv ? ".csv" : ".jsonl"))).string();
-      files.emplace_back(path, one.str());
-      mapping << inputs[i] << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
-    }
+    if (one) one->Finish();  // its file closed: a run of thousands of inputs holds no more than a few open
+    frames_ += r.frames;
+    video_frames_ += r.video_frames;
+    faces_tracked_ += r.timelines.size();
+    events_count_ += n_events;
+    if (p_.per_input) mapping_ << input << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
   }
-  if (inputs.empty()) {
-    // An empty shard of a cluster job: its outputs are empty (headers only), and that is no error.
-    err << "fapbayes timeline: " << (vm.count("shard") ? "shard " + vm["shard"].as<std::string>() + " has no inputs" : std::string("no inputs")) << "\n";
-  } else if (failed == inputs.size()) {
-    err << "fapbayes timeline: no input could be read: nothing was written\n";
-    return 1;
-  }
-  if (per_input) {
-    files.emplace_back((fs::path(p.out_dir) / "timelines.csv").string(), mapping.str());
-  } else {
-    files.emplace_back(vm["output"].as<std::string>(), all.str());
-  }
-  if (vm.count("events")) files.emplace_back(vm["events"].as<std::string>(), all_events.str());
-  if (vm.count("plot")) {
-    std::vector<const Timeline*> drawn;
-    for (const Result& r : results) {
-      for (const Timeline& t : r.timelines) drawn.push_back(&t);
-    }
-    if (drawn.size() > 16) {
-      throw UsageError("--plot draws at most 16 timelines, these inputs have " + std::to_string(drawn.size()) + ": plot fewer inputs at a time");
-    }
-    files.emplace_back(vm["plot"].as<std::string>(), RenderBands(TimelinesPlot(drawn), vm["plot"].as<std::string>()));
-  }
-  WriteFilesAtomically(files, &out);  // all of them or none
-  // Frames of the inputs; with several faces, also how many faces and rows (one per face and frame).
-  err << "fapbayes timeline: " << Counted(inputs.size() - failed, "input") << ", " << Counted(video_frames, "frame");
-  if (faces_tracked > inputs.size() - failed) err << " (" << Counted(faces_tracked, "face") << ", " << Counted(frames, "row") << ")";
-  err << ", " << Counted(events, "event");
-  if (failed) err << "; " << failed << " of " << Counted(inputs.size(), "input") << " failed (see above)";
-  if (unreadable) err << "; " << Counted(unreadable, "image frame") << " could not be read (see above)";
-  err << "\n";
-  return failed || unreadable ? 1 : 0;
-}
+
+  const Plan& p_;
+  const po::variables_map& vm_;
+  std::ostream& err_;
+  Progress& progress_;
+  std::mutex& mutex_;
+  OutputSet files_;
+  std::vector<std::optional<Result>> pending_;  // done, not yet written (waiting for an input before them)
+  const std::vector<std::string> stems_;
+  const std::vector<int>* faps_ = nullptr;
+  std::ostream* all_ = nullptr;     // -o (one file for every input)
+  std::ostream* events_ = nullptr;  // --events
+  std::ostringstream mapping_;      // --out-dir's index: one line per input
+  std::vector<Timeline> plotted_;
+  std::size_t next_ = 0, failed_ = 0, frames_ = 0, events_count_ = 0, video_frames_ = 0, faces_tracked_ = 0, unreadable_ = 0;
+};
 
 }  // namespace
 
@@ -386,19 +430,19 @@ int RunTimeline(const Args& args, std::ostream& out, std::ostream& err) {
   if (vm.count("camera")) p.inputs.push_back("camera " + std::to_string(vm["camera"].as<int>()));
   p.image_frames.resize(p.inputs.size());
   p.drawn_videos.resize(p.inputs.size());
-  std::vector<Result> results(p.inputs.size());
   // Progress in frames (and frames per second), over every input.
   Progress progress(err, "timeline", "frame");
   std::mutex mutex;
+  OrderedOutputs outputs(p, vm, out, err, progress, mutex);
   std::size_t frames_done = 0;
   const std::function<void(std::size_t)> add_frames = [&](std::size_t n) {
     std::lock_guard<std::mutex> lock(mutex);
     progress.Update(frames_done += n);
   };
   const std::function<void()> on_frame = [&] { add_frames(1); };
-  ParallelFor(p.inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) { results[i] = RunInput(p, i, vm, models, landmarker.get(), on_frame, add_frames); });
+  ParallelFor(p.inputs.size(), vm["threads"].as<int>(), [&](std::size_t i) { outputs.Done(i, RunInput(p, i, vm, models, landmarker.get(), on_frame, add_frames)); });
   progress.Clear();
-  return WriteOutputs(p, results, vm, out, err);
+  return outputs.Finish();
 }
 
 }  // namespace fapbayes::cli

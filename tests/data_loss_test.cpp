@@ -365,6 +365,58 @@ TEST(DataLoss, DetectOnAFullDiskLeavesNoUnlistedFiles) {
   EXPECT_TRUE(Leftovers(dir / "full").empty()) << Leftovers(dir / "full").front();
 }
 
+// strace's fault injection holds a rename of the set for 2 s, so that a
+// signal or another run can be placed between two renames (the window is
+// microseconds long otherwise). Skipped where strace is missing or ptrace
+// is not allowed.
+bool StraceWorks() { return RunShell("strace -f -o /dev/null true").status == 0; }
+// A shell line that starts fapbayes under strace, its second rename held 2 s, in the background ($s: strace's pid).
+std::string HeldAtSecondRename(const std::string& args) {
+  return "strace -f -o /dev/null -e trace=rename -e inject=rename:delay_enter=2000000:when=2 " + std::string(FAPBAYES_BINARY) + " " + args +
+         " > /dev/null 2>&1 & s=$!; ";
+}
+// The pids whose parent is `pid` (strace's child: fapbayes).
+std::string ChildOf(const std::string& pid) {
+  return "for p in /proc/[0-9]*; do [ \"$(cut -d\\) -f2 $p/stat 2>/dev/null | cut -d\\  -f3)\" = " + pid + " ] && echo ${p#/proc/}; done";
+}
+// Waits until `file` no longer reads OLD (the first rename done: the run is held at its second).
+std::string UntilReplaced(const std::string& file) { return "for i in $(seq 1 400); do grep -q OLD '" + file + "' || break; sleep 0.05; done; "; }
+
+TEST(DataLoss, ASignalBetweenTwoRenamesOfASetWaitsForTheLast) {
+  if (!StraceWorks()) GTEST_SKIP() << "strace is missing or may not trace here: a signal between two renames is not tested";
+  TempDir dir;
+  const std::string x = FapTable(dir);
+  WriteText(dir / "a.json", "OLD\n");
+  WriteText(dir / "a.csv", "OLD\n");
+  // SIGTERM to fapbayes (strace's child) while its second rename is held.
+  const auto r = RunShell("cd '" + dir.path().string() + "' || exit 9; " + HeldAtSecondRename("evaluate '" + x + "' --json a.json --csv a.csv") +
+                          UntilReplaced("a.json") + "kill -TERM $(" + ChildOf("$s") + "); wait $s; echo $?");
+  EXPECT_EQ(r.out, "143\n") << "exit status " << r.out << "(143: ended by SIGTERM, as the signal asks)";
+  // Both files new: the signal waited for the last rename.
+  EXPECT_EQ(ReadAll(dir / "a.json").substr(0, 1), "{") << r.err;
+  EXPECT_EQ(ReadAll(dir / "a.csv").substr(0, 7), "record,") << "a.csv was left old while a.json is new";
+  EXPECT_TRUE(Leftovers(dir.path()).empty()) << Leftovers(dir.path()).front();
+}
+
+TEST(DataLoss, TwoRunsWritingTheSameOutputsNeverMixTheirFiles) {
+  if (!StraceWorks()) GTEST_SKIP() << "strace is missing or may not trace here: two concurrent commits are not tested";
+  TempDir dir;
+  ASSERT_EQ(RunCli({"synth", "--format", "fapcsv", "--out", dir / "small.csv", "--per-class", "20", "--subjects", "10"}).status, 0);  // 120 rows
+  ASSERT_EQ(RunCli({"synth", "--format", "fapcsv", "--out", dir / "large.csv", "--per-class", "30", "--subjects", "10"}).status, 0);  // 180 rows
+  WriteText(dir / "r.json", "OLD\n");
+  WriteText(dir / "r.csv", "OLD\n");
+  // Run A holds its second rename; run B, started then, commits the same two files.
+  const auto r = RunShell("cd '" + dir.path().string() + "' || exit 9; " + HeldAtSecondRename("evaluate small.csv --json r.json --csv r.csv") + UntilReplaced("r.json") +
+                          FAPBAYES_BINARY + " evaluate large.csv --json r.json --csv r.csv > /dev/null 2>&1; b=$?; wait $s; echo $? $b");
+  EXPECT_EQ(r.out, "0 0\n");
+  const std::string json = ReadAll(dir / "r.json"), csv = ReadAll(dir / "r.csv");
+  std::size_t in_json = 0, in_csv = 0;
+  for (std::size_t at = 0; (at = json.find("{\"fold\":", at)) != std::string::npos; ++at) ++in_json;
+  for (std::size_t at = 0; (at = csv.find("\nprediction,", at)) != std::string::npos; ++at) ++in_csv;
+  EXPECT_TRUE(in_json == 120 || in_json == 180) << in_json;
+  EXPECT_EQ(in_json, in_csv) << "r.json and r.csv come from different runs";
+}
+
 TEST(DataLoss, DetectChecksItsFolderBeforeLoadingThePredictor) {
   TempDir dir;
   WriteText(dir / "afile", "x\n");

@@ -91,6 +91,10 @@ TEST(LandmarkIo, PtsRejectsMalformedHeadersAndTruncation) {
   ExpectInputError([&] { ParsePts("version: 1\nn_points: 68\n[\n", "b.pts"); }, {"b.pts:3:", "expected \"{\""});
   std::string extra = good + "1 2\n";
   ExpectInputError([&] { ParsePts(extra, "b.pts"); }, {"b.pts:73:", "end of the file"});
+  // Without its version line: a .pts all the same, and the message says what is missing (not "expected an x coordinate").
+  const std::string versionless = good.substr(good.find('\n') + 1);
+  EXPECT_EQ(DetectLandmarkFormat(versionless, "c.pts"), LandmarkFormat::kPts);
+  ExpectInputError([&] { ParsePts(versionless, "c.pts"); }, {"c.pts:1:", "expected \"version: 1\" (a .pts file starts with it", "found \"n_points: 68\""});
 }
 
 std::string OpenFaceCsv(const LandmarkSet& face, const std::vector<int>& success) {

@@ -369,7 +369,7 @@ TEST(MeanNeutral, EvaluateRefusesAMetricOfNothing) {
   EXPECT_NE(six.err.find("3 samples labelled neutral left out"), std::string::npos) << six.err;
   EXPECT_NE(six.out.find("samples 18,"), std::string::npos) << six.out;
   const std::string json = test::ReadAll(dir / "six.json");
-  EXPECT_NE(json.find("\"reference\": \"mean-neutral\""), std::string::npos);
+  EXPECT_NE(json.find("\"reference\":\"mean-neutral\""), std::string::npos);  // predictions: one compact object a line
   EXPECT_EQ(json.find("\"neutral\":"), std::string::npos);  // no neutral posterior
 }
 

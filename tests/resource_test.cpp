@@ -7,6 +7,9 @@
 
 #include <fstream>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "test_util.hpp"
 
 namespace fapbayes {
@@ -42,8 +45,107 @@ TEST(ResourceBounds, ATenMegabyteLineIsAnErrorNamingItsLine) {
 }
 
 #ifndef FAPBAYES_SANITIZED
-// Runs the binary under a 1.5 GB address-space limit (KiB) through the shell.
-test::CliResult Limited(const std::string& args) { return test::RunShell("ulimit -v 1500000; " + std::string(FAPBAYES_BINARY) + " " + args); }
+// Runs the binary under an address-space limit (KiB; 1.5 GB unless given) through the shell.
+test::CliResult Limited(const std::string& args, long kib = 1500000) {
+  return test::RunShell("ulimit -v " + std::to_string(kib) + "; " + std::string(FAPBAYES_BINARY) + " " + args);
+}
+
+std::size_t Count(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = 0; (at = text.find(part, at)) != std::string::npos; at += part.size()) ++n;
+  return n;
+}
+
+// How many lines a file has, and its last one (read line by line).
+std::pair<std::size_t, std::string> LinesAndLast(const std::string& path) {
+  std::ifstream in(path);
+  std::size_t lines = 0;
+  std::string line, last;
+  while (std::getline(in, line)) {
+    ++lines;
+    last.swap(line);
+  }
+  return {lines, last};
+}
+
+// The README's memory bounds, each checked under a limit that the
+// previous, whole-in-memory versions did not fit in (their peaks, measured
+// on 2026-12-20, in each comment).
+TEST(ResourceBounds, EvaluateStreamsEveryPredictionToJsonAndCsv) {
+  TempDir dir;
+  ASSERT_EQ(test::RunCli({"synth", "--format", "fapcsv", "--out", dir / "f.csv", "--per-class", "33334", "--subjects", "50"}).status, 0);
+  // 200,004 rows: 180 MB; the JSON built whole first took 905 MB.
+  const auto r = Limited("evaluate " + (dir / "f.csv") + " --json " + (dir / "e.json") + " --csv " + (dir / "e.csv"), 600000);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const std::string json = test::ReadAll(dir / "e.json"), csv = test::ReadAll(dir / "e.csv");
+  EXPECT_EQ(Count(json, "{\"fold\":"), 200004u);
+  EXPECT_EQ(Count(csv, "\nprediction,"), 200004u);
+  EXPECT_EQ(json.substr(json.size() - 3), "\n}\n");
+}
+
+TEST(ResourceBounds, TimelineMemoryDoesNotGrowWithTheNumberOfInputs) {
+  TempDir dir;
+  std::string script;
+  for (int k = 0; k < 500; ++k) script += "neutral@" + std::to_string(2 * k) + " joy:strong@" + std::to_string(2 * k + 1) + "\n";
+  test::WriteText(dir / "s.txt", script + "neutral@1000\n");
+  ASSERT_EQ(test::RunCli({"animate", "--script", dir / "s.txt", "--landmarks", dir / "seq.csv"}).status, 0);  // 25,001 frames
+  std::string inputs;
+  for (int k = 0; k < 30; ++k) {
+    test::fs::create_symlink(dir / "seq.csv", dir / ("in" + std::to_string(k) + ".csv"));
+    inputs += " " + (dir / ("in" + std::to_string(k) + ".csv"));
+  }
+  // 30 inputs on 2 threads in 600 MB; every timeline held to the end took about 33 MB an input (1.1 GB).
+  const auto r = Limited("timeline" + inputs + " --threads 2 --out-dir " + (dir / "out"), 600000);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("30 inputs, 750030 frames"), std::string::npos) << r.err;
+  const std::string index = test::ReadAll(dir / "out/timelines.csv");
+  EXPECT_EQ(Count(index, ",25001,"), 30u) << index.substr(0, 300);
+  const std::string last = test::ReadAll(dir / "out/in29.csv");
+  EXPECT_EQ(Count(last, "\n"), 25002u);  // the header and every frame
+}
+
+TEST(ResourceBounds, AnimateStreamsItsFramesToTheFapFileAndTheLandmarks) {
+  TempDir dir;
+  std::string script;
+  for (int k = 0; k < 2000; ++k) script += "neutral@" + std::to_string(2 * k) + " joy:strong@" + std::to_string(2 * k + 1) + "\n";
+  test::WriteText(dir / "s.txt", script + "neutral@4000\n");
+  // 100,001 frames in 400 MB; held whole, the landmarks took 6 KB a frame (600 MB).
+  const auto r = Limited("animate --script " + (dir / "s.txt") + " -o " + (dir / "a.fap") + " --landmarks " + (dir / "a.csv"), 400000);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("wrote 100001 frames"), std::string::npos) << r.err;
+  const auto [lines, last] = LinesAndLast(dir / "a.csv");
+  EXPECT_EQ(lines, 100002u);
+  EXPECT_EQ(last.rfind("100001, 0, 4000, 1, 1, ", 0), 0u) << last.substr(0, 40);
+  const std::string fap = test::ReadAll(dir / "a.fap");
+  EXPECT_EQ(fap.rfind("2.1 fapbayes 25 100001\n", 0), 0u) << fap.substr(0, 40);
+  EXPECT_EQ(Count(fap, "\n"), 1u + 2u * 100001u);
+}
+
+TEST(ResourceBounds, AHugePhotographIsSearchedInBoundedMemoryOrFailsAlone) {
+  TempDir dir;
+  // A photograph's face on an 81-megapixel canvas (beyond the 64 MP the detector is given).
+  const cv::Mat face = cv::imread(test::kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg");
+  ASSERT_FALSE(face.empty());
+  cv::Mat canvas(9000, 9000, CV_8UC3, cv::Scalar(128, 128, 128));
+  const double f = 3000.0 / face.cols;
+  cv::Mat big;
+  cv::resize(face, big, cv::Size(), f, f, cv::INTER_LINEAR);
+  big.copyTo(canvas(cv::Rect(3000, 3000, big.cols, big.rows)));
+  ASSERT_TRUE(cv::imwrite(dir / "big.jpg", canvas));
+  canvas.release();
+  const std::string photos = (dir / "big.jpg") + " " + test::kRepo + "/data/photos/2009_004587.jpg";
+  // 1.5 GB: upsampled, this picture took 3 GB and more, and the whole batch ended in std::bad_alloc.
+  const auto r = Limited("classify --images " + photos + " --threads 1 -o " + (dir / "p.csv"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  const std::string rows = test::ReadAll(dir / "p.csv");
+  EXPECT_EQ(Count(rows, "big.jpg,1,"), 1u) << rows;
+  EXPECT_EQ(Count(rows, "2009_004587.jpg,"), 2u) << rows;
+  // 500 MB: not even the picture fits; it fails alone, named, and the other photograph is classified.
+  const auto tight = Limited("classify --images " + photos + " --threads 1 -o " + (dir / "q.csv"), 500000);
+  EXPECT_EQ(tight.status, 1) << tight.err;
+  EXPECT_NE(tight.err.find(dir / "big.jpg: out of memory"), std::string::npos) << tight.err;
+  EXPECT_EQ(Count(test::ReadAll(dir / "q.csv"), "2009_004587.jpg,"), 2u);
+}
 
 TEST(ResourceBounds, AGigabyteOfDigitsIsRefusedWithBoundedMemory) {
   TempDir dir;
@@ -74,13 +176,7 @@ TEST(ResourceBounds, AMillionRowManifestStreamsInBoundedMemory) {
   test::fs::copy_file(kGood + "good-expressive.txt", dir / "good-expressive.txt");
   const auto r = Limited("extract " + (dir / "m.csv") + " -o " + (dir / "faps.csv"));
   EXPECT_EQ(r.status, 0) << r.err;
-  std::ifstream in(dir / "faps.csv");
-  std::size_t lines = 0;
-  std::string line, last;
-  while (std::getline(in, line)) {
-    ++lines;
-    last.swap(line);
-  }
+  const auto [lines, last] = LinesAndLast(dir / "faps.csv");
   EXPECT_EQ(lines, 1000001u);
   EXPECT_EQ(last.rfind("r999999,s499,joy,strong,unknown,", 0), 0u) << last.substr(0, 60);
   // And the table it wrote classifies in bounded memory too.

@@ -104,7 +104,11 @@ std::vector<unsigned char> EncodePng(const cv::Mat& image, const std::string& wh
 cv::Mat DecodeColourImage(const std::vector<unsigned char>& bytes, const std::string& format, const std::string& where) {
   cv::Mat image;
   std::string error;
-  if (!Get().decode_colour(&bytes, &image, &error)) throw InputError(where, "cannot decode the " + format + " image: " + error);
+  if (!Get().decode_colour(&bytes, &image, &error)) {
+    // OpenCV's own allocation failure (StsNoMem), said plainly.
+    if (error.find("Insufficient memory") != std::string::npos) throw InputError(where, "out of memory decoding the " + format + " image");
+    throw InputError(where, "cannot decode the " + format + " image: " + error);
+  }
   return image;
 }
 

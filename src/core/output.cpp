@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/syscall.h>
 #include <pthread.h>
 #include <signal.h>
@@ -11,6 +12,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -43,6 +45,14 @@ struct Temporaries {
 Temporaries& Registry() {
   static Temporaries* registry = new Temporaries;  // never destroyed: the signal thread may use it during exit
   return *registry;
+}
+// Held by CommitGuard while outputs are renamed into place; the signal
+// thread takes it (for good) before the clean-up, so a set's renames are
+// never cut in two by SIGINT, SIGTERM or SIGHUP. Taken before the
+// registry's mutex, never after.
+std::mutex& CommitMutex() {
+  static std::mutex* mutex = new std::mutex;
+  return *mutex;
 }
 }  // namespace
 
@@ -164,6 +174,7 @@ void RemoveTemporariesOnSignals() {
     int sig = 0;
     while (::sigwait(&set, &sig) != 0) {
     }
+    CommitMutex().lock();  // a commit in progress ends first; none starts after this
     Temporaries& r = Registry();
     r.mutex.lock();  // kept: nothing registers after this
     const std::vector<std::string> paths(r.paths.begin(), r.paths.end());  // copied while no thread is stopped
@@ -293,7 +304,7 @@ void MoveFolderIntoPlace(const std::string& temp, const std::string& target_path
   }
 }
 
-AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output)
+AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output, bool defer_standard_output)
     : path_(std::move(path)), standard_output_(standard_output ? standard_output : &std::cout) {
   // The names of the process's own standard streams are those streams
   // (a rename over /dev/stdout would replace the link itself).
@@ -302,7 +313,23 @@ AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output)
     path_ = "-";
     standard_output_ = &std::cerr;
   }
-  if (path_ == "-") return;
+  if (path_ == "-") {
+    if (!defer_standard_output) return;
+    deferred_ = true;
+    // An unlinked file: gone with the process, whatever ends it.
+    const char* dir = std::getenv("TMPDIR");
+    for (const std::string& folder : {std::string(dir && *dir ? dir : "/tmp"), std::string("/tmp")}) {
+      std::string name = folder + "/fapbayes-stdout-XXXXXX";
+      const int fd = ::mkstemp(name.data());
+      if (fd < 0) continue;
+      file_.open(name, std::ios::binary | std::ios::in | std::ios::out | std::ios::trunc);
+      ::unlink(name.c_str());
+      ::close(fd);
+      if (file_) return;
+      file_.clear();
+    }
+    return;  // no temporary file: held in memory_
+  }
   std::error_code ec;
   const auto status = std::filesystem::status(path_, ec);
   if (std::filesystem::is_directory(status)) throw InputError(path_, "cannot write the output: this is a folder; expected a file name");
@@ -318,7 +345,7 @@ AtomicOutput::AtomicOutput(std::string path, std::ostream* standard_output)
   }
   temp_path_ = direct_ ? path_ : TemporaryPathBeside(target_.empty() ? path_ : target_);
   if (!direct_) RegisterTemporary(temp_path_);
-  file_.open(temp_path_, direct_ ? std::ios::binary : std::ios::binary | std::ios::trunc);
+  file_.open(temp_path_, direct_ ? std::ios::binary | std::ios::out : std::ios::binary | std::ios::out | std::ios::trunc);
   if (!file_) {
     const std::string reason = std::strerror(errno);
     if (!direct_) ForgetTemporary(temp_path_);
@@ -334,13 +361,29 @@ AtomicOutput::~AtomicOutput() {
   }
 }
 
-std::ostream& AtomicOutput::stream() { return path_ == "-" ? *standard_output_ : static_cast<std::ostream&>(file_); }
+std::ostream& AtomicOutput::stream() {
+  if (path_ != "-") return file_;
+  if (!deferred_) return *standard_output_;
+  return file_.is_open() ? static_cast<std::ostream&>(file_) : memory_;
+}
 
-void AtomicOutput::Commit() {
+std::string AtomicOutput::Folder() const {
+  if (path_ == "-" || direct_) return "";
+  const fs::path p(target_.empty() ? path_ : target_);
+  return p.has_parent_path() ? p.parent_path().string() : ".";
+}
+
+void AtomicOutput::Finish() {
+  if (finished_) return;
+  finished_ = true;
   if (path_ == "-") {
+    if (deferred_) {
+      stream().flush();
+      if (!stream()) throw InputError("standard output", "cannot hold the output until the files are written: write error in the temporary folder (disk full?)");
+      return;
+    }
     standard_output_->flush();
     if (!*standard_output_) throw InputError("standard output", "write error (disk full, or the reader of a pipe gone?): the output is incomplete");
-    committed_ = true;
     return;
   }
   file_.flush();
@@ -352,15 +395,98 @@ void AtomicOutput::Commit() {
     return;
   }
   if (!ok || file_.fail()) throw InputError(path_, "write error (disk full?); nothing was written");
+  // The data on disk before the rename makes it visible (else a crash could leave an empty file in place of the old one).
+  const int fd = ::open(temp_path_.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  const std::string reason = std::strerror(errno);
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw InputError(path_, "write error (" + reason + "); nothing was written");
+}
+
+void AtomicOutput::Publish() {
+  if (committed_) return;
+  committed_ = true;
+  if (path_ == "-") {
+    if (!deferred_) return;
+    if (file_.is_open()) {
+      file_.seekg(0);
+      if (file_.peek() != std::char_traits<char>::eof()) *standard_output_ << file_.rdbuf();
+      file_.close();
+    } else {
+      *standard_output_ << memory_.rdbuf();
+    }
+    standard_output_->flush();
+    if (!*standard_output_) throw InputError("standard output", "write error (disk full, or the reader of a pipe gone?): the output is incomplete");
+    return;
+  }
   if (std::rename(temp_path_.c_str(), (target_.empty() ? path_ : target_).c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(temp_path_.c_str());
     ForgetTemporary(temp_path_);
-    committed_ = true;
     throw InputError(path_, "cannot create output file: " + reason);
   }
   ForgetTemporary(temp_path_);
-  committed_ = true;
+}
+
+void AtomicOutput::Commit() {
+  Finish();
+  if (path_ == "-") return Publish();  // deferred: copied out now
+  if (committed_) return;                // a device: written in place
+  const CommitGuard guard({Folder()});
+  Publish();
+  guard.SyncFolders();
+}
+
+CommitGuard::CommitGuard(const std::vector<std::string>& folders) {
+  // Sorted and once each (two runs lock in one order: no deadlock); before the process lock, so a signal never waits for another run.
+  std::set<std::string> unique;
+  for (const std::string& f : folders) {
+    if (f.empty()) continue;
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(fs::absolute(f, ec), ec);
+    unique.insert(ec ? f : canonical.string());
+  }
+  for (const std::string& folder : unique) {
+    const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) continue;
+    while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+    }
+    fds_.push_back(fd);
+  }
+  CommitMutex().lock();
+}
+
+CommitGuard::~CommitGuard() {
+  CommitMutex().unlock();
+  for (int fd : fds_) ::close(fd);  // the flock goes with the descriptor
+}
+
+void CommitGuard::SyncFolders() const {
+  for (int fd : fds_) ::fsync(fd);
+}
+
+OutputSet::OutputSet(std::ostream* standard_output) : standard_output_(standard_output) {}
+
+AtomicOutput& OutputSet::Add(const std::string& path) {
+  outputs_.push_back(std::make_unique<AtomicOutput>(path, standard_output_, true));
+  return *outputs_.back();
+}
+
+void OutputSet::Commit() {
+  // Every temporary file written, checked and synced first; then the renames; standard output last.
+  for (auto& out : outputs_) out->Finish();
+  {
+    std::vector<std::string> folders;
+    for (const auto& out : outputs_) folders.push_back(out->Folder());
+    const CommitGuard guard(folders);
+    for (auto& out : outputs_) {
+      if (out->path() != "-") out->Publish();
+    }
+    guard.SyncFolders();
+  }
+  for (auto& out : outputs_) {
+    if (out->path() == "-") out->Publish();
+  }
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
@@ -370,27 +496,14 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 }
 
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files, std::ostream* standard_output) {
-  // Every temporary file written and checked first; then the renames; standard output last.
-  std::vector<std::unique_ptr<AtomicOutput>> outputs;
-  std::vector<std::pair<AtomicOutput*, const std::string*>> streams;
+  OutputSet set(standard_output);
   for (const auto& [path, contents] : files) {
-    outputs.push_back(std::make_unique<AtomicOutput>(path, standard_output));
-    AtomicOutput& out = *outputs.back();
-    if (out.path() == "-") {
-      streams.emplace_back(&out, &contents);
-      continue;
-    }
+    AtomicOutput& out = set.Add(path);
     out.stream() << contents;
     out.stream().flush();
-    if (!out.stream()) throw InputError(path, "write error (disk full?); none of the outputs was written");
+    if (!out.stream()) throw InputError(path == "-" ? "standard output" : path, "write error (disk full?); none of the outputs was written");
   }
-  for (auto& out : outputs) {
-    if (out->path() != "-") out->Commit();
-  }
-  for (auto& [out, contents] : streams) {
-    out->stream() << *contents;
-    out->Commit();
-  }
+  set.Commit();
 }
 
 void CheckWritten(const std::ostream& stream, const std::string& where) {

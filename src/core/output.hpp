@@ -13,6 +13,8 @@
 #pragma once
 
 #include <fstream>
+#include <memory>
+#include <sstream>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -23,35 +25,88 @@ namespace fapbayes {
 
 class AtomicOutput {
  public:
-  // `standard_output` is what "-" writes to (std::cout unless a test says otherwise).
-  explicit AtomicOutput(std::string path, std::ostream* standard_output = nullptr);
+  // `standard_output` is what "-" writes to (std::cout unless a test says
+  // otherwise). With `defer_standard_output` (an output of a set), "-" is
+  // held in an unlinked temporary file (TMPDIR, else /tmp; memory when
+  // neither can be made) and copied out by Publish(), after the files.
+  explicit AtomicOutput(std::string path, std::ostream* standard_output = nullptr, bool defer_standard_output = false);
   ~AtomicOutput();
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
 
   std::ostream& stream();
-  // Flushes, checks for write errors and renames into place. Throws
+  // Flushes, checks for write errors, closes the temporary file and syncs
+  // it to disk (fsync); the target is not touched yet. Throws InputError
+  // naming the path when the file cannot be written. Idempotent.
+  void Finish();
+  // Finish(), then the rename into place (under CommitGuard). Throws
   // InputError naming the path when the file cannot be written.
   void Commit();
   const std::string& path() const { return path_; }
+  // The folder the rename writes into ("" for "-" and devices).
+  std::string Folder() const;
 
  private:
+  friend class OutputSet;
+  // The rename into place (or, for deferred "-", the copy out).
+  void Publish();
+
   std::string path_;
   std::string temp_path_;
-  std::ofstream file_;
+  std::fstream file_;
   std::ostream* standard_output_;
   bool committed_ = false;
+  bool finished_ = false;
   bool direct_ = false;  // a device or pipe: written in place
+  bool deferred_ = false;  // "-" held until Publish()
   std::string target_;   // what a symbolic link path leads to (replaced instead of the link)
+  std::stringstream memory_;  // deferred "-" when no temporary file could be made
+};
+
+// Several outputs committed together, written as the work goes: Add()
+// opens each at its temporary name; Commit() finishes (fsync) every one
+// and only then renames them all into place, with SIGINT, SIGTERM and
+// SIGHUP held off until the last rename and other runs' commits into the
+// same folders waiting (CommitGuard), then syncs the folders. "-" is
+// copied to standard output last. An error or a signal before Commit()
+// leaves none of the files. SIGKILL or a power cut between two renames
+// can still leave some new and some old: the kernel has no rename of
+// several files at once.
+class OutputSet {
+ public:
+  explicit OutputSet(std::ostream* standard_output = nullptr);
+  // A new output; call its Finish() once written to release its file
+  // (a set may hold thousands); Commit() finishes the rest.
+  AtomicOutput& Add(const std::string& path);
+  void Commit();
+
+ private:
+  std::ostream* standard_output_;
+  std::vector<std::unique_ptr<AtomicOutput>> outputs_;
+};
+
+// Held while outputs are renamed into place: the signal clean-up waits for
+// it (so a signal never falls between two renames of one set), and an
+// advisory lock (flock) on each folder makes another process's commit into
+// the same folders wait (two concurrent runs: one's set then the other's,
+// never a mix). File systems without flock: the process lock only.
+class CommitGuard {
+ public:
+  explicit CommitGuard(const std::vector<std::string>& folders);
+  ~CommitGuard();
+  CommitGuard(const CommitGuard&) = delete;
+  CommitGuard& operator=(const CommitGuard&) = delete;
+  // fsync of each folder (the renames made durable); errors ignored.
+  void SyncFolders() const;
+
+ private:
+  std::vector<int> fds_;
 };
 
 // Writes a whole string atomically.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
-// Several files committed together: every one is written to its temporary
-// file first; only when all are written are they renamed into place (so an
-// error leaves none of them). "-" is `standard_output` (std::cout unless
-// given), written last, after the renames.
+// An OutputSet of whole strings.
 void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files, std::ostream* standard_output = nullptr);
 
 // A hidden name beside `path` for its temporary file or folder:

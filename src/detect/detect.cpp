@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <new>
 #include <filesystem>
 #include <optional>
 #include <tuple>
@@ -49,14 +51,41 @@ FaceLandmarker::FaceLandmarker(DetectOptions options) : options_(std::move(optio
 FaceLandmarker::~FaceLandmarker() = default;
 
 ImageFaces FaceLandmarker::DetectImage(const cv::Mat& bgr, const std::string& name) const {
+  // One picture too large for the memory left fails alone (a batch goes on).
+  const auto out_of_memory = [&] {
+    return InputError(name, "out of memory searching this " + std::to_string(bgr.cols) + " x " + std::to_string(bgr.rows) + " picture for faces");
+  };
+  try {
+    return DetectWithin(bgr, name);
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory();
+  } catch (const cv::Exception& e) {
+    if (e.code != cv::Error::StsNoMem) throw;
+    throw out_of_memory();
+  }
+}
+
+ImageFaces FaceLandmarker::DetectWithin(const cv::Mat& bgr, const std::string& name) const {
   // dlib's detectors keep scratch state: one per thread.
   thread_local dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
   const dlib::cv_image<dlib::bgr_pixel> image(bgr);
+  // The detection image within kMaxDetectionPixels: fewer doublings, and a
+  // picture larger than that alone scaled down (its faces are large).
+  const double pixels = static_cast<double>(bgr.cols) * static_cast<double>(bgr.rows);
+  int upsample = options_.upsample;
+  while (upsample > 0 && pixels * std::pow(4.0, upsample) > static_cast<double>(kMaxDetectionPixels)) --upsample;
+  const double scale = pixels > static_cast<double>(kMaxDetectionPixels) ? std::sqrt(static_cast<double>(kMaxDetectionPixels) / pixels) : 1.0;
   // Detection on dlib's grey conversion of the picture ((r + g + b) / 3, the
   // intensity the shape predictor reads too).
   dlib::array2d<unsigned char> scaled;
-  dlib::assign_image(scaled, image);
-  for (int k = 0; k < options_.upsample; ++k) dlib::pyramid_up(scaled);
+  if (scale < 1) {
+    cv::Mat small;
+    cv::resize(bgr, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    dlib::assign_image(scaled, dlib::cv_image<dlib::bgr_pixel>(small));
+  } else {
+    dlib::assign_image(scaled, image);
+  }
+  for (int k = 0; k < upsample; ++k) dlib::pyramid_up(scaled);
   std::vector<dlib::rect_detection> detections;
   detector(scaled, detections, options_.threshold);
   const dlib::pyramid_down<2> pyramid;
@@ -64,8 +93,14 @@ ImageFaces FaceLandmarker::DetectImage(const cv::Mat& bgr, const std::string& na
   out.image = name;
   out.width = bgr.cols;
   out.height = bgr.rows;
+  const auto original = [&](const dlib::rectangle& r) {
+    if (upsample > 0) return dlib::rectangle(pyramid.rect_down(r, static_cast<unsigned>(upsample)));
+    if (scale == 1) return r;
+    return dlib::rectangle(std::lround(static_cast<double>(r.left()) / scale), std::lround(static_cast<double>(r.top()) / scale),
+                           std::lround(static_cast<double>(r.right() + 1) / scale) - 1, std::lround(static_cast<double>(r.bottom() + 1) / scale) - 1);
+  };
   for (const auto& d : detections) {
-    const dlib::rectangle box = options_.upsample > 0 ? dlib::rectangle(pyramid.rect_down(d.rect, static_cast<unsigned>(options_.upsample))) : d.rect;
+    const dlib::rectangle box = original(d.rect);
     const dlib::full_object_detection shape = impl_->predictor(image, box);
     LandmarkSet set;
     set.points.resize(2, kNumIbugPoints);

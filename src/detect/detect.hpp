@@ -6,10 +6,16 @@
 // Faces smaller than the detector's 80-pixel window are found by detecting
 // on the image upsampled `upsample` times (dlib's pyramid_up, each doubling
 // the size); the boxes are mapped back and the landmarks placed on the
-// original image. Units: pixels of the original image, x right, y down;
+// original image. The detection image is kept within kMaxDetectionPixels
+// (memory: besides the picture, about 7 bytes a pixel of it): an
+// upsampling that would pass it is done fewer times (a 4000 x 3000 photo is
+// doubled once, a 6000 x 4000 one not), and a picture that alone is
+// larger is scaled down for the detection (its faces are large; the
+// landmarks are still placed on the full picture). Units: pixels of the original image, x right, y down;
 // landmarks in iBUG order (the subject's left eye on the image's right).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -23,6 +29,8 @@
 namespace fapbayes {
 
 inline constexpr const char* kDefaultPredictorPath = "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+
+inline constexpr std::int64_t kMaxDetectionPixels = std::int64_t{64} * 1000 * 1000;
 
 struct DetectOptions {
   std::string predictor = kDefaultPredictorPath;
@@ -44,6 +52,7 @@ class FaceLandmarker {
   ~FaceLandmarker();
   // Thread-safe: each thread gets its own detector; the predictor is shared.
   ImageFaces Detect(const std::string& image_path) const;
+  // Out of memory (a huge picture) is an InputError naming `name`.
   ImageFaces DetectImage(const cv::Mat& bgr, const std::string& name) const;
   // The largest face of an image; InputError naming it when there is none.
   LandmarkSet LargestFace(const std::string& image_path) const;
@@ -56,6 +65,7 @@ class FaceLandmarker {
   std::optional<double> FaceScore(const cv::Mat& bgr, const FaceBox& box) const;
 
  private:
+  ImageFaces DetectWithin(const cv::Mat& bgr, const std::string& name) const;
   struct Impl;
   DetectOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -150,7 +150,8 @@ std::string FormatTextReport(const EvalReport& r) {
 }
 
 namespace {
-nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const std::vector<FapRow>& rows) {
+// The report's numbers (its predictions: WritePredictions).
+nlohmann::json JsonReport(const EvalReport& r) {
   nlohmann::json j;
   j["method"] = r.method;
   j["software"] = "fapbayes " + std::string(Version());
@@ -170,28 +171,45 @@ nlohmann::json JsonReport(const EvalReport& r, const EvalResult& result, const s
   std::vector<std::string> classes;
   for (Emotion e : r.classes) classes.emplace_back(Name(e));
   j["classes"] = classes;
-  nlohmann::json predictions = nlohmann::json::array();
+  return j;
+}
+
+constexpr nlohmann::json::error_handler_t kReplace = nlohmann::json::error_handler_t::replace;
+
+// The predictions of a report as a JSON array, one object per line (written
+// as they are formatted: an array of a million predictions is never held).
+void WritePredictions(std::ostream& out, const EvalResult& result, const std::vector<FapRow>& rows, const std::string& indent) {
+  out << "[";
+  bool first = true;
   for (const auto& p : result.predictions) {
     const FapRow& row = rows[p.row];
     nlohmann::json posterior;
     for (Emotion e : PosteriorColumns(result.with_neutral)) posterior[std::string(Name(e))] = p.prediction.posterior[static_cast<std::size_t>(e)];
-    predictions.push_back({{"id", row.id}, {"subject", row.subject}, {"repeat", p.repeat + 1}, {"fold", p.fold + 1},
-                           {"true", Name(*row.emotion)}, {"predicted", Name(p.prediction.emotion)},
-                           {"intensity", Name(p.prediction.intensity)}, {"reference", Name(row.reference)}, {"posterior", posterior}});
+    const nlohmann::json one = {{"id", row.id}, {"subject", row.subject}, {"repeat", p.repeat + 1}, {"fold", p.fold + 1},
+                                {"true", Name(*row.emotion)}, {"predicted", Name(p.prediction.emotion)},
+                                {"intensity", Name(p.prediction.intensity)}, {"reference", Name(row.reference)}, {"posterior", posterior}};
+    out << (first ? "\n" : ",\n") << indent << " " << one.dump(-1, ' ', false, kReplace);
+    first = false;
   }
-  j["predictions"] = predictions;
-  return j;
+  out << (first ? "]" : "\n" + indent + "]");
 }
+
+// A placeholder for report k's predictions in the dumped tree (control characters never occur in a dumped key or value otherwise).
+std::string Placeholder(std::size_t k) { return "\x01predictions " + std::to_string(k); }
 }  // namespace
 
-std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
-                             const std::vector<Comparison>& comparisons) {
+void WriteJsonReport(std::ostream& out, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                     const std::vector<Comparison>& comparisons) {
   nlohmann::json j;
   if (reports.size() == 1) {
-    j = JsonReport(reports[0], results[0], rows);
+    j = JsonReport(reports[0]);
+    j["predictions"] = Placeholder(0);
   } else {
     j["evaluations"] = nlohmann::json::array();
-    for (std::size_t k = 0; k < reports.size(); ++k) j["evaluations"].push_back(JsonReport(reports[k], results[k], rows));
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      j["evaluations"].push_back(JsonReport(reports[k]));
+      j["evaluations"].back()["predictions"] = Placeholder(k);
+    }
     j["comparisons"] = nlohmann::json::array();
     for (const auto& c : comparisons) {
       j["comparisons"].push_back({{"first", Name(c.first)}, {"second", Name(c.second)}, {"accuracy_first", c.accuracy_first},
@@ -199,39 +217,49 @@ std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::
                                   {"right_only_second", c.test.only_second}, {"mcnemar_exact_p", c.test.p_value}});
     }
   }
-  return j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  // The tree without its predictions, dumped; each placeholder (a quoted "\u0001predictions k") is where report k's predictions stream in.
+  const std::string text = j.dump(1, ' ', false, kReplace);
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    const std::string quoted = "\"\\u0001predictions " + std::to_string(k) + "\"";
+    const std::size_t found = text.find(quoted, at);
+    const std::size_t line = text.rfind('\n', found) + 1;
+    out.write(text.data() + at, static_cast<std::streamsize>(found - at));
+    WritePredictions(out, results[k], rows, text.substr(line, text.find_first_not_of(' ', line) - line));
+    at = found + quoted.size();
+  }
+  out.write(text.data() + at, static_cast<std::streamsize>(text.size() - at));
+  out << "\n";
 }
 
-std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
-                            const std::vector<Comparison>& comparisons) {
-  std::string out = "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity,reference";
+void WriteCsvReport(std::ostream& out, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                    const std::vector<Comparison>& comparisons) {
+  out << "record,metric,emotion,value,repeat,fold,id,subject,true,predicted,intensity,reference";
   bool with_neutral = false;
   for (const auto& result : results) with_neutral = with_neutral || result.with_neutral;
   const std::vector<Emotion> columns = PosteriorColumns(with_neutral);
-  for (Emotion e : columns) out += ",p_" + std::string(Name(e));
-  out += ",covariance\n";
+  for (Emotion e : columns) out << ",p_" << Name(e);
+  out << ",covariance\n";
   const std::string empty_prediction(8 + columns.size(), ',');
-  out += "info,software,," + CsvField("fapbayes " + std::string(Version())) + empty_prediction + ",\n";
+  out << "info,software,," + CsvField("fapbayes " + std::string(Version())) + empty_prediction + ",\n";
   for (std::size_t k = 0; k < reports.size(); ++k) {
     const EvalReport& r = reports[k];
     const std::string covariance(Name(r.covariance));
     for (const auto& [name, emotion, value] : Metrics(r)) {
-      out += "metric," + name + "," + emotion + "," + FormatNumber(value) + empty_prediction + "," + covariance + "\n";
+      out << "metric," + name + "," + emotion + "," + FormatNumber(value) + empty_prediction + "," + covariance + "\n";
     }
     for (const auto& p : results[k].predictions) {
       const FapRow& row = rows[p.row];
-      out += "prediction,,,," + std::to_string(p.repeat + 1) + "," + std::to_string(p.fold + 1) + "," + CsvField(row.id) + "," + CsvField(row.subject) +
-             "," + std::string(Name(*row.emotion)) + "," + std::string(Name(p.prediction.emotion)) + "," + std::string(Name(p.prediction.intensity)) +
-             "," + std::string(Name(row.reference));
-      for (Emotion e : columns) out += "," + FormatNumber(p.prediction.posterior[static_cast<std::size_t>(e)]);
-      out += "," + covariance + "\n";
+      out << "prediction,,,," << p.repeat + 1 << "," << p.fold + 1 << "," << CsvField(row.id) << "," << CsvField(row.subject) << "," << Name(*row.emotion)
+          << "," << Name(p.prediction.emotion) << "," << Name(p.prediction.intensity) << "," << Name(row.reference);
+      for (Emotion e : columns) out << "," << FormatNumber(p.prediction.posterior[static_cast<std::size_t>(e)]);
+      out << "," + covariance + "\n";
     }
   }
   for (const auto& c : comparisons) {
-    out += "comparison,mcnemar_exact_p,," + FormatNumber(c.test.p_value) + empty_prediction + "," + std::string(Name(c.first)) + " vs " +
+    out << "comparison,mcnemar_exact_p,," + FormatNumber(c.test.p_value) + empty_prediction + "," + std::string(Name(c.first)) + " vs " +
            std::string(Name(c.second)) + "\n";
   }
-  return out;
 }
 
 HeatMap ConfusionHeatMap(const EvalReport& r) {

@@ -10,6 +10,7 @@
 // test prediction, and per true intensity when the data has mild and strong.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -55,12 +56,14 @@ std::string FormatTextReport(const EvalReport& report);
 // The reports' numbers and every prediction (id, subject, repeat, fold,
 // truth, prediction, posteriors): one report is one JSON object; several
 // (one per covariance) are {"evaluations": [...], "comparisons": [...]}.
-std::string FormatJsonReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
-                             const std::vector<Comparison>& comparisons);
+// Written as formatted: the predictions are never held as text. Each
+// prediction is one compact object on a line of its own.
+void WriteJsonReport(std::ostream& out, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                     const std::vector<Comparison>& comparisons);
 // One CSV: "metric" records (metric, emotion, value) then "prediction"
 // records, the last column naming the covariance; "comparison" records last.
-std::string FormatCsvReport(const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
-                            const std::vector<Comparison>& comparisons);
+void WriteCsvReport(std::ostream& out, const std::vector<EvalReport>& reports, const std::vector<EvalResult>& results, const std::vector<FapRow>& rows,
+                    const std::vector<Comparison>& comparisons);
 // The row-normalised confusion matrix, counts in the cells' labels; the
 // title names the protocol, the covariance and what the counts are.
 HeatMap ConfusionHeatMap(const EvalReport& report);

@@ -54,7 +54,7 @@ LandmarkFormat DetectLandmarkFormat(std::string_view text, const std::string& wh
       commented = true;
       continue;
     }
-    if (StartsWith(t, "version:")) return LandmarkFormat::kPts;
+    if (StartsWith(t, "version:") || StartsWith(t, "n_points:")) return LandmarkFormat::kPts;  // the .pts parser names a missing version line
     if (t.find(',') != std::string_view::npos) {
       for (const auto& field : SplitCsvLine(t, {where, line_no})) {
         if (field == "x_0") return LandmarkFormat::kOpenFaceCsv;
@@ -125,7 +125,9 @@ LandmarkSet ParsePts(std::string_view text, const std::string& where) {
   };
   auto [version, vline] = next("\"version: 1\"");
   const auto vt = SplitWhitespace(version);
-  if (vt.size() != 2 || vt[0] != "version:") Fail({where, vline}, "expected \"version: 1\", found " + Quote(version));
+  if (vt.size() != 2 || vt[0] != "version:") {
+    Fail({where, vline}, "expected \"version: 1\"" + std::string(StartsWith(version, "n_points:") ? " (a .pts file starts with it, before n_points)" : "") + ", found " + Quote(version));
+  }
   ParseDouble(vt[1], {where, vline}, "a version number");
   auto [count_line, cline] = next("\"n_points: 68\"");
   const auto ct = SplitWhitespace(count_line);

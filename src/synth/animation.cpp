@@ -105,21 +105,23 @@ Animation Animate(const Model& model, const std::vector<KeyFrame>& keys, const A
   return a;
 }
 
+FapFrame ToFapFrame(const Animation& animation, std::size_t f) {
+  FapFrame frame;
+  frame.number = static_cast<long long>(f);
+  for (std::size_t k = 0; k < animation.faps.size(); ++k) {
+    const int fap = animation.faps[k];
+    if (fap < 3 || fap > 68) continue;
+    frame.mask[static_cast<std::size_t>(fap - 1)] = true;
+    frame.values[static_cast<std::size_t>(fap - 1)] = animation.values(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(k));
+  }
+  return frame;
+}
+
 FapAnimation ToFapAnimation(const Animation& animation, const std::string& name) {
   FapAnimation out;
   out.name = name;
   out.fps = animation.fps;
-  for (Eigen::Index f = 0; f < animation.values.rows(); ++f) {
-    FapFrame frame;
-    frame.number = f;
-    for (std::size_t k = 0; k < animation.faps.size(); ++k) {
-      const int fap = animation.faps[k];
-      if (fap < 3 || fap > 68) continue;
-      frame.mask[static_cast<std::size_t>(fap - 1)] = true;
-      frame.values[static_cast<std::size_t>(fap - 1)] = animation.values(f, static_cast<Eigen::Index>(k));
-    }
-    out.frames.push_back(frame);
-  }
+  for (Eigen::Index f = 0; f < animation.values.rows(); ++f) out.frames.push_back(ToFapFrame(animation, static_cast<std::size_t>(f)));
   return out;
 }
 

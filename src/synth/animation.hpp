@@ -74,5 +74,7 @@ Animation Animate(const Model& model, const std::vector<KeyFrame>& keys, const A
 
 // The .fap file of an animation: every frame masks the model's FAPs.
 FapAnimation ToFapAnimation(const Animation& animation, const std::string& name);
+// Frame f of it (WriteFapFile streams an animation with it).
+FapFrame ToFapFrame(const Animation& animation, std::size_t f);
 
 }  // namespace fapbayes

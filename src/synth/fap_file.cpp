@@ -1,5 +1,7 @@
 #include "synth/fap_file.hpp"
 
+#include <sstream>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -74,28 +76,37 @@ FapAnimation ParseFapFile(const std::string& text, const std::string& where) {
 
 FapAnimation ReadFapFile(const std::string& path) { return ParseFapFile(ReadTextFile(path, std::size_t{512} << 20), path); }
 
-std::string FormatFapFile(const FapAnimation& a) {
-  std::string name = a.name.empty() ? "fapbayes" : a.name;
+void WriteFapFile(std::ostream& out, const std::string& version, const std::string& given_name, double fps, std::size_t frames,
+                  const std::function<FapFrame(std::size_t)>& frame) {
+  std::string name = given_name.empty() ? "fapbayes" : given_name;
   for (char& c : name) {
     if (c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
   }
-  std::string out = a.version + " " + name + " " + FormatNumber(a.fps) + " " + std::to_string(a.frames.size()) + "\n";
-  for (const FapFrame& f : a.frames) {
-    for (std::size_t j = 0; j < 68; ++j) out += (j ? " " : "") + std::string(f.mask[j] ? "1" : "0");
-    out += "\n" + std::to_string(f.number);
+  out << version << " " << name << " " << FormatNumber(fps) << " " << frames << "\n";
+  std::string line;
+  for (std::size_t i = 0; i < frames; ++i) {
+    const FapFrame f = frame(i);
+    line.clear();
+    for (std::size_t j = 0; j < 68; ++j) line += (j ? " " : "") + std::string(f.mask[j] ? "1" : "0");
+    line += "\n" + std::to_string(f.number);
     for (std::size_t j = 0; j < 68; ++j) {
       if (!f.mask[j]) continue;
       if (j == 0) {
-        for (double v : f.viseme) out += " " + std::to_string(std::llround(v));
+        for (double v : f.viseme) line += " " + std::to_string(std::llround(v));
       } else if (j == 1) {
-        for (double v : f.expression) out += " " + std::to_string(std::llround(v));
+        for (double v : f.expression) line += " " + std::to_string(std::llround(v));
       } else {
-        out += " " + std::to_string(std::llround(f.values[j]));
+        line += " " + std::to_string(std::llround(f.values[j]));
       }
     }
-    out += "\n";
+    out << line << "\n";
   }
-  return out;
+}
+
+std::string FormatFapFile(const FapAnimation& a) {
+  std::ostringstream out;
+  WriteFapFile(out, a.version, a.name, a.fps, a.frames.size(), [&](std::size_t i) { return a.frames[i]; });
+  return out.str();
 }
 
 }  // namespace fapbayes

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -40,5 +42,9 @@ FapAnimation ReadFapFile(const std::string& path);
 // Values are written rounded to integers (FAPU counts). The name must be a
 // single token (Xface reads it with >>); spaces become '_'.
 std::string FormatFapFile(const FapAnimation& animation);
+// The same, streamed: `frames` frames, the i-th made by frame(i) when it is
+// written (an animation of millions of frames is never held).
+void WriteFapFile(std::ostream& out, const std::string& version, const std::string& name, double fps, std::size_t frames,
+                  const std::function<FapFrame(std::size_t)>& frame);
 
 }  // namespace fapbayes

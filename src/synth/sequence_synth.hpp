@@ -15,6 +15,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -42,9 +44,26 @@ struct SyntheticSequence {
 
 SyntheticSequence SynthesizeSequence(const Animation& animation, const NeutralFace& face, const SequenceSynthOptions& options);
 
+// One frame of it, as ForEachSyntheticFrame makes them.
+struct SyntheticFrame {
+  std::size_t index = 0;  // from 0
+  LandmarkSet landmarks;
+  double time = 0;        // seconds
+  Emotion truth = Emotion::kNeutral;
+  Intensity truth_intensity = Intensity::kStrong;
+  bool in_transition = false;
+};
+// The frames of SynthesizeSequence one at a time, in order, none held
+// (`neutral`, when given, receives the identity at rest at the end).
+void ForEachSyntheticFrame(const Animation& animation, const NeutralFace& face, const SequenceSynthOptions& options,
+                          const std::function<void(const SyntheticFrame&)>& visit, LandmarkSet* neutral = nullptr);
+
 // An OpenFace 2.x CSV of the sequence (frame, face_id, timestamp,
 // confidence, success, x_0..x_67, y_0..y_67, spaces after commas) with the
 // truth in three more columns: true_emotion, true_intensity, in_transition.
 std::string FormatSequenceCsv(const SyntheticSequence& s);
+// The same CSV, streamed from the animation frame by frame (memory does not
+// grow with the number of frames).
+void WriteSequenceCsv(std::ostream& out, const Animation& animation, const NeutralFace& face, const SequenceSynthOptions& options);
 
 }  // namespace fapbayes
