@@ -115,7 +115,9 @@ target_compile_definitions(fapbayes_model PRIVATE FAPBAYES_SOURCE_TREE="${CMAKE_
 add_library(fapbayes_codecs MODULE src/codec/module/codec_module.cpp)
 target_include_directories(fapbayes_codecs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/stage-include/codec)
 target_include_directories(fapbayes_codecs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(fapbayes_codecs PRIVATE fapbayes_warnings opencv_core opencv_imgcodecs)
+# libjpeg directly as well: OpenCV's decoder hides libjpeg's warnings about damaged data (codec_module.cpp).
+find_package(JPEG REQUIRED)
+target_link_libraries(fapbayes_codecs PRIVATE fapbayes_warnings opencv_core opencv_imgcodecs JPEG::JPEG)
 target_compile_definitions(fapbayes_codec PRIVATE FAPBAYES_CODECS_MODULE="$<TARGET_FILE:fapbayes_codecs>")
 add_dependencies(fapbayes_codec fapbayes_codecs)
 # Video files and cameras (OpenCV's videoio, which brings FFmpeg and GStreamer): a module of its own, loaded on first use.

@@ -100,6 +100,7 @@ struct Result {
   std::size_t frames = 0;        // rows: every face's frames
   std::size_t video_frames = 0;  // frames of the input
   std::vector<std::string> unreadable;  // image frames that could not be read (lost frames)
+  std::string damage;                   // a damaged or cut video (its readable frames are in the timelines)
 };
 
 // What a run does, checked before any work.
@@ -262,7 +263,8 @@ Result RunInput(const Plan& p, std::size_t i, const po::variables_map& vm, const
                                    [&](const InputError& e) { result.unreadable.push_back(std::string(e.what()) + " (the frame is counted as lost)"); });
     } else if (IsVideoPath(inputs[i])) {
       const auto video = VideoReader::OpenFile(inputs[i]);
-      sequences = TrackVideo(*video, *landmarker, p.track, fps, std::numeric_limits<std::size_t>::max(), on_frame);
+      sequences = TrackVideo(*video, *landmarker, p.track, fps, std::numeric_limits<std::size_t>::max(), on_frame,
+                             [&](const InputError& e) { result.damage = e.what(); });
     } else {
       sequences = ReadSequences(inputs[i], fps);
       std::size_t n = 0;
@@ -346,16 +348,21 @@ class OrderedOutputs {
     err_ << ", " << Counted(events_count_, "event");
     if (failed_) err_ << "; " << failed_ << " of " << Counted(n, "input") << " failed (see above)";
     if (unreadable_) err_ << "; " << Counted(unreadable_, "image frame") << " could not be read (see above)";
+    if (damaged_) err_ << "; " << Counted(damaged_, "video") << " damaged or cut (see above)";
     err_ << "\n";
-    return failed_ || unreadable_ ? 1 : 0;
+    return failed_ || unreadable_ || damaged_ ? 1 : 0;
   }
 
  private:
   void Write(std::size_t i, const Result& r) {
     const std::string& input = p_.inputs[i];
-    if (!r.unreadable.empty() || !r.error.empty()) progress_.Clear();
+    if (!r.unreadable.empty() || !r.error.empty() || !r.damage.empty()) progress_.Clear();
     for (const std::string& message : r.unreadable) err_ << "fapbayes timeline: " << message << "\n";
     unreadable_ += r.unreadable.size();
+    if (!r.damage.empty()) {
+      err_ << "fapbayes timeline: " << r.damage << "\n";
+      ++damaged_;
+    }
     if (!r.error.empty()) {
       err_ << "fapbayes timeline: " << r.error << "\n";
       ++failed_;
@@ -382,7 +389,9 @@ class OrderedOutputs {
     video_frames_ += r.video_frames;
     faces_tracked_ += r.timelines.size();
     events_count_ += n_events;
-    if (p_.per_input) mapping_ << input << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << ",ok\n";
+    if (p_.per_input) {
+      mapping_ << input << ',' << path << ',' << r.timelines.size() << ',' << r.frames << ',' << n_events << (r.damage.empty() ? ",ok\n" : ",damaged\n");
+    }
   }
 
   const Plan& p_;
@@ -398,7 +407,7 @@ class OrderedOutputs {
   std::ostream* events_ = nullptr;  // --events
   std::ostringstream mapping_;      // --out-dir's index: one line per input
   std::vector<Timeline> plotted_;
-  std::size_t next_ = 0, failed_ = 0, frames_ = 0, events_count_ = 0, video_frames_ = 0, faces_tracked_ = 0, unreadable_ = 0;
+  std::size_t next_ = 0, failed_ = 0, frames_ = 0, events_count_ = 0, video_frames_ = 0, faces_tracked_ = 0, unreadable_ = 0, damaged_ = 0;
 };
 
 }  // namespace

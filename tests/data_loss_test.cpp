@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "test_util.hpp"
@@ -344,6 +346,45 @@ TEST(DataLoss, ADrawnVideoOnAFullDiskFailsAndKeepsTheOldFile) {
   EXPECT_TRUE(Contains(r.err, "write error")) << r.err;
   EXPECT_EQ(ReadAll(dir / "full/d.avi"), "OLD\n");
   EXPECT_TRUE(Leftovers(dir / "full").empty()) << Leftovers(dir / "full").front();
+}
+
+// Damaged media are reported, naming the file, and the run exits 1; what
+// could be read is kept (a video's frames) or the item fails alone (a photo).
+TEST(DamagedMedia, ACutOrBrokenVideoIsReportedAndItsReadableFramesKept) {
+  TempDir dir;
+  fs::create_directories(dir / "frames");
+  for (int i = 10; i < 50; ++i) fs::copy_file(kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg", dir / ("frames/f" + std::to_string(i) + ".jpg"));
+  ASSERT_EQ(RunCli({"timeline", dir / "frames", "--draw", dir / "good.avi", "-o", dir / "t.csv"}).status, 0);
+  const std::string good = ReadAll(dir / "good.avi");
+  WriteText(dir / "half.avi", good.substr(0, good.size() / 2));
+  WriteText(dir / "magic.avi", "RIFX" + good.substr(4));  // the RIFF magic broken
+  const auto whole = RunBinary("timeline '" + (dir / "good.avi") + "' -o '" + (dir / "g.csv") + "'");
+  EXPECT_EQ(whole.status, 0) << whole.err;
+  const auto half = RunBinary("timeline '" + (dir / "half.avi") + "' -o '" + (dir / "h.csv") + "'");
+  EXPECT_EQ(half.status, 1) << half.err;
+  EXPECT_TRUE(Contains(half.err, dir / "half.avi: damaged or cut video: its container announces 40 frames, 20 could be read")) << half.err;
+  EXPECT_TRUE(Contains(half.err, "1 input, 20 frames, 0 events; 1 video damaged or cut")) << half.err;
+  EXPECT_FALSE(Contains(half.err, "[mjpeg @")) << half.err;  // FFmpeg's own chatter not printed
+  const std::string rows = ReadAll(dir / "h.csv");
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 21);  // the header and the 20 frames read
+  const auto magic = RunBinary("timeline '" + (dir / "magic.avi") + "' -o '" + (dir / "m.csv") + "'");
+  EXPECT_EQ(magic.status, 1) << magic.err;
+  EXPECT_TRUE(Contains(magic.err, dir / "magic.avi: damaged video header: a frame rate of")) << magic.err;
+}
+
+TEST(DamagedMedia, AJpegWithDamagedDataFailsAloneWithLibjpegsReason) {
+  TempDir dir;
+  std::string bytes = ReadAll(kRepo + "/data/photos/Tom_Cruise_avp_2014_4.jpg");
+  for (std::size_t k = 0; k < 50; ++k) bytes[bytes.size() / 4 + k * 997] = static_cast<char>(0x5A + k);  // inside the entropy data
+  WriteText(dir / "bad.jpg", bytes);
+  const auto r = RunBinary("classify --images '" + (dir / "bad.jpg") + "' '" + kRepo + "/data/photos/2009_004587.jpg' -o '" + (dir / "p.csv") + "'");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(Contains(r.err, dir / "bad.jpg: cannot decode the jpeg image: damaged JPEG data (libjpeg: ")) << r.err;
+  EXPECT_TRUE(Contains(r.err, "2 faces classified in 1 of 2 photographs (0 without a face); 1 photograph and 0 faces failed")) << r.err;
+  // Every line is fapbayes's own: libjpeg's warning is not printed raw.
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) EXPECT_EQ(line.rfind("fapbayes classify:", 0), 0u) << line;
+  EXPECT_EQ(test::ReadAll(dir / "p.csv").find("bad.jpg"), std::string::npos);
 }
 
 TEST(DataLoss, DetectOnAFullDiskLeavesNoUnlistedFiles) {

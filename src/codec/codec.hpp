@@ -29,7 +29,10 @@ namespace fapbayes {
 // cannot encode it.
 std::vector<unsigned char> EncodePng(const cv::Mat& image, const std::string& where);
 
-// cv::imdecode(bytes, IMREAD_COLOR): the EXIF orientation is applied. An
+// cv::imdecode(bytes, IMREAD_COLOR): the EXIF orientation is applied. A
+// JPEG whose data libjpeg finds damaged (any warning: corrupt entropy data,
+// a premature end) is refused, with libjpeg's message, where OpenCV would
+// print it and decode what it could. An
 // empty result (not decodable) or an OpenCV error is an InputError naming
 // `where` with `format` ("JPEG", ...) in the message.
 cv::Mat DecodeColourImage(const std::vector<unsigned char>& bytes, const std::string& format, const std::string& where);

@@ -19,6 +19,7 @@ struct Video {
   decltype(&fapbayes_video_open) open = nullptr;
   decltype(&fapbayes_video_read) read = nullptr;
   decltype(&fapbayes_video_fps) fps = nullptr;
+  decltype(&fapbayes_video_frame_count) frame_count = nullptr;
   decltype(&fapbayes_video_position) position = nullptr;
   decltype(&fapbayes_video_close) close = nullptr;
   decltype(&fapbayes_video_writer_open) writer_open = nullptr;
@@ -37,13 +38,14 @@ const Video& Get() {
     const char* compiled = nullptr;
 #endif
     void* h = OpenModule("libfapbayes_video.so", "FAPBAYES_VIDEO", compiled, "fapbayes_video_abi", FAPBAYES_VIDEO_ABI,
-                         {"fapbayes_video_open", "fapbayes_video_read", "fapbayes_video_fps", "fapbayes_video_position", "fapbayes_video_close",
+                         {"fapbayes_video_open", "fapbayes_video_read", "fapbayes_video_fps", "fapbayes_video_frame_count", "fapbayes_video_position", "fapbayes_video_close",
                           "fapbayes_video_writer_open", "fapbayes_video_write", "fapbayes_video_writer_close"},
                          "the video module");
     Video v;
     v.open = reinterpret_cast<decltype(v.open)>(::dlsym(h, "fapbayes_video_open"));
     v.read = reinterpret_cast<decltype(v.read)>(::dlsym(h, "fapbayes_video_read"));
     v.fps = reinterpret_cast<decltype(v.fps)>(::dlsym(h, "fapbayes_video_fps"));
+    v.frame_count = reinterpret_cast<decltype(v.frame_count)>(::dlsym(h, "fapbayes_video_frame_count"));
     v.position = reinterpret_cast<decltype(v.position)>(::dlsym(h, "fapbayes_video_position"));
     v.close = reinterpret_cast<decltype(v.close)>(::dlsym(h, "fapbayes_video_close"));
     v.writer_open = reinterpret_cast<decltype(v.writer_open)>(::dlsym(h, "fapbayes_video_writer_open"));
@@ -69,12 +71,37 @@ std::unique_ptr<VideoReader> VideoReader::OpenCamera(int index) {
   void* h = Get().open("", index, &error);
   const std::string name = "camera " + std::to_string(index);
   if (!h) throw InputError(name, "cannot open the camera: " + error);
-  return std::unique_ptr<VideoReader>(new VideoReader(h, name));
+  auto reader = std::unique_ptr<VideoReader>(new VideoReader(h, name));
+  reader->camera_ = true;
+  return reader;
 }
 
 VideoReader::~VideoReader() { Get().close(handle_); }
-bool VideoReader::Read(cv::Mat& frame) { return Get().read(handle_, &frame); }
-double VideoReader::fps() const { return Get().fps(handle_); }
+bool VideoReader::Read(cv::Mat& frame) {
+  const bool ok = Get().read(handle_, &frame);
+  if (ok) ++frames_read_;
+  return ok;
+}
+
+double VideoReader::fps() const {
+  const double fps = Get().fps(handle_);
+  return fps > 0 && fps <= kMaxVideoFps ? fps : 0;
+}
+
+std::string VideoReader::Damage() const {
+  if (camera_) return "";
+  const double announced = Get().frame_count(handle_);
+  const double raw_fps = Get().fps(handle_);
+  if (raw_fps > kMaxVideoFps) {
+    return "damaged video header: a frame rate of " + FormatNumber(raw_fps) + " fps (times are counted at the fallback rate); " +
+           std::to_string(frames_read_) + " frames read";
+  }
+  if (announced > 0 && static_cast<double>(frames_read_) < 0.9 * announced) {
+    return "damaged or cut video: its container announces " + FormatNumber(announced) + " frames, " + std::to_string(frames_read_) +
+           " could be read (the timeline has those)";
+  }
+  return "";
+}
 double VideoReader::position() const { return Get().position(handle_); }
 
 VideoWriter::VideoWriter(const std::string& path, double fps, int width, int height) : path_(path) {

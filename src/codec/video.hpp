@@ -5,12 +5,15 @@
 // Frames are 8-bit BGR, rows top to bottom; times in seconds.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
 
 namespace fapbayes {
+
+inline constexpr double kMaxVideoFps = 1000;
 
 class VideoReader {
  public:
@@ -21,7 +24,15 @@ class VideoReader {
   ~VideoReader();
   // The next frame; false at the end.
   bool Read(cv::Mat& frame);
-  double fps() const;       // 0 when the source does not say
+  // 0 when the source does not say, or says more than kMaxVideoFps (a
+  // broken header: the caller's fallback rate is then used).
+  double fps() const;
+  // After reading a file to its end: what shows it damaged or cut, "" when
+  // nothing does. Fewer than 90% of the frames its container announces
+  // were read (containers that estimate the count from the duration are
+  // off by a few percent: 95 of 98 in a real clip), or a frame rate above
+  // kMaxVideoFps. Cameras: always "".
+  std::string Damage() const;
   double position() const;  // seconds of the last frame read; -1 when unknown
   const std::string& name() const { return name_; }
 
@@ -29,6 +40,8 @@ class VideoReader {
   VideoReader(void* handle, std::string name) : handle_(handle), name_(std::move(name)) {}
   void* handle_;
   std::string name_;
+  std::size_t frames_read_ = 0;
+  bool camera_ = false;
 };
 
 class VideoWriter {

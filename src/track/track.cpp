@@ -73,7 +73,7 @@ std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vec
 }
 
 std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps, std::size_t max_frames,
-                                 const std::function<void()>& on_frame) {
+                                 const std::function<void()>& on_frame, const std::function<void(const InputError&)>& on_damaged) {
   SequenceTracker tracker(video.name(), landmarker, options);
   const double rate = video.fps() > 0 ? video.fps() : fps;
   cv::Mat frame;
@@ -83,6 +83,13 @@ std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landm
     if (on_frame) on_frame();
   }
   if (tracker.frames() == 0) throw InputError(video.name(), "the video has no frames that could be read");
+  if (tracker.frames() < max_frames) {  // read to its end
+    const std::string damage = video.Damage();
+    if (!damage.empty()) {
+      if (!on_damaged) throw InputError(video.name(), damage);
+      on_damaged(InputError(video.name(), damage));
+    }
+  }
   return tracker.Finish();
 }
 

@@ -54,7 +54,11 @@ std::vector<Sequence> TrackImageFrames(const std::string& source, const std::vec
                                        const TrackOptions& options, double fps, const std::function<void()>& on_frame = {},
                                        const std::function<void(const InputError&)>& on_unreadable = {});
 // A video file or a camera, read to its end or `max_frames`; InputError when no frame could be read.
+// A file that shows itself damaged or cut once read (VideoReader::Damage)
+// is an InputError too, unless `on_damaged` is given: then it is told, and
+// the frames that could be read are tracked.
 std::vector<Sequence> TrackVideo(VideoReader& video, const FaceLandmarker& landmarker, const TrackOptions& options, double fps,
-                                 std::size_t max_frames = std::numeric_limits<std::size_t>::max(), const std::function<void()>& on_frame = {});
+                                 std::size_t max_frames = std::numeric_limits<std::size_t>::max(), const std::function<void()>& on_frame = {},
+                                 const std::function<void(const InputError&)>& on_damaged = {});
 
 }  // namespace fapbayes

@@ -1,8 +1,23 @@
 // libfapbayes_video.so: OpenCV's videoio behind C entry points (video_module.hpp).
 #include "codec/module/video_module.hpp"
 
+#include <dlfcn.h>
+
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
+
+namespace {
+// FFmpeg's own messages ("[mjpeg @ 0x55...] overread 8") are raw decoder
+// chatter: damage is reported by fapbayes itself (VideoReader::Damage), so
+// FFmpeg is told to print only fatal errors. libavutil is already loaded by
+// OpenCV's videoio; Debian 12's soname (another system keeps FFmpeg's level).
+void QuietFfmpeg() {
+  void* avutil = ::dlopen("libavutil.so.57", RTLD_NOW | RTLD_NOLOAD);
+  if (!avutil) return;
+  if (auto set_level = reinterpret_cast<void (*)(int)>(::dlsym(avutil, "av_log_set_level"))) set_level(8);  // AV_LOG_FATAL
+  ::dlclose(avutil);
+}
+}  // namespace
 
 extern "C" {
 
@@ -17,6 +32,7 @@ void* fapbayes_video_open(const char* path, int camera, std::string* error) {
     // makes every video read slow to start.
     auto* v = new cv::VideoCapture();
     bool ok = camera >= 0 ? v->open(camera, cv::CAP_V4L2) : v->open(path, cv::CAP_FFMPEG);
+    QuietFfmpeg();  // after the open: OpenCV sets FFmpeg's level when its backend starts
     if (!ok && camera < 0) ok = v->open(path, cv::CAP_OPENCV_MJPEG);
     if (ok && v->isOpened()) return v;
     delete v;
@@ -36,6 +52,8 @@ bool fapbayes_video_read(void* video, cv::Mat* frame) {
 }
 
 double fapbayes_video_fps(void* video) { return static_cast<cv::VideoCapture*>(video)->get(cv::CAP_PROP_FPS); }
+
+double fapbayes_video_frame_count(void* video) { return static_cast<cv::VideoCapture*>(video)->get(cv::CAP_PROP_FRAME_COUNT); }
 
 double fapbayes_video_position(void* video) {
   const double ms = static_cast<cv::VideoCapture*>(video)->get(cv::CAP_PROP_POS_MSEC);

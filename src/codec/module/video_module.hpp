@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#define FAPBAYES_VIDEO_ABI 1
+#define FAPBAYES_VIDEO_ABI 2
 
 extern "C" {
 int fapbayes_video_abi();
@@ -17,6 +17,7 @@ void* fapbayes_video_open(const char* path, int camera, std::string* error);
 // The next frame (8-bit BGR); false at the end or on a read error.
 bool fapbayes_video_read(void* video, cv::Mat* frame);
 double fapbayes_video_fps(void* video);       // 0 when unknown
+double fapbayes_video_frame_count(void* video);  // the frames the container announces; <= 0 when it does not say
 double fapbayes_video_position(void* video);  // seconds of the last frame read, -1 when unknown
 void fapbayes_video_close(void* video);
 // An MJPG AVI writer; nullptr and *error when it cannot be made.
