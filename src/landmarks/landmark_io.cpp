@@ -408,18 +408,18 @@ LandmarkFile ParseLandmarks(std::string_view text, const std::string& where) { r
 LandmarkFile ReadLandmarkFile(const std::string& path) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && std::filesystem::is_regular_file(path, ec) && size > kWholeFileBytes) {
-    // Only an OpenFace CSV may be this large: its header names x_0 on the first line.
+  if (!ec && std::filesystem::is_regular_file(path, ec) && size > kStreamedCsvBytes) {
+    // An OpenFace CSV (its header names x_0 on the first line) is read line by line; only it may pass kWholeFileBytes.
     std::ifstream in(path, std::ios::binary);
     std::string start(4096, '\0');
     in.read(start.data(), static_cast<std::streamsize>(start.size()));
     start.resize(static_cast<std::size_t>(in.gcount()));
     const std::string_view first = std::string_view(start).substr(0, start.find('\n'));
-    if (first.find("x_0") == std::string_view::npos) {
+    if (first.find("x_0") != std::string_view::npos) return ReadOpenFaceCsvFile(path);
+    if (size > kWholeFileBytes) {
       throw InputError(path, "file is larger than " + std::to_string(kWholeFileBytes >> 20) +
                                  " MiB; expected a small text file (only an OpenFace CSV may be larger, and this one's first line is no OpenFace header)");
     }
-    return ReadOpenFaceCsvFile(path);
   }
   return ParseLandmarks(ReadTextFile(path, kWholeFileBytes), path);
 }

@@ -59,11 +59,12 @@ inline constexpr double kMaxLandmarkCoordinate = 1e7;
 // Any of those formats, told by DetectLandmarkFormat; coordinates are checked
 // against kMaxLandmarkCoordinate.
 LandmarkFile ParseLandmarks(std::string_view text, const std::string& where);
-// The file at `path`. Files up to kWholeFileBytes are read whole; a larger
-// one can only be an OpenFace CSV (ten minutes of video pass 64 MiB) and
-// is read line by line, its text never held whole (memory: the landmarks,
-// about 1.1 kB a frame); anything else that large is an InputError.
+// The file at `path`. An OpenFace CSV over kStreamedCsvBytes is read line
+// by line, its text never held whole (memory: the landmarks, about 1.1 kB
+// a frame; ten minutes of video pass 64 MiB); other files are read whole,
+// up to kWholeFileBytes (anything else larger is an InputError).
 inline constexpr std::size_t kWholeFileBytes = std::size_t{64} << 20;
+inline constexpr std::size_t kStreamedCsvBytes = std::size_t{1} << 20;
 LandmarkFile ReadLandmarkFile(const std::string& path);
 // An OpenFace CSV read line by line (the same result as ParseOpenFaceCsv of its text, coordinates checked).
 LandmarkFile ReadOpenFaceCsvFile(const std::string& path);
