@@ -14,7 +14,8 @@ namespace fapbayes::cli {
 ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
   ClassifierOptions o;
   try {
-    o = ParseClassifierOptions("", vm["priors"].as<std::string>(), vm["var-smoothing"].as<double>(), vm["variance"].as<std::string>());
+    o = ParseClassifierOptions("", vm["priors"].as<std::string>(), vm["var-smoothing"].as<double>(), vm["variance"].as<std::string>(),
+                               vm["rda-alpha"].as<double>());
   } catch (const SettingError& e) {
     std::string flag = e.setting;
     std::replace(flag.begin(), flag.end(), '_', '-');
@@ -23,8 +24,6 @@ ClassifierOptions ClassifierOptionsFrom(const po::variables_map& vm) {
   const auto covariances = CovariancesFrom(vm);
   if (covariances.size() > 1) throw UsageError("--covariance takes one of shared, diagonal or rda here, found a list");
   if (!covariances.empty()) o.covariance = covariances.front();
-  o.rda_alpha = vm["rda-alpha"].as<double>();
-  RequireFlag(o.rda_alpha > 0 && o.rda_alpha <= 1, "--rda-alpha", "in (0, 1] (1: the shared covariance)");
   if (!vm["rda-alpha"].defaulted() && std::find(covariances.begin(), covariances.end(), Covariance::kRda) == covariances.end()) {
     throw UsageError("--rda-alpha is the blend of --covariance rda; this run does not use it");
   }

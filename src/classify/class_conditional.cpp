@@ -16,7 +16,8 @@ std::optional<Covariance> ParseCovariance(std::string_view text) {
   return std::nullopt;
 }
 
-ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance) {
+ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance,
+                                         double rda_alpha) {
   const auto found = [](std::string_view text) { return ", found '" + std::string(text) + "'"; };
   ClassifierOptions o;
   if (!covariance.empty()) {
@@ -32,6 +33,8 @@ ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::strin
   o.var_smoothing = var_smoothing;
   if (variance != "sample" && variance != "ml") throw SettingError("variance", "expected sample or ml" + found(variance));
   o.variance = variance == "ml" ? VarianceEstimate::kMaximumLikelihood : VarianceEstimate::kSample;
+  if (!(rda_alpha > 0 && rda_alpha <= 1)) throw SettingError("rda_alpha", "expected a weight in (0, 1] (1: the shared covariance), found " + FormatNumber(rda_alpha));
+  o.rda_alpha = rda_alpha;
   return o;
 }
 

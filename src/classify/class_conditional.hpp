@@ -63,13 +63,14 @@ struct ClassifierOptions {
 // once for both: covariance "shared", "diagonal" or "" (the model's
 // default), priors "uniform" or "trained", var_smoothing finite and >= 0,
 // variance "sample" or "ml". A bad value throws SettingError naming the
-// setting (`setting`: covariance, priors, var_smoothing, variance) and
+// setting (`setting`: covariance, priors, var_smoothing, variance, rda_alpha) and
 // saying what was expected and found; each front end names its own option.
 struct SettingError : std::invalid_argument {
   SettingError(std::string setting, const std::string& message) : std::invalid_argument(message), setting(std::move(setting)) {}
   std::string setting;
 };
-ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance);
+ClassifierOptions ParseClassifierOptions(std::string_view covariance, std::string_view priors, double var_smoothing, std::string_view variance,
+                                         double rda_alpha = 0.5);
 
 // The least variance floor, FAPU^2 (see the header).
 inline constexpr double kMinVarianceFloor = 1e-12;

@@ -17,9 +17,10 @@ namespace fapbayes::python {
 void BindClassification(py::module_& m) {
   py::class_<PyClassifier>(m, "Classifier")
       .def(py::init(&MakePyClassifier), py::arg("model"), py::arg("covariance") = "", py::arg("priors") = "uniform", py::arg("var_smoothing") = 1e-9,
-           py::arg("variance") = "sample")
+           py::arg("variance") = "sample", py::arg("rda_alpha") = 0.5)
       .def_property_readonly("classes", [](const PyClassifier& c) { return Names(c.classifier->classes()); })
       .def_property_readonly("covariance", [](const PyClassifier& c) { return std::string(Name(c.classifier->covariance())); })
+      .def_property_readonly("rda_alpha", [](const PyClassifier& c) { return c.rda_alpha; })
       .def_property_readonly("description", [](const PyClassifier& c) { return c.classifier->Description(); })
       .def_property_readonly("model", [](const PyClassifier& c) { return c.classifier->model(); })
       .def_property_readonly("num_faps", [](const PyClassifier& c) { return c.classifier->model().num_faps(); })
@@ -74,11 +75,14 @@ void BindClassification(py::module_& m) {
           },
           py::arg("faces"), py::arg("measurement") = "ckplus-reference", py::arg("mean_face") = "", py::arg("where") = "image")
       .def(py::pickle(
-          [](const PyClassifier& c) { return py::make_tuple(FormatModel(c.classifier->model()), c.covariance, c.priors, c.var_smoothing, c.variance); },
+          [](const PyClassifier& c) {
+            return py::make_tuple(FormatModel(c.classifier->model()), c.covariance, c.priors, c.var_smoothing, c.variance, c.rda_alpha);
+          },
           [](const py::tuple& t) {
-            if (t.size() != 5) ValueError("a pickled fapbayes Classifier has 5 fields, found " + std::to_string(t.size()));
+            // 5 fields: pickled before rda_alpha existed (the default blend).
+            if (t.size() != 5 && t.size() != 6) ValueError("a pickled fapbayes Classifier has 6 fields, found " + std::to_string(t.size()));
             return MakePyClassifier(ParseModel(t[0].cast<std::string>(), "pickled classifier"), t[1].cast<std::string>(), t[2].cast<std::string>(),
-                                    t[3].cast<double>(), t[4].cast<std::string>());
+                                    t[3].cast<double>(), t[4].cast<std::string>(), t.size() == 6 ? t[5].cast<double>() : 0.5);
           }));
 }
 

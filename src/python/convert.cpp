@@ -214,14 +214,14 @@ std::vector<Emotion> ColumnsFrom(py::handle obj, const Classifier& c) {
 }
 
 PyClassifier MakePyClassifier(const Model& model, const std::string& covariance, const std::string& priors, double var_smoothing,
-                              const std::string& variance) {
+                              const std::string& variance, double rda_alpha) {
   ClassifierOptions o;
   try {
-    o = ParseClassifierOptions(covariance, priors, var_smoothing, variance);
+    o = ParseClassifierOptions(covariance, priors, var_smoothing, variance, rda_alpha);
   } catch (const SettingError& e) {
     ValueError(e.setting + ": " + e.what());
   }
-  return {std::shared_ptr<const Classifier>(MakeClassifier(model, o, "the model")), covariance, priors, var_smoothing, variance};
+  return {std::shared_ptr<const Classifier>(MakeClassifier(model, o, "the model")), covariance, priors, var_smoothing, variance, rda_alpha};
 }
 
 // Labels per row (or one for every row): samples grouped by gender and

@@ -138,8 +138,10 @@ struct PyClassifier {
   std::string priors;
   double var_smoothing;
   std::string variance;
+  double rda_alpha;
 };
-PyClassifier MakePyClassifier(const Model& model, const std::string& covariance, const std::string& priors, double var_smoothing, const std::string& variance);
+PyClassifier MakePyClassifier(const Model& model, const std::string& covariance, const std::string& priors, double var_smoothing, const std::string& variance,
+                              double rda_alpha);
 
 // Labels per row (or one for every row): samples grouped by gender and
 // intensity (ClassifyMany), each row's failure kept.

@@ -59,6 +59,30 @@ def test_posteriors_equal_cli_classify(cli, manifest, tmp_path, covariance):
     assert list(c.predict(X, gender=d.gender, intensity=d.intensity)) == list(p.emotion)
 
 
+@pytest.mark.parametrize("alpha", [0.25, 0.75])
+def test_rda_blend_equals_cli_rda_alpha(cli, manifest, tmp_path, alpha):
+    out = tmp_path / "p.csv"
+    model = fapbayes._default_model_path()
+    cli("classify", manifest, "--model", model, "--covariance", "rda", "--rda-alpha", alpha, "--precision", "0", "-o", out)
+    rows = read_csv(out)
+    d = fapbayes.read_dataset(manifest)
+    X = fapbayes.measure_faps(d.expressive, d.neutral)
+    c = fapbayes.Classifier(model, covariance="rda", rda_alpha=alpha)
+    assert c.rda_alpha == alpha
+    p = c.classify(X, gender=d.gender, intensity=d.intensity)
+    np.testing.assert_allclose(p.posterior, posteriors(rows, p.columns), rtol=1e-12, atol=1e-300)
+    # another blend gives other posteriors (the weight is used, not only stored)
+    other = fapbayes.Classifier(model, covariance="rda", rda_alpha=0.5).classify(X, gender=d.gender, intensity=d.intensity)
+    assert np.abs(other.posterior - p.posterior).max() > 1e-3
+    # the estimator passes it on, pickling keeps it
+    est = fapbayes.FapBayesClassifier(covariance="rda", rda_alpha=alpha)
+    assert est.get_params()["rda_alpha"] == alpha
+    import pickle
+    assert pickle.loads(pickle.dumps(c)).rda_alpha == alpha
+    with pytest.raises(ValueError, match=r"rda_alpha: expected a weight in \(0, 1\]"):
+        fapbayes.Classifier(model, covariance="rda", rda_alpha=0)
+
+
 def test_generated_data_agrees_with_cli(cli, tmp_path):
     out_dir = tmp_path / "synth"
     cli("synth", "--per-class", 5, "--subjects", 4, "--seed", 11, "--noise", 0.5, "--pose", "-o", out_dir)

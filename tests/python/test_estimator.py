@@ -116,7 +116,7 @@ def test_nan_rows_in_shared_training_are_left_out_with_a_warning():
 
 def test_get_set_params():
     est = fapbayes.FapBayesClassifier(covariance="diagonal", var_smoothing=1e-6)
-    assert est.get_params() == {"covariance": "diagonal", "priors": "uniform", "var_smoothing": 1e-6, "variance": "sample", "faps": None}
+    assert est.get_params() == {"covariance": "diagonal", "priors": "uniform", "var_smoothing": 1e-6, "variance": "sample", "faps": None, "rda_alpha": 0.5}
     est.set_params(covariance="shared")
     assert est.covariance == "shared"
     assert "Gaussian Bayes classifier of emotions" in fapbayes.FapBayesClassifier.__doc__

@@ -308,15 +308,17 @@ class Classifier:
     models with scatter matrices) or "diagonal" (the paper's naive Bayes);
     ``priors``: "uniform" or "trained"; ``var_smoothing``: the variance
     floor's fraction of the largest variance; ``variance``: "sample" (n - 1)
-    or "ml" (m2 / n, as scikit-learn's GaussianNB).
+    or "ml" (m2 / n, as scikit-learn's GaussianNB); ``rda_alpha``: with
+    covariance "rda", the weight of the shared covariance in each class's
+    blend, in (0, 1] (1: the shared model; the command line's --rda-alpha).
     """
 
-    def __init__(self, model=None, covariance=None, priors="uniform", var_smoothing=1e-9, variance="sample"):
+    def __init__(self, model=None, covariance=None, priors="uniform", var_smoothing=1e-9, variance="sample", rda_alpha=0.5):
         if model is None:
             model = load_model()
         elif not isinstance(model, Model):
             model = load_model(model)
-        self._native = _native.Classifier(model, covariance or "", priors, float(var_smoothing), variance)
+        self._native = _native.Classifier(model, covariance or "", priors, float(var_smoothing), variance, float(rda_alpha))
 
     @property
     def classes(self):
@@ -326,6 +328,11 @@ class Classifier:
     @property
     def covariance(self):
         return self._native.covariance
+
+    @property
+    def rda_alpha(self):
+        """The shared covariance's weight in covariance "rda"'s blends."""
+        return self._native.rda_alpha
 
     @property
     def model(self):

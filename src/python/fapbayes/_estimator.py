@@ -29,9 +29,11 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
     Parameters
     ----------
     covariance : {"shared", "diagonal", "rda"}, default="shared"
-        "rda": a covariance per emotion blended half and half with the
-        shared one (regularised discriminant analysis, the library's
-        default blend 0.5; the command line's --rda-alpha sets another).
+        "rda": a covariance per emotion blended with the shared one
+        (regularised discriminant analysis), weighted by rda_alpha.
+    rda_alpha : float, default=0.5
+        With "rda": the shared covariance's weight in each blend, in (0, 1]
+        (1: the shared model); the command line's --rda-alpha.
     priors : {"uniform", "trained"}, default="uniform"
         Class priors: equal, or the training counts.
     var_smoothing : float, default=1e-9
@@ -65,8 +67,9 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
     emotions_ : list of str, the emotion slot of each class
     """
 
-    def __init__(self, covariance="shared", priors="uniform", var_smoothing=1e-9, variance="sample", faps=None):
+    def __init__(self, covariance="shared", priors="uniform", var_smoothing=1e-9, variance="sample", faps=None, rda_alpha=0.5):
         self.covariance = covariance
+        self.rda_alpha = rda_alpha
         self.priors = priors
         self.var_smoothing = var_smoothing
         self.variance = variance
@@ -115,7 +118,7 @@ class FapBayesClassifier(ClassifierMixin, BaseEstimator):
         self.model_ = train(X, list(emotion_of_row), gender=gender, intensity=intensity, faps=self._columns(X.shape[1]),
                             scatter=self.covariance != "diagonal")
         self.classifier_ = Classifier(self.model_, covariance=self.covariance, priors=self.priors, var_smoothing=self.var_smoothing,
-                                      variance=self.variance)
+                                      variance=self.variance, rda_alpha=self.rda_alpha)
         # Emotion code (library order) -> index into classes_.
         self._class_of_code = np.full(_MAX_CLASSES + 1, -1, dtype=np.intp)
         for k, e in enumerate(self.emotions_):
