@@ -412,7 +412,7 @@ void AtomicOutput::Publish() {
       file_.seekg(0);
       if (file_.peek() != std::char_traits<char>::eof()) *standard_output_ << file_.rdbuf();
       file_.close();
-    } else {
+    } else if (memory_.tellp() > 0) {  // inserting an empty buffer would set failbit
       *standard_output_ << memory_.rdbuf();
     }
     standard_output_->flush();
