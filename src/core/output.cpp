@@ -54,6 +54,10 @@ std::mutex& CommitMutex() {
   static std::mutex* mutex = new std::mutex;
   return *mutex;
 }
+// Set by the signal thread as soon as a signal is taken: a commit that it
+// waited for then ends its thread's work there, so that the process ends
+// as the signal asks (not with the exit status of work it went on with).
+std::atomic<bool> g_signalled{false};
 }  // namespace
 
 void RegisterTemporary(const std::string& path) {
@@ -174,6 +178,7 @@ void RemoveTemporariesOnSignals() {
     int sig = 0;
     while (::sigwait(&set, &sig) != 0) {
     }
+    g_signalled.store(true);
     CommitMutex().lock();  // a commit in progress ends first; none starts after this
     Temporaries& r = Registry();
     r.mutex.lock();  // kept: nothing registers after this
@@ -459,6 +464,8 @@ CommitGuard::CommitGuard(const std::vector<std::string>& folders) {
 CommitGuard::~CommitGuard() {
   CommitMutex().unlock();
   for (int fd : fds_) ::close(fd);  // the flock goes with the descriptor
+  // A signal arrived during the renames: the signal thread, which waited for them, now ends the process.
+  while (g_signalled.load()) ::pause();
 }
 
 void CommitGuard::SyncFolders() const {
