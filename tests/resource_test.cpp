@@ -45,9 +45,12 @@ TEST(ResourceBounds, ATenMegabyteLineIsAnErrorNamingItsLine) {
 }
 
 #ifndef FAPBAYES_SANITIZED
-// Runs the binary under an address-space limit (KiB; 1.5 GB unless given) through the shell.
+// Runs the binary under an address-space limit (KiB; 1.5 GB unless given)
+// through the shell. With glibc's malloc arenas at 2: each arena reserves
+// 64 MB of address space, and how many a run makes depends on how its
+// threads happen to contend (the machine's load), not on what it holds.
 test::CliResult Limited(const std::string& args, long kib = 1500000) {
-  return test::RunShell("ulimit -v " + std::to_string(kib) + "; " + std::string(FAPBAYES_BINARY) + " " + args);
+  return test::RunShell("ulimit -v " + std::to_string(kib) + "; MALLOC_ARENA_MAX=2 " + std::string(FAPBAYES_BINARY) + " " + args);
 }
 
 std::size_t Count(const std::string& text, const std::string& part) {
