@@ -412,8 +412,9 @@ TEST(DataLoss, DetectOnAFullDiskLeavesNoUnlistedFiles) {
 // is not allowed.
 bool StraceWorks() { return RunShell("strace -f -o /dev/null true").status == 0; }
 // A shell line that starts fapbayes under strace, its second rename held 2 s, in the background ($s: strace's pid).
+// (LeakSanitizer cannot run under ptrace: a sanitized build's leak check is off for this one run.)
 std::string HeldAtSecondRename(const std::string& args) {
-  return "strace -f -o /dev/null -e trace=rename -e inject=rename:delay_enter=2000000:when=2 " + std::string(FAPBAYES_BINARY) + " " + args +
+  return "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -o /dev/null -e trace=rename -e inject=rename:delay_enter=2000000:when=2 " + std::string(FAPBAYES_BINARY) + " " + args +
          " > /dev/null 2>&1 & s=$!; ";
 }
 // The pids whose parent is `pid` (strace's child: fapbayes).
